@@ -189,6 +189,46 @@ void LatticeSearch::GrowTable() {
   }
 }
 
+std::int32_t LatticeSearch::FindOrAddAxisBlock(const std::int64_t* q, std::uint64_t hash,
+                                              bool* added) {
+  if (2 * (axis_table_used_ + 1) > axis_table_.size()) {
+    // Grow (or create) the table, re-inserting the current generation's slots.
+    std::vector<AxisSlot> old;
+    old.swap(axis_table_);
+    axis_table_.assign(std::max<std::size_t>(1024, old.size() * 2), AxisSlot{});
+    const std::size_t mask = axis_table_.size() - 1;
+    for (const AxisSlot& s : old) {
+      if (s.generation != generation_) continue;
+      std::size_t i = static_cast<std::size_t>(s.hash) & mask;
+      while (axis_table_[i].generation == generation_) i = (i + 1) & mask;
+      axis_table_[i] = s;
+    }
+  }
+  const std::size_t mask = axis_table_.size() - 1;
+  std::size_t i = static_cast<std::size_t>(hash) & mask;
+  while (true) {
+    AxisSlot& s = axis_table_[i];
+    if (s.generation != generation_) {
+      const std::int32_t block = static_cast<std::int32_t>(axis_block_key_.size() / 4);
+      s.hash = hash;
+      s.block = block;
+      s.generation = generation_;
+      ++axis_table_used_;
+      axis_block_key_.insert(axis_block_key_.end(), q, q + 4);
+      *added = true;
+      return block;
+    }
+    if (s.hash == hash) {
+      const std::int64_t* k = &axis_block_key_[4 * static_cast<std::size_t>(s.block)];
+      if (k[0] == q[0] && k[1] == q[1] && k[2] == q[2] && k[3] == q[3]) {
+        *added = false;
+        return s.block;
+      }
+    }
+    i = (i + 1) & mask;
+  }
+}
+
 LatticeSearchResult LatticeSearch::Search(const PrimitiveState& start,
                                           const Eigen::Vector3d& goal,
                                           const OccupancyGrid& grid,
@@ -241,14 +281,23 @@ LatticeSearchResult LatticeSearch::Search(const PrimitiveState& start,
   nodes_.clear();
   heap_.clear();
   const std::size_t n_axis = static_cast<std::size_t>(3 * nc);
-  const std::size_t n_tab = n_axis * static_cast<std::size_t>(n_samples);
-  axis_ok_.assign(n_axis, 0);
-  axis_cells_ready_.assign(n_axis, 0);
-  axis_inside_.assign(n_axis, 0);
-  axis_end_.assign(3 * n_axis, 0.0);
-  axis_extent_.assign(n_axis, 0.0);
-  axis_q_.assign(3 * n_axis, 0);
-  axis_hash_.assign(n_axis, 0);
+  // The axis cache lives for one search (a new generation empties its table).
+  axis_table_used_ = 0;
+  if (generation_ == 1) {
+    for (AxisSlot& s : axis_table_) s.generation = 0;  // first search, or the counter wrapped
+  }
+  axis_block_key_.clear();
+  axis_ok_.clear();
+  axis_cells_.clear();
+  axis_extent_.clear();
+  axis_box_inside_.clear();
+  axis_lo_.clear();
+  axis_span_.clear();
+  axis_endcell_.clear();
+  axis_vel_.clear();
+  exp_end_.assign(3 * n_axis, 0.0);
+  exp_q_.assign(3 * n_axis, 0);
+  exp_hash_.assign(n_axis, 0);
   // 2-D: the z part of every key is the start's (z position kept, v = a = 0).
   Key fixed_key{};
   {
@@ -256,16 +305,11 @@ LatticeSearchResult LatticeSearch::Search(const PrimitiveState& start,
     fixed_key = MakeKey(pz, zero, zero);
   }
   const std::uint64_t fixed_axis_hash = AxisHash(&fixed_key.q[6], 2);
-  axis_box_inside_.assign(n_axis, 0);
   const double* distance =
       (opt.distance != nullptr && opt.allowed == nullptr && potential == nullptr)
           ? opt.distance->data()
           : nullptr;
   const double cell_diagonal = res * std::sqrt(static_cast<double>(dim));
-  axis_lo_.assign(n_tab, 0);
-  axis_span_.assign(n_tab, 0);
-  axis_endcell_.assign(n_tab, 0);
-  axis_vel_.assign(n_tab, 0.0);
   sweep_lo_.assign(static_cast<std::size_t>(n_samples), 0);
   sweep_hi_.assign(static_cast<std::size_t>(n_samples), 0);
   sweep_end_.assign(static_cast<std::size_t>(n_samples), 0);
@@ -330,35 +374,54 @@ LatticeSearchResult LatticeSearch::Search(const PrimitiveState& start,
     }
     const double g = cur.g, g_jq = cur.jq, g_jc = cur.jc;
 
-    // Per axis and control: limits and end state.
+    // Per axis: the cached block of this axis state (limits, extents; sample tables on first
+    // use), and the end states of its controls from this node's own state.
+    int block_base[3] = {0, 0, 0};  // block * nc of axis i
     for (int i = 0; i < dim; ++i) {
+      std::int64_t q[4] = {i, Round(p[i] * (1.0 / kStateQuantum)),
+                           Round(v[i] * (1.0 / kStateQuantum)),
+                           Round(a[i] * (1.0 / kStateQuantum))};
+      const std::uint64_t qh = AxisHash(&q[1], i);
+      bool added = false;
+      const std::int32_t block = FindOrAddAxisBlock(q, qh, &added);
+      block_base[i] = block * nc;
+      if (added) {
+        for (int c = 0; c < nc; ++c) {
+          const double u = ctrl[c];
+          const bool ok =
+              AxisWithinLimits(v[i], a[i], u, opt.dt, opt.order, opt.v_max, opt.a_max);
+          axis_ok_.push_back(ok);
+          axis_cells_.push_back(-1);
+          double ext = 0.0;
+          bool box_inside = false;
+          if (ok && distance != nullptr) {
+            // Extent of the axis motion: end point and stationary points.
+            ext = std::abs(AxisOffset(v[i], a[i], u, opt.dt, opt.order));
+            double ts[2];
+            const int n_st = AxisStationaryTimes(v[i], a[i], u, opt.dt, opt.order, ts);
+            for (int k = 0; k < n_st; ++k) {
+              ext = std::max(ext, std::abs(AxisOffset(v[i], a[i], u, ts[k], opt.order)));
+            }
+            ext += 1e-9;
+            const double o = grid.origin()[i];
+            box_inside = std::floor((p[i] - ext - o) / res) >= 0.0 &&
+                         std::floor((p[i] + ext - o) / res) < grid.size()[i];
+          }
+          axis_extent_.push_back(ext);
+          axis_box_inside_.push_back(box_inside);
+        }
+      }
       for (int c = 0; c < nc; ++c) {
+        if (!axis_ok_[static_cast<std::size_t>(block_base[i] + c)]) continue;
         const int ic = i * nc + c;
         const double u = ctrl[c];
-        axis_ok_[ic] = AxisWithinLimits(v[i], a[i], u, opt.dt, opt.order, opt.v_max, opt.a_max);
-        axis_cells_ready_[ic] = 0;
-        if (!axis_ok_[ic]) continue;
-        axis_end_[3 * ic] = p[i] + AxisOffset(v[i], a[i], u, opt.dt, opt.order);
-        axis_end_[3 * ic + 1] = AxisVelocity(v[i], a[i], u, opt.dt, opt.order);
-        axis_end_[3 * ic + 2] = jrk ? AxisAcceleration(a[i], u, opt.dt, opt.order) : 0.0;
+        exp_end_[3 * ic] = p[i] + AxisOffset(v[i], a[i], u, opt.dt, opt.order);
+        exp_end_[3 * ic + 1] = AxisVelocity(v[i], a[i], u, opt.dt, opt.order);
+        exp_end_[3 * ic + 2] = jrk ? AxisAcceleration(a[i], u, opt.dt, opt.order) : 0.0;
         for (int k = 0; k < 3; ++k) {
-          axis_q_[3 * ic + k] = Round(axis_end_[3 * ic + k] * (1.0 / kStateQuantum));
+          exp_q_[3 * ic + k] = Round(exp_end_[3 * ic + k] * (1.0 / kStateQuantum));
         }
-        axis_hash_[ic] = AxisHash(&axis_q_[3 * ic], i);
-        if (distance != nullptr) {
-          // Extent of the axis motion: end point and stationary points.
-          double ext = std::abs(axis_end_[3 * ic] - p[i]);
-          double ts[2];
-          const int n_st = AxisStationaryTimes(v[i], a[i], u, opt.dt, opt.order, ts);
-          for (int s = 0; s < n_st; ++s) {
-            ext = std::max(ext, std::abs(AxisOffset(v[i], a[i], u, ts[s], opt.order)));
-          }
-          ext += 1e-9;
-          axis_extent_[ic] = ext;
-          const double o = grid.origin()[i];
-          axis_box_inside_[ic] = std::floor((p[i] - ext - o) / res) >= 0.0 &&
-                                 std::floor((p[i] + ext - o) / res) < grid.size()[i];
-        }
+        exp_hash_[ic] = AxisHash(&exp_q_[3 * ic], i);
       }
     }
     // Clearance of the expanded state's cell (see LatticeSearchOptions::distance).
@@ -389,8 +452,7 @@ LatticeSearchResult LatticeSearch::Search(const PrimitiveState& start,
         bool still = true;  // the primitive would leave the state unchanged
         double jq = 0.0;
         for (int i = 0; i < dim; ++i) {
-          const int ic = i * nc + ci[i];
-          if (!axis_ok_[ic]) {
+          if (!axis_ok_[static_cast<std::size_t>(block_base[i] + ci[i])]) {
             ok = false;
             break;
           }
@@ -406,9 +468,9 @@ LatticeSearchResult LatticeSearch::Search(const PrimitiveState& start,
           cd.ci[i] = ci[i];
           if (i < dim) {
             const int ic = i * nc + ci[i];
-            cd.p[i] = axis_end_[3 * ic];
-            cd.v[i] = axis_end_[3 * ic + 1];
-            cd.a[i] = axis_end_[3 * ic + 2];
+            cd.p[i] = exp_end_[3 * ic];
+            cd.v[i] = exp_end_[3 * ic + 1];
+            cd.a[i] = exp_end_[3 * ic + 2];
           } else {
             cd.p[i] = p[i];
             cd.v[i] = 0.0;
@@ -420,8 +482,8 @@ LatticeSearchResult LatticeSearch::Search(const PrimitiveState& start,
         for (int i = 0; i < 3; ++i) {
           if (i < dim) {
             const int ic = i * nc + ci[i];
-            for (int k = 0; k < 3; ++k) cd.key.q[3 * i + k] = axis_q_[3 * ic + k];
-            ah[i] = axis_hash_[ic];
+            for (int k = 0; k < 3; ++k) cd.key.q[3 * i + k] = exp_q_[3 * ic + k];
+            ah[i] = exp_hash_[ic];
           } else {
             for (int k = 0; k < 3; ++k) cd.key.q[3 * i + k] = fixed_key.q[3 * i + k];
           }
@@ -450,40 +512,43 @@ LatticeSearchResult LatticeSearch::Search(const PrimitiveState& start,
         double r2 = 0.0;
         bool inside = true;
         for (int i = 0; i < dim; ++i) {
-          const int ic = i * nc + cd.ci[i];
+          const std::size_t ic = static_cast<std::size_t>(block_base[i] + cd.ci[i]);
           r2 += axis_extent_[ic] * axis_extent_[ic];
           inside = inside && axis_box_inside_[ic];
         }
         free_by_clearance = inside && r2 < clearance * clearance;
       }
-      // Per-axis sweep tables, built on first use in this expansion.
+      // Per-axis sample tables, built on first use in this search.
+      std::size_t base[3] = {0, 0, 0};
       for (int i = 0; i < dim && !free_by_clearance; ++i) {
-        const int ic = i * nc + cd.ci[i];
-        if (!axis_cells_ready_[ic]) {
-          axis_cells_ready_[ic] = 1;
+        const std::size_t ic = static_cast<std::size_t>(block_base[i] + cd.ci[i]);
+        if (axis_cells_[ic] == -1) {
           const double u = ctrl[cd.ci[i]];
           const bool inside = AxisSweepCells(
               p[i], v[i], a[i], u, opt.dt, opt.order, n_samples, grid.origin()[i], res,
               grid.size()[i], opt.sweep, sweep_lo_.data(), sweep_hi_.data(), sweep_end_.data());
-          axis_inside_[ic] = inside;
-          if (inside) {
-            const std::size_t base = static_cast<std::size_t>(ic * n_samples);
+          if (!inside) {
+            axis_cells_[ic] = -2;
+          } else {
+            axis_cells_[ic] = static_cast<std::int32_t>(axis_lo_.size() / n_samples);
             for (int j = 0; j < n_samples; ++j) {
-              axis_lo_[base + j] = sweep_lo_[j] * stride[i];
-              axis_span_[base + j] = sweep_hi_[j] - sweep_lo_[j];
-              axis_endcell_[base + j] = sweep_end_[j] * stride[i];
-              axis_vel_[base + j] =
-                  AxisVelocity(v[i], a[i], u, SampleTime(j + 1, n_samples, opt.dt), opt.order);
+              axis_lo_.push_back(sweep_lo_[j] * stride[i]);
+              axis_span_.push_back(sweep_hi_[j] - sweep_lo_[j]);
+              if (potential != nullptr) {
+                axis_endcell_.push_back(sweep_end_[j] * stride[i]);
+                axis_vel_.push_back(AxisVelocity(v[i], a[i], u,
+                                                 SampleTime(j + 1, n_samples, opt.dt), opt.order));
+              }
             }
           }
         }
-        if (!axis_inside_[ic]) ok = false;
+        if (axis_cells_[ic] == -2) {
+          ok = false;
+          break;
+        }
+        base[i] = static_cast<std::size_t>(axis_cells_[ic]) * static_cast<std::size_t>(n_samples);
       }
       if (!ok) continue;
-      std::size_t base[3] = {0, 0, 0};
-      for (int i = 0; i < dim; ++i) {
-        base[i] = static_cast<std::size_t>((i * nc + cd.ci[i]) * n_samples);
-      }
       if (!free_by_clearance) {
         const std::int64_t* lo_x = &axis_lo_[base[0]];
         const std::int64_t* lo_y = &axis_lo_[base[1]];

@@ -14,9 +14,10 @@
 // to kStateQuantum are the same node (lattice states agree up to floating round-off).
 // Goal: the first expanded node inside the L-inf goal box (any velocity, like the reference).
 //
-// Speed: per expansion the per-axis end states, limit checks and sample cells of the
-// (2 samples + 1) controls of each axis are computed once and combined for the (2s+1)^dim
-// primitives (one add and one load per sample); open-addressing hash with generation stamps
+// Speed: the per-axis limit checks and sample cells of the (2 samples + 1) controls of an axis
+// are computed once per distinct axis state in a search (cached: many nodes share the state of
+// one axis) and combined for the (2s+1)^dim primitives (one add and one load per sample); the
+// end states are computed per expansion from the node itself; open-addressing hash with generation stamps
 // (no clearing between plans); binary heap with lazy deletion; closed successors are skipped
 // before collision checking (the heuristics are consistent); all buffers are reused.
 #include <cstdint>
@@ -129,19 +130,35 @@ class LatticeSearch {
   std::size_t table_used_ = 0;
   std::vector<HeapItem> heap_;
   std::vector<std::uint8_t> blocked_;      // grid cell blocked (occupied or outside tunnel)
-  // Per expansion, per axis and control: flags, end state and sample tables.
-  std::vector<std::uint8_t> axis_ok_;      // [axis][c]
-  std::vector<std::uint8_t> axis_cells_ready_;
-  std::vector<std::uint8_t> axis_inside_;  // all samples inside the grid
-  std::vector<double> axis_extent_;        // [axis][c] max |x(t) - x(0)| on [0, dt]
-  std::vector<std::int64_t> axis_q_;       // [axis][c][p,v,a] rounded end state (key part)
-  std::vector<std::uint64_t> axis_hash_;   // [axis][c] hash of the key part
-  std::vector<std::uint8_t> axis_box_inside_;  // [axis][c] x(0) +- extent inside the grid
-  std::vector<double> axis_end_;           // [axis][c][p,v,a]
-  std::vector<std::int64_t> axis_lo_;      // [axis][c][j] stride-multiplied lowest cell
-  std::vector<std::int32_t> axis_span_;    // [axis][c][j] number of cells - 1 in piece j
-  std::vector<std::int64_t> axis_endcell_; // [axis][c][j] stride-multiplied cell of x(t_j+1)
-  std::vector<double> axis_vel_;           // [axis][c][j] velocity at t_j+1
+  // Per-axis cache: the primitives of one axis depend only on that axis' state (p, v, a) and
+  // the control, so their limit checks, end states and sample tables are computed once per
+  // distinct axis state (keyed like the search's states, rounded to kStateQuantum) and shared
+  // by every node with that axis state. A block holds the nc controls of one axis state;
+  // entry ic = block * nc + c.
+  struct AxisSlot {
+    std::uint64_t hash;
+    std::int32_t block;
+    std::uint32_t generation;
+  };
+  // The block of the axis state q = (axis, rounded p, v, a) with hash `hash`; a new block (its
+  // index = the number of blocks so far) is registered if absent, and *added says so.
+  std::int32_t FindOrAddAxisBlock(const std::int64_t* q, std::uint64_t hash, bool* added);
+  std::vector<AxisSlot> axis_table_;
+  std::size_t axis_table_used_ = 0;
+  std::vector<std::int64_t> axis_block_key_;  // [block][axis, p, v, a] rounded
+  std::vector<std::uint8_t> axis_ok_;      // [ic] within the v/a limits
+  std::vector<std::int32_t> axis_cells_;   // [ic] sample table index, -1 none yet, -2 outside
+  std::vector<double> axis_extent_;        // [ic] max |x(t) - x(0)| on [0, dt]
+  std::vector<std::uint8_t> axis_box_inside_;  // [ic] x(0) +- extent inside the grid
+  // Per expansion (from the node's own state, so successors do not depend on the cache):
+  std::vector<std::int64_t> exp_q_;        // [axis][c][p,v,a] rounded end state (key part)
+  std::vector<std::uint64_t> exp_hash_;    // [axis][c] hash of the key part
+  std::vector<double> exp_end_;            // [axis][c][p,v,a]
+  // Sample tables, n_samples entries per table.
+  std::vector<std::int64_t> axis_lo_;      // [table][j] stride-multiplied lowest cell
+  std::vector<std::int32_t> axis_span_;    // [table][j] number of cells - 1 in piece j
+  std::vector<std::int64_t> axis_endcell_; // [table][j] stride-multiplied cell of x(t_j+1)
+  std::vector<double> axis_vel_;           // [table][j] velocity at t_j+1
   std::vector<int> sweep_lo_, sweep_hi_, sweep_end_;  // scratch for AxisSweepCells
   struct Candidate {
     Key key;

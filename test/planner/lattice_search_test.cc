@@ -212,5 +212,52 @@ TEST(LatticeSearchTest, EnclosedGoalIsNoPath) {
             PlanStatus::kNoPath);
 }
 
+// The workspace (node table, per-axis cache of limit checks and sample cells) is reset between
+// searches: one object reused on grids of other origins, resolutions and options gives exactly
+// what a fresh object gives.
+TEST(LatticeSearchTest, ReusedWorkspaceEqualsFreshOne) {
+  LatticeSearch reused;
+  int solved = 0;
+  for (int run = 0; run < 12; ++run) {
+    const int dim = run % 3 == 2 ? 3 : 2;
+    const double res = run % 2 == 0 ? 0.2 : 0.15;
+    const Eigen::Vector3d start(0.5, 0.5, dim == 3 ? 0.5 : 0.0);
+    const Eigen::Vector3d goal(dim == 2 ? 3.0 : 1.6, dim == 2 ? 2.7 : 1.5, dim == 3 ? 1.0 : 0.0);
+    const Eigen::Vector3i size = dim == 2 ? Eigen::Vector3i(22, 22, 1) : Eigen::Vector3i(12, 12, 8);
+    OccupancyGrid grid = RandomGrid(dim, size, res, 0.12, 100 + run, start, goal);
+    // Shift the origin by a fraction of a cell: the same states fall on other cells.
+    const Eigen::Vector3d shift(-0.03 * (run % 4), -0.05 * (run % 3), 0.0);
+    OccupancyGrid shifted(dim, grid.origin() + shift, grid.size(), res, kFree);
+    shifted.mutable_data() = grid.data();
+    LatticeSearchOptions opt;
+    opt.dim = dim;
+    opt.order = run % 4 < 2 ? ControlOrder::kAcc : ControlOrder::kJrk;
+    opt.axis_controls = AxisControlValues(1.0, (dim == 2 && run % 4 < 2) ? 1 + run % 2 : 1, 1e9);
+    opt.dt = run % 2 == 0 ? 0.5 : 0.4;
+    opt.v_max = 1.2;
+    opt.a_max = 1.0;
+    opt.rho = 5.0;
+    opt.goal_tolerance = 0.3;
+    opt.lqmt = run % 3 != 0;
+    opt.sweep = run % 5 != 1;
+    opt.max_time_ms = 1e7;
+    PrimitiveState st;
+    st.p = start;
+    st.v = Eigen::Vector3d(0.4, 0.0, 0.0);
+    const LatticeSearchResult a = reused.Search(st, goal, shifted, opt);
+    LatticeSearch fresh;
+    const LatticeSearchResult b = fresh.Search(st, goal, shifted, opt);
+    ASSERT_EQ(a.status, b.status) << "run " << run;
+    EXPECT_EQ(a.expanded, b.expanded) << "run " << run;
+    EXPECT_EQ(a.cost, b.cost) << "run " << run;
+    ASSERT_EQ(a.primitives.size(), b.primitives.size()) << "run " << run;
+    for (std::size_t k = 0; k < a.primitives.size(); ++k) {
+      EXPECT_EQ(a.primitives[k].u, b.primitives[k].u) << "run " << run << " primitive " << k;
+    }
+    if (a.status == PlanStatus::kSuccess) ++solved;
+  }
+  EXPECT_GE(solved, 6);
+}
+
 }  // namespace
 }  // namespace quadloop::planner
