@@ -77,7 +77,7 @@ planner:                       # search-based motion planner (planner/planner_co
   rho: 10.0                    # >= 0; weight of time in the cost Jq + rho T
   goal_tolerance: 0.5          # m, > 0; goal region, L-inf box half-width
   epsilon: 1.0                 # >= 1; weighted A* inflation of the heuristic
-  heuristic: lqmt              # cheap | lqmt
+  heuristic: lqmt_steps        # cheap | lqmt (continuous T) | lqmt_steps (T = k dt, tighter)
   robot_radius: 0.4            # m, >= 0; obstacle inflation (vehicle collision radius 0.35 m)
   max_expansions: 500000       # >= 1; A* budget in nodes
   max_time_ms: 60000.0         # ms, > 0; A* budget in wall time. A wall-time budget makes a flight

@@ -18,13 +18,25 @@
 //         where e_i(T) = max(0, |drift_i(T) - g_i| - tol) is the distance of the free drift
 //         p_i + v_i T (+ a_i T^2/2) to the box slab (the nearest box point for that T). Dropping
 //         constraints only lowers a minimum, and T >= k_min dt, so
-//           h = min_{k >= k_min} [ C sum_i e_i(k dt)^2 / (k dt)^m + rho k dt ]
-//         is admissible. Because T is restricted to whole steps the minimum is taken exactly
-//         over k (it is >= the continuous minimiser that the quartic of the reference solves):
-//         k runs up from k_min until rho k dt alone exceeds the best value (at most
-//         kLqmtMaxSteps steps; beyond that rho k dt is itself the bound).
+//           h = min_{T >= k_min dt} J(T),   J(T) = C sum_i e_i(T)^2 / T^m + rho T
+//         is admissible. J is smooth between the times where some drift enters or leaves its
+//         slab (the roots of linear / quadratic drifts); on each such piece the active
+//         terms make sum e_i^2 = Q(T) a polynomial and J'(T) = 0 is
+//           acc: rho T^4 + 3 (T Q' - 3 Q) = rho T^4 - 3 q2 T^2 - 6 q1 T - 9 q0 = 0,
+//                a depressed quartic solved in closed form (Ferrari);
+//           jrk: rho T^6 - 20 (5 q0 + 4 q1 T + 3 q2 T^2 + 2 q3 T^3 + q4 T^4) = 0,
+//                a sextic whose real roots are found by derivative isolation + Newton-bisection.
+//         The minimum is taken over the roots and piece ends in [k_min dt, J(k_min dt) / rho]
+//         (beyond that rho T alone exceeds J(k_min dt)).
+//  lqmt_steps: the same J minimised over whole steps only, T = k dt (every plan has such a
+//         duration), k from k_min up until rho k dt alone exceeds the best value (at most
+//         kLqmtMaxSteps steps; beyond that rho k dt is itself the bound). At least as large as
+//         lqmt (a minimum over fewer T), equally admissible, and usually cheaper to evaluate.
 //  Consistency (h(s) <= c(s,s') + h(s')): prepending a primitive to the relaxed optimum of s'
-//  is a relaxed plan from s with k+1 steps, and k_min drops by at most one per step.
+//  is a relaxed plan from s with duration T + dt, and k_min drops by at most one per step.
+//  With rho = 0 both LQMT forms return 0 (the cheap bound is then 0 as well).
+#include <string>
+
 #include <Eigen/Core>
 
 #include "planner/primitive.h"
@@ -32,12 +44,21 @@
 namespace quadloop::planner {
 
 constexpr int kLqmtMaxSteps = 256;
+
+enum class HeuristicKind {
+  kCheap,      // rho * whole-step time lower bound
+  kLqmt,       // LQMT, continuous T (closed form for acc, root finding for jrk)
+  kLqmtSteps,  // LQMT over whole steps T = k dt
+};
+/// "cheap" | "lqmt" | "lqmt_steps"; throws std::invalid_argument otherwise.
+HeuristicKind HeuristicKindFromString(const std::string& name);
+const char* ToString(HeuristicKind kind);
 constexpr double kGoalSlack = 1e-9;  // m, added to goal_tolerance in the goal test
 
 struct HeuristicParams {
   int dim = 2;                                   // 2 or 3 axes
   ControlOrder order = ControlOrder::kAcc;
-  bool lqmt = true;                              // lqmt (true) or cheap (false)
+  HeuristicKind kind = HeuristicKind::kLqmtSteps;
   double dt = 0.5;                               // s
   double v_max = 3.0;                            // m/s, per axis
   double rho = 10.0;                             // time weight
@@ -51,13 +72,27 @@ bool InGoalBox(const HeuristicParams& hp, const double* p);
 int MinStepsToGoal(const HeuristicParams& hp, const double* p);
 /// rho * MinStepsToGoal * dt.
 double CheapHeuristic(const HeuristicParams& hp, const double* p);
-/// The lqmt bound above; a is ignored for acc control.
+/// J(T) of the lqmt bound above at one duration T > 0; a is ignored for acc control.
+double LqmtCostAt(const HeuristicParams& hp, const double* p, const double* v, const double* a,
+                  double T);
+/// The lqmt bound (continuous T); a is ignored for acc control.
 double LqmtHeuristic(const HeuristicParams& hp, const double* p, const double* v,
                      const double* a);
-/// Dispatches on hp.lqmt.
+/// The lqmt_steps bound (whole steps); a is ignored for acc control.
+double LqmtStepsHeuristic(const HeuristicParams& hp, const double* p, const double* v,
+                          const double* a);
+/// Dispatches on hp.kind.
 inline double Heuristic(const HeuristicParams& hp, const double* p, const double* v,
                         const double* a) {
-  return hp.lqmt ? LqmtHeuristic(hp, p, v, a) : CheapHeuristic(hp, p);
+  switch (hp.kind) {
+    case HeuristicKind::kCheap:
+      return CheapHeuristic(hp, p);
+    case HeuristicKind::kLqmt:
+      return LqmtHeuristic(hp, p, v, a);
+    case HeuristicKind::kLqmtSteps:
+      break;
+  }
+  return LqmtStepsHeuristic(hp, p, v, a);
 }
 
 }  // namespace quadloop::planner

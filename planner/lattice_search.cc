@@ -264,7 +264,7 @@ LatticeSearchResult LatticeSearch::Search(const PrimitiveState& start,
   HeuristicParams hp;
   hp.dim = dim;
   hp.order = opt.order;
-  hp.lqmt = opt.lqmt;
+  hp.kind = opt.heuristic;
   hp.dt = opt.dt;
   hp.v_max = opt.v_max;
   hp.rho = opt.rho;

@@ -63,7 +63,7 @@ struct LatticeSearchOptions {
   double rho = 10.0;                         // time weight
   double goal_tolerance = 0.5;               // m
   double epsilon = 1.0;                      // weighted A*, >= 1
-  bool lqmt = true;                          // heuristic
+  HeuristicKind heuristic = HeuristicKind::kLqmtSteps;
   std::int64_t max_expansions = 500000;      // budget
   double max_time_ms = 250.0;                // budget, ms (<= 0: none)
   bool sweep = true;                         // exact swept-box collision test (else samples)

@@ -69,7 +69,9 @@ void PlannerConfig::Validate() const {
     Fail("goal_tolerance", goal_tolerance, "> 0");
   }
   if (!(epsilon >= 1.0 && Finite(epsilon))) Fail("epsilon", epsilon, ">= 1");
-  if (heuristic != "cheap" && heuristic != "lqmt") Fail("heuristic", heuristic, "cheap|lqmt");
+  if (heuristic != "cheap" && heuristic != "lqmt" && heuristic != "lqmt_steps") {
+    Fail("heuristic", heuristic, "cheap|lqmt|lqmt_steps");
+  }
   if (!(robot_radius >= 0.0 && Finite(robot_radius))) Fail("robot_radius", robot_radius, ">= 0");
   if (max_expansions < 1) Fail("max_expansions", max_expansions, ">= 1");
   if (!(max_time_ms > 0.0)) Fail("max_time_ms", max_time_ms, "> 0");

@@ -70,8 +70,11 @@ struct PlannerConfig {
   double goal_tolerance = 0.5;     // half-size of the L-inf goal box around the goal position
                                    // (any velocity/acceleration is accepted), m, default 0.5, > 0
   double epsilon = 1.0;            // weighted-A* inflation of the heuristic, default 1, >= 1
-  std::string heuristic = "lqmt";  // cheap (rho * time lower bound) | lqmt (min over T of the
-                                   // unconstrained min-effort cost + rho T), default lqmt
+  std::string heuristic = "lqmt_steps";  // cheap (rho * time lower bound) | lqmt (min over
+                                   // continuous T of the unconstrained min-effort cost + rho T:
+                                   // closed form for acc, root finding for jrk) | lqmt_steps
+                                   // (the same over whole steps T = k dt, tighter), default
+                                   // lqmt_steps; see planner/heuristic.h
   double robot_radius = 0.3;       // inflation of the occupancy map, m, default 0.3, >= 0
   std::int64_t max_expansions = 500000;  // A* budget, nodes, default 500000, >= 1
   double max_time_ms = 250.0;      // A* wall-time budget, ms, default 250, > 0

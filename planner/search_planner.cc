@@ -148,7 +148,7 @@ PlanResult SearchPlanner::Plan(const PlanRequest& request, const PlanningMap& ma
   opt.rho = c.rho;
   opt.goal_tolerance = c.goal_tolerance;
   opt.epsilon = c.epsilon;
-  opt.lqmt = c.heuristic == "lqmt";
+  opt.heuristic = HeuristicKindFromString(c.heuristic);
   opt.max_expansions = c.max_expansions;
   opt.max_time_ms = c.max_time_ms;
   opt.sweep = c.collision_check == "sweep";

@@ -59,12 +59,15 @@ void RunBench(const BenchOptions& o) {
   if (o.runs < 1) throw sim::UserError("--runs: " + std::to_string(o.runs) + ": allowed >= 1");
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   if (o.table) {
-    std::printf("%-8s %-3s %4s %-7s %-5s | %8s %6s %8s %9s %9s | %8s %5s %8s %8s | %6s %6s\n",
+    std::printf("%-8s %-3s %4s %-7s %-10s | %8s %6s %8s %9s %9s | %8s %5s %8s %8s | %6s %6s\n",
                 "map", "ctl", "u", "check", "heur", "expanded", "T[s]", "cost", "ms(med)",
                 "cpu_ms", "ref_exp", "ref_T", "ref_cost", "ref_ms", "speed", "cost<=");
   }
   std::vector<std::string> heuristics = {"cheap"};
-  if (o.lqmt) heuristics.push_back("lqmt");
+  if (o.lqmt) {
+    heuristics.push_back("lqmt");
+    heuristics.push_back("lqmt_steps");
+  }
   for (const BenchCase& bc : kCases) {
     const planner::MapFile mf = planner::LoadMapFile(o.maps_dir + "/" + bc.map + ".yaml");
     const bool three = mf.grid.dim() == 3;
@@ -126,7 +129,7 @@ void RunBench(const BenchOptions& o) {
         rows.push_back(j);
         if (o.table) {
           std::printf(
-              "%-8s %-3s %4.1f %-7s %-5s | %8lld %6.1f %8.2f %9.3f %9.3f | %8ld %5.0f %8.2f %8.1f"
+              "%-8s %-3s %4.1f %-7s %-10s | %8lld %6.1f %8.2f %9.3f %9.3f | %8ld %5.0f %8.2f %8.1f"
               " | %5.1fx %6s\n",
               bc.map, bc.control, bc.u, check, heuristic.c_str(),
               static_cast<long long>(r.expanded), r.trajectory.duration(), r.cost, ms, cpu_ms,
@@ -153,7 +156,7 @@ void RegisterBenchPlannerCommand(CLI::App& bench) {
   cmd->add_option("--maps", o->maps_dir, "Directory with corridor.yaml and skir.yaml");
   cmd->add_option("--runs", o->runs, "Runs per case; times are medians (>= 1)");
   cmd->add_flag("--table", o->table, "Print an aligned table instead of JSON");
-  cmd->add_flag("--lqmt", o->lqmt, "Also run every case with the lqmt heuristic");
+  cmd->add_flag("--lqmt", o->lqmt, "Also run every case with the lqmt and lqmt_steps heuristics");
   cmd->callback([o] { RunBench(*o); });
 }
 

@@ -136,7 +136,7 @@ TEST(LatticeSearchTest, AStarCostEqualsBruteForceDijkstra) {
       opt.a_max = 1.0;
       opt.rho = 5.0;
       opt.goal_tolerance = 0.3;
-      opt.lqmt = cs.lqmt;
+      opt.heuristic = cs.lqmt ? HeuristicKind::kLqmtSteps : HeuristicKind::kCheap;
       opt.sweep = cs.sweep;
       opt.max_expansions = 10000000;
       opt.max_time_ms = 1e7;
@@ -238,7 +238,7 @@ TEST(LatticeSearchTest, ReusedWorkspaceEqualsFreshOne) {
     opt.a_max = 1.0;
     opt.rho = 5.0;
     opt.goal_tolerance = 0.3;
-    opt.lqmt = run % 3 != 0;
+    opt.heuristic = static_cast<HeuristicKind>(run % 3);
     opt.sweep = run % 5 != 1;
     opt.max_time_ms = 1e7;
     PrimitiveState st;
