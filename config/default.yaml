@@ -90,7 +90,8 @@ planner:                       # search-based motion planner (planner/planner_co
     f_max: 1.0                 # > 0; potential at contact, U(0)
     d_thr: 1.0                 # m, > 0; potential is zero beyond this clearance
     k: 2.0                     # > 0; exponent of (1 - d/d_thr)
-    rho_c: 10.0                # >= 0; weight of the collision cost Jc
+    rho_c: 50.0                # >= 0; weight of the collision cost Jc (chosen by
+                               # config/montecarlo_tune_rho_c.yaml, see README)
     tunnel_radius: 1.0         # m, > 0; tunnel around the nominal trajectory (large: global)
   path_based:                  # traditional baseline: grid path -> shortcut -> polynomial
     connectivity: 8            # 8 (2-D) | 26 (3-D) grid neighbours

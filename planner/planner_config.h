@@ -15,7 +15,7 @@ struct CollisionCostConfig {
   double f_max = 1.0;           // potential at the obstacle surface, unitless, default 1, > 0
   double d_thr = 1.0;           // distance at which the potential vanishes, m, default 1, > 0
   double k = 2.0;               // exponent of the potential, unitless, default 2, >= 1
-  double rho_c = 10.0;          // weight of Jc in the total cost, s^-1-ish, default 10, >= 0
+  double rho_c = 50.0;          // weight of Jc in the total cost, s^-1-ish, default 50, >= 0
   double tunnel_radius = 1.0;   // radius of the ball swept along the nominal plan in which the
                                 // collision cost is active, m, default 1, > 0 (1e9 = global)
 

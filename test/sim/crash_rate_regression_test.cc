@@ -3,25 +3,29 @@
 // against the collision-cost planner, both flying the same seeds (common random numbers).
 //
 // Measured data (the shipped sweep, config/montecarlo_corridor.yaml, base seed 1, 100 trials
-// per cell, `quadloop montecarlo --config config/montecarlo_corridor.yaml --jobs 2`, Dec 2026):
-//   moderate: search 9/100 crashes, search_collision_cost 9/100 crashes
-//   severe:   search 45/100, search_collision_cost 46/100   (calm and light: 0/100 for both)
-// So in this corridor the collision cost does NOT lower the crash rate measurably; the test
-// guards against regressions, it does not claim an improvement.
+// per cell, `quadloop montecarlo --config config/montecarlo_corridor.yaml --jobs 2`, Dec 2026,
+// collision-cost weight rho_c = 50, chosen on other seeds by config/montecarlo_tune_rho_c.yaml):
+//   moderate: search 9/100 crashes, search_collision_cost 6/100 (discordant 5 cc-only, 8
+//             search-only)
+//   severe:   search 45/100, search_collision_cost 38/100   (calm and light: 0/100 for both)
+// So in this corridor the collision cost lowers the crash rate, but not by enough for 100 paired
+// trials to show it at the 5 % level; the test guards against regressions, it does not claim
+// the improvement.
 //
-// Thresholds, set before running this batch (held-out seeds: base seed 2024, not the measured
-// ones):
-//   1. collision-cost crash rate <= 0.1623 = the upper Wilson 95 % bound of the measured 9/100.
-//      With n = 80 it passes at <= 12 crashes: at the true rate 0.09 an unlucky seed set
-//      fails it with probability 2.6 %; a doubled rate (0.18) fails it with probability 70 %.
+// Thresholds, set from those figures before running this batch (held-out seeds: base seed 2024,
+// used neither by the sweep nor by the tuning run):
+//   1. collision-cost crash rate <= 0.1248 = the upper Wilson 95 % bound of the measured 6/100.
+//      With n = 80 it passes at <= 9 crashes: at the true rate 0.06 an unlucky seed set fails
+//      it with probability 2.1 %; a doubled rate (0.12) fails it with probability 50 %, a
+//      tripled rate (0.18) with probability 93 %.
 //   2. no worse than nominal, paired: among the trials where exactly one planner crashes, the
 //      collision-cost planner may not crash significantly more often (one-sided sign test,
 //      P(X >= b | Binomial(b + c, 1/2)) >= 0.05, b = cc-only crashes, c = search-only crashes).
-// This batch (80 trials per planner, base seed 2024) measured, first run: search 5 crashes,
-// search_collision_cost 11 (0.1375, Wilson [0.079, 0.230]); discordant pairs cc-only 8,
-// search-only 2, sign-test p = 0.055: it passes, but only just; the collision-cost planner is
-// NOT safer than the nominal one here (printed as "[crash-rate] ..."). Every trial must be a
-// flight (no "error" outcome). 160 flights, 85 s on 2 busy cores.
+// This batch (80 trials per planner, base seed 2024) measured, first run with rho_c = 50:
+// search 5 crashes, search_collision_cost 5 (0.0625, Wilson [0.027, 0.138]); discordant pairs
+// cc-only 2, search-only 2, sign-test p = 0.69 (printed as "[crash-rate] ..."): on these seeds
+// the two planners tie. With the earlier rho_c = 10 the same seeds gave search 5, collision cost
+// 11. Every trial must be a flight (no "error" outcome). 160 flights, 46 s on 2 cores.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -39,7 +43,7 @@ namespace {
 
 constexpr int kTrials = 80;
 constexpr std::uint64_t kSeed = 2024;
-constexpr double kMaxCollisionCostCrashRate = 0.1623;  // Wilson upper bound of measured 9/100
+constexpr double kMaxCollisionCostCrashRate = 0.1248;  // Wilson upper bound of measured 6/100
 constexpr double kSignTestAlpha = 0.05;
 
 // P(X >= b) for X ~ Binomial(n, 1/2).
