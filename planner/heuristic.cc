@@ -49,37 +49,6 @@ double CheapHeuristic(const HeuristicParams& hp, const double* p) {
   return hp.rho * hp.dt * MinStepsToGoal(hp, p);
 }
 
-double LqmtStepsHeuristic(const HeuristicParams& hp, const double* p, const double* v,
-                          const double* a) {
-  const int k_min = MinStepsToGoal(hp, p);
-  if (k_min == 0) return 0.0;
-  const bool jrk = hp.order == ControlOrder::kJrk;
-  const double c = jrk ? 20.0 : 3.0;
-  const double tol = hp.goal_tolerance + kGoalSlack;
-  double best = std::numeric_limits<double>::infinity();
-  int k = k_min;
-  for (; k < k_min + kLqmtMaxSteps; ++k) {
-    const double t = k * hp.dt;
-    if (hp.rho * t >= best) return best;
-    double e2 = 0.0;
-    for (int i = 0; i < hp.dim; ++i) {
-      double drift = p[i] + v[i] * t;
-      if (jrk) drift += 0.5 * a[i] * t * t;
-      const double e = std::max(0.0, std::abs(drift - hp.goal[i]) - tol);
-      e2 += e * e;
-    }
-    const double t3 = t * t * t;
-    const double effort = c * e2 / (jrk ? t3 * t * t : t3);
-    best = std::min(best, effort + hp.rho * t);
-  }
-  // Any longer plan costs at least rho * k * dt.
-  return std::min(best, hp.rho * k * hp.dt);
-}
-
-}  // namespace quadloop::planner
-
-namespace quadloop::planner {
-
 double LqmtCostAt(const HeuristicParams& hp, const double* p, const double* v, const double* a,
                   double T) {
   const bool jrk = hp.order == ControlOrder::kJrk;
@@ -93,6 +62,21 @@ double LqmtCostAt(const HeuristicParams& hp, const double* p, const double* v, c
   }
   const double t3 = T * T * T;
   return (jrk ? 20.0 * e2 / (t3 * T * T) : 3.0 * e2 / t3) + hp.rho * T;
+}
+
+double LqmtStepsHeuristic(const HeuristicParams& hp, const double* p, const double* v,
+                          const double* a) {
+  const int k_min = MinStepsToGoal(hp, p);
+  if (k_min == 0) return 0.0;
+  double best = std::numeric_limits<double>::infinity();
+  int k = k_min;
+  for (; k < k_min + kLqmtMaxSteps; ++k) {
+    const double t = k * hp.dt;
+    if (hp.rho * t >= best) return best;
+    best = std::min(best, LqmtCostAt(hp, p, v, a, t));
+  }
+  // Any longer plan costs at least rho * k * dt.
+  return std::min(best, hp.rho * k * hp.dt);
 }
 
 double LqmtHeuristic(const HeuristicParams& hp, const double* p, const double* v,

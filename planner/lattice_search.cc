@@ -175,34 +175,30 @@ LatticeSearch::Slot& LatticeSearch::FindSlot(const Key& key, std::uint64_t hash)
   }
 }
 
-void LatticeSearch::GrowTable() {
-  std::vector<Slot> old;
-  old.swap(table_);
-  table_.assign(old.size() * 2, Slot{});
-  const std::uint32_t gen = generation_;
-  const std::size_t mask = table_.size() - 1;
-  for (const Slot& s : old) {
+namespace {
+// Doubles an open-addressing table (linear probing, power-of-two size, at least min_size),
+// re-inserting the slots of generation `gen`; the others are empty.
+template <typename SlotT>
+void GrowSlotTable(std::vector<SlotT>& table, std::uint32_t gen, std::size_t min_size) {
+  std::vector<SlotT> old;
+  old.swap(table);
+  table.assign(std::max(min_size, old.size() * 2), SlotT{});
+  const std::size_t mask = table.size() - 1;
+  for (const SlotT& s : old) {
     if (s.generation != gen) continue;
     std::size_t i = static_cast<std::size_t>(s.hash) & mask;
-    while (table_[i].generation == gen) i = (i + 1) & mask;
-    table_[i] = s;
+    while (table[i].generation == gen) i = (i + 1) & mask;
+    table[i] = s;
   }
 }
+}  // namespace
+
+void LatticeSearch::GrowTable() { GrowSlotTable(table_, generation_, 0); }
 
 std::int32_t LatticeSearch::FindOrAddAxisBlock(const std::int64_t* q, std::uint64_t hash,
                                               bool* added) {
   if (2 * (axis_table_used_ + 1) > axis_table_.size()) {
-    // Grow (or create) the table, re-inserting the current generation's slots.
-    std::vector<AxisSlot> old;
-    old.swap(axis_table_);
-    axis_table_.assign(std::max<std::size_t>(1024, old.size() * 2), AxisSlot{});
-    const std::size_t mask = axis_table_.size() - 1;
-    for (const AxisSlot& s : old) {
-      if (s.generation != generation_) continue;
-      std::size_t i = static_cast<std::size_t>(s.hash) & mask;
-      while (axis_table_[i].generation == generation_) i = (i + 1) & mask;
-      axis_table_[i] = s;
-    }
+    GrowSlotTable(axis_table_, generation_, 1024);  // grow (or create) the table
   }
   const std::size_t mask = axis_table_.size() - 1;
   std::size_t i = static_cast<std::size_t>(hash) & mask;

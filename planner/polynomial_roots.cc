@@ -45,6 +45,23 @@ double MonotoneRoot(const double* c, const double* dc, int n, double a, double b
   return x;
 }
 
+// Real roots of c0 + c1 x + c2 x^2 (c2 != 0), ascending and written without cancellation: 2
+// (equal for a double root) or 0.
+int QuadraticRoots(double c0, double c1, double c2, double* x) {
+  const double disc = c1 * c1 - 4.0 * c2 * c0;
+  if (disc < 0.0) return 0;
+  const double s = std::sqrt(disc);
+  const double t = -0.5 * (c1 + (c1 >= 0.0 ? s : -s));
+  if (t != 0.0) {
+    x[0] = t / c2;
+    x[1] = c0 / t;
+  } else {
+    x[0] = x[1] = 0.0;  // c0 = c1 = 0
+  }
+  if (x[0] > x[1]) std::swap(x[0], x[1]);
+  return 2;
+}
+
 }  // namespace
 
 int PolynomialRootsInInterval(const double* c_in, int n, double lo, double hi, double* roots) {
@@ -62,21 +79,9 @@ int PolynomialRootsInInterval(const double* c_in, int n, double lo, double hi, d
     return 0;
   }
   if (n == 2) {
-    // Closed form, without cancellation.
-    const double disc = c[1] * c[1] - 4.0 * c[2] * c[0];
-    if (disc < 0.0) return 0;
-    const double s = std::sqrt(disc);
-    const double t = -0.5 * (c[1] + (c[1] >= 0.0 ? s : -s));
     double x[2];
-    if (t != 0.0) {
-      x[0] = t / c[2];
-      x[1] = c[0] / t;
-    } else {
-      x[0] = x[1] = 0.0;  // c[0] = c[1] = 0
-    }
-    if (x[0] > x[1]) std::swap(x[0], x[1]);
     int m = 0;
-    for (int k = 0; k < 2; ++k) {
+    for (int k = 0; k < QuadraticRoots(c[0], c[1], c[2], x); ++k) {
       if (x[k] >= lo && x[k] <= hi && (m == 0 || x[k] > roots[m - 1])) roots[m++] = x[k];
     }
     return m;
@@ -151,30 +156,13 @@ double LargestCubicRoot(double a, double b, double c) {
 int DepressedQuarticRoots(double p, double q, double r, double* roots) {
   int n = 0;
   auto quadratic = [&](double b, double c0) {  // x^2 + b x + c0 = 0
-    const double disc = b * b - 4.0 * c0;
-    if (disc < 0.0) return;
-    const double s = std::sqrt(disc);
-    const double t = -0.5 * (b + (b >= 0.0 ? s : -s));
-    if (t != 0.0) {
-      roots[n++] = t;
-      roots[n++] = c0 / t;
-    } else {
-      roots[n++] = 0.0;
-      roots[n++] = 0.0;
-    }
+    n += QuadraticRoots(c0, b, 1.0, roots + n);
   };
   const double scale = std::max({std::abs(p), std::sqrt(std::abs(r)), 1e-300});
   if (std::abs(q) <= 1e-14 * scale * std::sqrt(scale)) {
     // Biquadratic: x^2 = z with z^2 + p z + r = 0.
-    double z[4];
-    const int nz = [&] {
-      const int before = n;
-      quadratic(p, r);
-      const int k = n - before;
-      for (int i = 0; i < k; ++i) z[i] = roots[before + i];
-      n = before;
-      return k;
-    }();
+    double z[2];
+    const int nz = QuadraticRoots(r, p, 1.0, z);
     for (int i = 0; i < nz; ++i) {
       if (z[i] >= 0.0) {
         const double s = std::sqrt(z[i]);
