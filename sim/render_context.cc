@@ -17,6 +17,17 @@ namespace {
 
 using GetStringFn = const GLubyte* (*)(GLenum);
 
+// GL_RENDERER and GL_VERSION of the current context, through the back end's glGetString (left
+// empty if the back end has none).
+void QueryGlStrings(void* get_string_proc, std::string* renderer, std::string* version) {
+  auto get_string = reinterpret_cast<GetStringFn>(get_string_proc);
+  if (get_string == nullptr) return;
+  const GLubyte* r = get_string(GL_RENDERER);
+  const GLubyte* v = get_string(GL_VERSION);
+  *renderer = r != nullptr ? reinterpret_cast<const char*>(r) : "";
+  *version = v != nullptr ? reinterpret_cast<const char*>(v) : "";
+}
+
 // A shared library opened once per process and never closed: Mesa does not support dlclose, and
 // MuJoCo keeps the GL function pointers it resolved from it. RTLD_GLOBAL so that MuJoCo's loader
 // finds eglGetProcAddress / OSMesaGetProcAddress in the process.
@@ -111,13 +122,8 @@ class OsmesaContext final : public RenderContext {
     buffer_.assign(kBufferSide * kBufferSide * 4, 0);
     MakeCurrent();
     backend_ = "osmesa";
-    auto get_string = reinterpret_cast<GetStringFn>(api.get_proc("glGetString"));
-    if (get_string != nullptr) {
-      const GLubyte* r = get_string(GL_RENDERER);
-      const GLubyte* v = get_string(GL_VERSION);
-      gl_renderer_ = r != nullptr ? reinterpret_cast<const char*>(r) : "";
-      gl_version_ = v != nullptr ? reinterpret_cast<const char*>(v) : "";
-    }
+    QueryGlStrings(reinterpret_cast<void*>(api.get_proc("glGetString")), &gl_renderer_,
+                   &gl_version_);
   }
   ~OsmesaContext() override {
     if (context_ != nullptr) Osmesa().destroy(context_);
@@ -240,13 +246,8 @@ class EglContext final : public RenderContext {
     if (context_ == EGL_NO_CONTEXT) Fail("eglCreateContext failed");
     MakeCurrent();
     backend_ = "egl";
-    auto get_string = reinterpret_cast<GetStringFn>(api.get_proc("glGetString"));
-    if (get_string != nullptr) {
-      const GLubyte* r = get_string(GL_RENDERER);
-      const GLubyte* v = get_string(GL_VERSION);
-      gl_renderer_ = r != nullptr ? reinterpret_cast<const char*>(r) : "";
-      gl_version_ = v != nullptr ? reinterpret_cast<const char*>(v) : "";
-    }
+    QueryGlStrings(reinterpret_cast<void*>(api.get_proc("glGetString")), &gl_renderer_,
+                   &gl_version_);
   }
   ~EglContext() override { Release(); }
 

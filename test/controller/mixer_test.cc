@@ -6,21 +6,12 @@
 #include <random>
 #include <stdexcept>
 
+#include "test/controller/pelican_params.h"
+
 namespace quadloop::controller {
 namespace {
 
-// Pelican numbers from the contract ('+' layout, arm 0.21 m, 0..7 N, yaw 0.016 m).
-VehicleParams PelicanParams() {
-  VehicleParams p;
-  p.mass_kg = 1.27;
-  p.inertia_B = Eigen::Vector3d(0.0115, 0.0115, 0.0201).asDiagonal();
-  p.thrust_min_N = 0.0;
-  p.thrust_max_N = 7.0;
-  p.rotor_p_B = {Eigen::Vector3d(0.21, 0, -0.017), Eigen::Vector3d(0, 0.21, -0.017),
-                 Eigen::Vector3d(-0.21, 0, -0.017), Eigen::Vector3d(0, -0.21, -0.017)};
-  p.yaw_moment_per_thrust = {-0.016, 0.016, -0.016, 0.016};
-  return p;
-}
+using test::PelicanParams;
 
 TEST(MixerTest, AllocationMatchesPlusLayout) {
   const Mixer mixer(PelicanParams());
