@@ -11,8 +11,6 @@ endif()
 
 option(QUADLOOP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(QUADLOOP_BUILD_TESTS "Build the gtest suite" ON)
-# Benchmark maps and reference timings live beside the repository (../shared).
-set(QUADLOOP_SHARED_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared" CACHE PATH "shared/ folder with benchmark maps")
 
 add_compile_options(-Wall -Wextra)
 if(QUADLOOP_SANITIZE)

@@ -1,4 +1,4 @@
-// Loader (and writer) for the benchmark occupancy map format of /work/shared/maps/README.md:
+// Loader (and writer) for the benchmark occupancy map format of worlds/maps/README.md:
 // a YAML sequence of six single-key maps, in this order:
 //   - start: [x, y(, z)]   - goal: [...]   - origin: [...]   (m; origin = min corner of cell 0)
 //   - dim: [nx, ny(, nz)]  - resolution: r (m)   - data: [v0, v1, ...] (x fastest)

@@ -7,8 +7,7 @@ target_link_libraries(quadloop_sim PUBLIC quadloop::planner quadloop::controller
                       Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
                       PRIVATE yaml-cpp)
 target_compile_definitions(quadloop_sim PUBLIC
-  QUADLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  QUADLOOP_SHARED_DIR="${QUADLOOP_SHARED_DIR}")
+  QUADLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # quadloop_app: the subcommands of the `quadloop` program (CLI11).
 file(GLOB QUADLOOP_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)

@@ -6,6 +6,8 @@ function(quadloop_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  # The benchmark maps the repository ships (worlds/maps/README.md).
+  target_compile_definitions(${name} PRIVATE QUADLOOP_MAPS_DIR="${PROJECT_SOURCE_DIR}/worlds/maps")
   set(labels ${ARG_LABELS})
   if(NOT labels)
     set(labels unit)

@@ -1,4 +1,4 @@
-// quadloop bench planner: the six benchmark cases of ../shared/maps/README.md with the reference
+// quadloop bench planner: the six benchmark cases of worlds/maps/README.md with the reference
 // settings (point robot, unknown = free, cheap heuristic, epsilon 1, dt 1, rho 10, tol 0.5,
 // samples 1; 3-D start velocity (1,0,0)), ours beside the reference implementation's numbers.
 // Rows: collision_check "samples" (the reference's point-sampling test, same lattice) and
@@ -49,7 +49,7 @@ double Median(std::vector<double> v) {
 }
 
 struct BenchOptions {
-  std::string maps_dir = std::string(QUADLOOP_SHARED_DIR) + "/maps";
+  std::string maps_dir = std::string(QUADLOOP_SOURCE_DIR) + "/worlds/maps";
   int runs = 15;
   bool table = false;
   bool lqmt = false;

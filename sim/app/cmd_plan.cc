@@ -21,7 +21,7 @@ namespace quadloop::app {
 namespace {
 
 struct PlanOptions {
-  std::string map;                // map file (benchmark format)
+  std::string map = std::string(QUADLOOP_SOURCE_DIR) + "/worlds/maps/corridor.yaml";  // map file
   std::string config;             // scenario YAML; empty: code defaults
   std::vector<std::string> sets;  // key.path=value overrides
   int repeat = 1;                 // planning runs; planning_ms is their median
@@ -90,8 +90,9 @@ void RegisterPlanCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "plan", "Plan on a map file (start/goal from the file unless mission.start/goal are set) "
               "and print the result as one JSON object");
-  cmd->add_option("--map", o->map, "Occupancy map file (benchmark format, ../shared/maps)")
-      ->required();
+  cmd->add_option("--map", o->map,
+                  "Occupancy map file (benchmark format, worlds/maps/README.md; default: the "
+                  "shipped corridor.yaml)");
   cmd->add_option("--config", o->config, "Scenario YAML (default: built-in defaults)");
   cmd->add_option("--set", o->sets, "Override key.path=value (repeatable), e.g. planner.dt=1");
   cmd->add_option("--repeat", o->repeat, "Planning runs; planning_ms is their median (>= 1)");

@@ -14,9 +14,6 @@
 #include "planner/map_file.h"
 #include "planner/planning_map.h"
 
-#ifndef QUADLOOP_SHARED_DIR
-#define QUADLOOP_SHARED_DIR "../shared"
-#endif
 
 namespace quadloop::planner {
 namespace {
@@ -185,10 +182,10 @@ TEST(PlanningMapTest, UnknownPolicy) {
 
 // Builds the planning maps of the shared benchmark maps and prints the build time (informative;
 // speed is not asserted). Run: build-maps/planner_distance_field_test
-// --gtest_filter='*SharedMaps*'
-TEST(PlanningMapTest, SharedMapsBuild) {
+// --gtest_filter='*BenchmarkMaps*'
+TEST(PlanningMapTest, BenchmarkMapsBuild) {
   for (const char* name : {"corridor.yaml", "skir.yaml"}) {
-    const MapFile f = LoadMapFile(std::string(QUADLOOP_SHARED_DIR) + "/maps/" + name);
+    const MapFile f = LoadMapFile(std::string(QUADLOOP_MAPS_DIR) + "/" + name);
     auto t0 = std::chrono::steady_clock::now();
     PlanningMap m = BuildPlanningMap(f.grid, 0.25, false);
     const double fresh_ms =

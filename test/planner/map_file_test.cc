@@ -12,15 +12,12 @@
 
 #include "planner/map_config.h"
 
-#ifndef QUADLOOP_SHARED_DIR
-#define QUADLOOP_SHARED_DIR "../shared"
-#endif
 
 namespace quadloop::planner {
 namespace {
 
-std::string SharedMap(const std::string& name) {
-  return std::string(QUADLOOP_SHARED_DIR) + "/maps/" + name;
+std::string BenchmarkMap(const std::string& name) {
+  return std::string(QUADLOOP_MAPS_DIR) + "/" + name;
 }
 
 std::string ErrorOf(const std::string& text) {
@@ -169,8 +166,8 @@ TEST(MapFileTest, TruncatedAndGarbageInputsThrowCleanly) {
                MapError);
 }
 
-TEST(MapFileTest, LoadsSharedCorridorMap) {
-  const MapFile m = LoadMapFile(SharedMap("corridor.yaml"));
+TEST(MapFileTest, LoadsBenchmarkCorridorMap) {
+  const MapFile m = LoadMapFile(BenchmarkMap("corridor.yaml"));
   EXPECT_EQ(m.grid.dim(), 2);
   EXPECT_EQ(m.grid.size(), Eigen::Vector3i(799, 199, 1));
   EXPECT_DOUBLE_EQ(m.grid.resolution(), 0.05);
@@ -188,8 +185,8 @@ TEST(MapFileTest, LoadsSharedCorridorMap) {
   EXPECT_EQ(std::count(m.grid.data().begin(), m.grid.data().end(), kOccupied), 35067);
 }
 
-TEST(MapFileTest, TruncatedSharedMapThrows) {
-  std::ifstream in(SharedMap("corridor.yaml"), std::ios::binary);
+TEST(MapFileTest, TruncatedBenchmarkMapThrows) {
+  std::ifstream in(BenchmarkMap("corridor.yaml"), std::ios::binary);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_GT(text.size(), 600000u);
   std::mt19937_64 rng(8);
@@ -204,9 +201,9 @@ TEST(MapFileTest, TruncatedSharedMapThrows) {
   }
 }
 
-TEST(MapFileTest, LoadsSharedSkirMap) {
+TEST(MapFileTest, LoadsBenchmarkSkirMap) {
   const auto t0 = std::chrono::steady_clock::now();
-  const MapFile m = LoadMapFile(SharedMap("skir.yaml"));
+  const MapFile m = LoadMapFile(BenchmarkMap("skir.yaml"));
   const double ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   RecordProperty("load_ms", std::to_string(ms));

@@ -9,9 +9,6 @@
 #include "planner/grid_search.h"
 #include "planner/map_file.h"
 
-#ifndef QUADLOOP_SHARED_DIR
-#define QUADLOOP_SHARED_DIR "../shared"
-#endif
 
 namespace quadloop::planner {
 namespace {
@@ -55,8 +52,8 @@ void ExpectValidPlan(const PlanResult& r, const PlanRequest& q, const PlanningMa
   }
 }
 
-TEST(PathBasedPlannerTest, SharedCorridorMap) {
-  const MapFile f = LoadMapFile(std::string(QUADLOOP_SHARED_DIR) + "/maps/corridor.yaml");
+TEST(PathBasedPlannerTest, BenchmarkCorridorMap) {
+  const MapFile f = LoadMapFile(std::string(QUADLOOP_MAPS_DIR) + "/corridor.yaml");
   for (const char* order : {"min_snap", "min_jerk"}) {
     PlannerConfig c = BaseConfig(1.0, 1.0);
     c.path_based.order = order;
@@ -75,8 +72,8 @@ TEST(PathBasedPlannerTest, SharedCorridorMap) {
   }
 }
 
-TEST(PathBasedPlannerTest, SharedSkirMapFromMovingStart) {
-  const MapFile f = LoadMapFile(std::string(QUADLOOP_SHARED_DIR) + "/maps/skir.yaml");
+TEST(PathBasedPlannerTest, BenchmarkSkirMapFromMovingStart) {
+  const MapFile f = LoadMapFile(std::string(QUADLOOP_MAPS_DIR) + "/skir.yaml");
   PlannerConfig c = BaseConfig(2.0, 1.0);
   c.control = "jrk";
   c.path_based.connectivity = 26;
