@@ -1,10 +1,19 @@
 include(GoogleTest)
 
-# quadloop_add_test(NAME SOURCES ... LIBS ... [LABELS ...]): one gtest binary, its tests discovered.
+# The main() of every sim test: any MuJoCo warning fails the running test.
+add_library(quadloop_sim_test_main STATIC sim/mujoco_test_main.cc)
+target_include_directories(quadloop_sim_test_main PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(quadloop_sim_test_main PUBLIC GTest::gtest quadloop_mujoco)
+
+# quadloop_add_test(NAME SOURCES ... LIBS ... [LABELS ...] [MAIN lib]): one gtest binary, its
+# tests discovered; MAIN is the library holding main() (default: gtest's).
 function(quadloop_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "MAIN" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(NOT ARG_MAIN)
+    set(ARG_MAIN GTest::gtest_main)
+  endif()
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest ${ARG_MAIN})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   # The benchmark maps the repository ships (worlds/maps/README.md).
   target_compile_definitions(${name} PRIVATE QUADLOOP_MAPS_DIR="${PROJECT_SOURCE_DIR}/worlds/maps")
@@ -27,10 +36,12 @@ foreach(module planner controller sim)
       list(APPEND labels long)
     endif()
     set(libs quadloop::${module})
+    set(main GTest::gtest_main)
     if(module STREQUAL "sim")
       set(libs quadloop::app)
+      set(main quadloop_sim_test_main)
     endif()
-    quadloop_add_test(${module}_${stem} SOURCES ${src} LIBS ${libs} LABELS ${labels})
+    quadloop_add_test(${module}_${stem} SOURCES ${src} LIBS ${libs} LABELS ${labels} MAIN ${main})
     if(module STREQUAL "sim")
       # Tests of the command line run the real program.
       target_compile_definitions(${module}_${stem} PRIVATE QUADLOOP_BINARY="$<TARGET_FILE:quadloop>")

@@ -6,11 +6,13 @@
 #include <gtest/gtest.h>
 
 #include "sim/drag.h"
+#include "test/sim/mujoco_warnings.h"
 #include "test/sim/test_util.h"
 
 namespace quadloop::sim {
 namespace {
 
+using test::ExpectMuJoCoWarnings;
 using test::ScenarioWithWorld;
 using test::TempDir;
 using test::WorldXml;
@@ -157,9 +159,11 @@ TEST(SimulatorTest, LeavingTheWorldIsAFlyAway) {
 TEST(SimulatorTest, NonFiniteStateIsDiverged) {
   Simulator sim(EmptyWorld());
   sim.SetExtraForce(Eigen::Vector3d(std::nan(""), 0, 0));
+  ExpectMuJoCoWarnings expect;  // MuJoCo warns of the bad state; the outcome must say diverged
   sim.Step();
   sim.Step();
   EXPECT_EQ(sim.outcome(), Outcome::kDiverged);
+  EXPECT_GE(expect.count(), 1);
 }
 
 TEST(SimulatorTest, MaxTimeIsATimeout) {
