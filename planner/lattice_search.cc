@@ -225,62 +225,145 @@ std::int32_t LatticeSearch::FindOrAddAxisBlock(const std::int64_t* q, std::uint6
   }
 }
 
+namespace {
+using Clock = std::chrono::steady_clock;
+}  // namespace
+
+// Per-search constants, derived once from the options and the grid; read-only while searching.
+struct LatticeSearch::SearchSetup {
+  const LatticeSearchOptions* opt = nullptr;
+  const OccupancyGrid* grid = nullptr;
+  Clock::time_point t_begin;
+  int dim = 2;
+  bool jrk = false;
+  int nc = 0;                          // controls per axis
+  int n_samples = 1;                   // pieces per primitive
+  double sample_dt = 0.0;              // s, dt / n_samples
+  double res = 0.0;                    // m, grid resolution
+  double edge_time_cost = 0.0;         // rho dt
+  double cell_diagonal = 0.0;          // m
+  const double* ctrl = nullptr;        // [nc] per-axis control values
+  const std::int8_t* cells = nullptr;  // per cell, 0 = usable
+  const float* potential = nullptr;    // per cell U(d); nullptr: no collision cost
+  const double* distance = nullptr;    // per cell clearance; nullptr: no shortcut
+  std::int64_t stride[3] = {0, 0, 0};  // cell index step per axis
+  HeuristicParams hp;
+  Key fixed_key{};  // 2-D: the z part of every key (start z, v = a = 0)
+  std::uint64_t fixed_axis_hash = 0;
+};
+
+// The expanded node, copied (nodes_ may reallocate while its successors are added), with what
+// its expansion shares between successors.
+struct LatticeSearch::Expansion {
+  std::int32_t index = -1;
+  double p[3], v[3], a[3];
+  double g, jq, jc;
+  int block_base[3] = {0, 0, 0};  // block * nc of axis i in the axis cache
+  double clearance = 0.0;         // clearance of its cell minus a cell diagonal (or 0)
+};
+
 LatticeSearchResult LatticeSearch::Search(const PrimitiveState& start,
                                           const Eigen::Vector3d& goal,
                                           const OccupancyGrid& grid,
                                           const LatticeSearchOptions& opt) {
-  using Clock = std::chrono::steady_clock;
-  const Clock::time_point t_begin = Clock::now();
+  const Clock::time_point t_begin = Clock::now();  // the time budget includes the setup
   LatticeSearchResult result;
-  dim_ = opt.dim;
-  const int dim = opt.dim;
-  const bool jrk = opt.order == ControlOrder::kJrk;
-  const int nc = static_cast<int>(opt.axis_controls.size());
-  const int n_samples = LatticeSamplesPerPrimitive(opt.v_max, opt.dt, grid.resolution());
-  const double sample_dt = opt.dt / n_samples;
-  const double res = grid.resolution();
-  const double* ctrl = opt.axis_controls.data();
-
-  // Cells: 0 = usable. Without a tunnel the inflated grid is used as is.
-  const std::int8_t* cells = grid.data().data();
-  if (opt.allowed != nullptr) {
-    const std::size_t n = grid.data().size();
-    blocked_.resize(n);
-    const std::vector<std::uint8_t>& allowed = *opt.allowed;
-    for (std::size_t i = 0; i < n; ++i) {
-      blocked_[i] = (grid.data()[i] != kFree || allowed[i] == 0) ? 1 : 0;
+  // Everything the inner loops read, derived once.
+  const SearchSetup s = MakeSetup(start, goal, grid, opt, t_begin);
+  // Buffers are kept between searches; a new generation empties the hash tables.
+  ResetWorkspace(s);
+  PushStart(s, start);
+  int goal_node = -1;
+  for (std::int32_t index = PopOpen(); index >= 0; index = PopOpen()) {
+    ++result.expanded;
+    // Goal test on expansion (not on generation): with epsilon = 1 the plan is optimal.
+    if (InGoalBox(s.hp, nodes_[static_cast<std::size_t>(index)].p)) {
+      goal_node = index;
+      break;
     }
-    cells = reinterpret_cast<const std::int8_t*>(blocked_.data());
+    if (OverBudget(s, result.expanded)) {
+      result.status = PlanStatus::kBudgetExhausted;
+      return result;
+    }
+    // Candidates from the axis cache, then the swept-cell test, collision cost and relax.
+    Expand(s, index);
   }
-  const float* potential =
-      (opt.potential != nullptr && opt.rho_c > 0.0) ? opt.potential->data() : nullptr;
-  const std::int64_t stride[3] = {1, grid.size().x(),
-                                  static_cast<std::int64_t>(grid.size().x()) * grid.size().y()};
+  if (goal_node < 0) {
+    result.status = PlanStatus::kNoPath;
+    return result;
+  }
+  // Primitives from the goal node back along the parents.
+  Reconstruct(s, goal_node, &result);
+  return result;
+}
 
-  HeuristicParams hp;
-  hp.dim = dim;
-  hp.order = opt.order;
-  hp.kind = opt.heuristic;
-  hp.dt = opt.dt;
-  hp.v_max = opt.v_max;
-  hp.rho = opt.rho;
-  hp.goal_tolerance = opt.goal_tolerance;
-  hp.goal = goal;
+LatticeSearch::SearchSetup LatticeSearch::MakeSetup(const PrimitiveState& start,
+                                                    const Eigen::Vector3d& goal,
+                                                    const OccupancyGrid& grid,
+                                                    const LatticeSearchOptions& opt,
+                                                    Clock::time_point t_begin) {
+  SearchSetup s;
+  s.opt = &opt;
+  s.grid = &grid;
+  s.t_begin = t_begin;
+  s.dim = opt.dim;
+  s.jrk = opt.order == ControlOrder::kJrk;
+  s.nc = static_cast<int>(opt.axis_controls.size());
+  s.n_samples = LatticeSamplesPerPrimitive(opt.v_max, opt.dt, grid.resolution());
+  s.sample_dt = opt.dt / s.n_samples;
+  s.res = grid.resolution();
+  s.edge_time_cost = opt.rho * opt.dt;
+  s.cell_diagonal = s.res * std::sqrt(static_cast<double>(s.dim));
+  s.ctrl = opt.axis_controls.data();
+  s.cells = UsableCells(grid, opt.allowed);
+  s.potential = (opt.potential != nullptr && opt.rho_c > 0.0) ? opt.potential->data() : nullptr;
+  // The clearance shortcut only holds where the grid alone decides (no tunnel, no cost).
+  s.distance = (opt.distance != nullptr && opt.allowed == nullptr && s.potential == nullptr)
+                   ? opt.distance->data()
+                   : nullptr;
+  s.stride[0] = 1;
+  s.stride[1] = grid.size().x();
+  s.stride[2] = static_cast<std::int64_t>(grid.size().x()) * grid.size().y();
+  s.hp.dim = s.dim;
+  s.hp.order = opt.order;
+  s.hp.kind = opt.heuristic;
+  s.hp.dt = opt.dt;
+  s.hp.v_max = opt.v_max;
+  s.hp.rho = opt.rho;
+  s.hp.goal_tolerance = opt.goal_tolerance;
+  s.hp.goal = goal;
+  const double pz[3] = {0.0, 0.0, start.p.z()}, zero[3] = {0.0, 0.0, 0.0};
+  s.fixed_key = MakeKey(pz, zero, zero);
+  s.fixed_axis_hash = AxisHash(&s.fixed_key.q[6], 2);
+  return s;
+}
 
-  // Reset the workspace (the hash table is invalidated by bumping the generation).
+const std::int8_t* LatticeSearch::UsableCells(const OccupancyGrid& grid,
+                                              const std::vector<std::uint8_t>* allowed) {
+  // Without a tunnel the inflated grid is used as is (kFree == 0).
+  if (allowed == nullptr) return grid.data().data();
+  const std::size_t n = grid.data().size();
+  blocked_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    blocked_[i] = (grid.data()[i] != kFree || (*allowed)[i] == 0) ? 1 : 0;
+  }
+  return reinterpret_cast<const std::int8_t*>(blocked_.data());
+}
+
+void LatticeSearch::ResetWorkspace(const SearchSetup& s) {
+  // The hash table is invalidated by bumping the generation (no clearing between plans).
   if (table_.empty()) table_.assign(kInitialTableSize, Slot{});
   if (++generation_ == 0) {
-    for (Slot& s : table_) s.generation = 0;
+    for (Slot& slot : table_) slot.generation = 0;
     generation_ = 1;
   }
   table_used_ = 0;
   nodes_.clear();
   heap_.clear();
-  const std::size_t n_axis = static_cast<std::size_t>(3 * nc);
   // The axis cache lives for one search (a new generation empties its table).
   axis_table_used_ = 0;
   if (generation_ == 1) {
-    for (AxisSlot& s : axis_table_) s.generation = 0;  // first search, or the counter wrapped
+    for (AxisSlot& slot : axis_table_) slot.generation = 0;  // first search, or counter wrapped
   }
   axis_block_key_.clear();
   axis_ok_.clear();
@@ -291,387 +374,410 @@ LatticeSearchResult LatticeSearch::Search(const PrimitiveState& start,
   axis_span_.clear();
   axis_endcell_.clear();
   axis_vel_.clear();
+  const std::size_t n_axis = static_cast<std::size_t>(3 * s.nc);
   exp_end_.assign(3 * n_axis, 0.0);
   exp_q_.assign(3 * n_axis, 0);
   exp_hash_.assign(n_axis, 0);
-  // 2-D: the z part of every key is the start's (z position kept, v = a = 0).
-  Key fixed_key{};
-  {
-    const double pz[3] = {0.0, 0.0, start.p.z()}, zero[3] = {0.0, 0.0, 0.0};
-    fixed_key = MakeKey(pz, zero, zero);
-  }
-  const std::uint64_t fixed_axis_hash = AxisHash(&fixed_key.q[6], 2);
-  const double* distance =
-      (opt.distance != nullptr && opt.allowed == nullptr && potential == nullptr)
-          ? opt.distance->data()
-          : nullptr;
-  const double cell_diagonal = res * std::sqrt(static_cast<double>(dim));
-  sweep_lo_.assign(static_cast<std::size_t>(n_samples), 0);
-  sweep_hi_.assign(static_cast<std::size_t>(n_samples), 0);
-  sweep_end_.assign(static_cast<std::size_t>(n_samples), 0);
-  candidates_.resize(static_cast<std::size_t>(dim == 3 ? nc * nc * nc : nc * nc));
+  sweep_lo_.assign(static_cast<std::size_t>(s.n_samples), 0);
+  sweep_hi_.assign(static_cast<std::size_t>(s.n_samples), 0);
+  sweep_end_.assign(static_cast<std::size_t>(s.n_samples), 0);
+  candidates_.resize(static_cast<std::size_t>(s.dim == 3 ? s.nc * s.nc * s.nc : s.nc * s.nc));
+}
 
-  {
-    Node s{};
-    for (int i = 0; i < 3; ++i) {
-      s.p[i] = start.p[i];
-      s.v[i] = i < dim ? start.v[i] : 0.0;
-      s.a[i] = (jrk && i < dim) ? start.a[i] : 0.0;
-    }
-    s.g = 0.0;
-    s.h = Heuristic(hp, s.p, s.v, s.a);
-    s.parent = -1;
-    s.control = -1;
-    s.closed = false;
-    const Key key = MakeKey(s.p, s.v, s.a);
-    const std::uint64_t hash = Hash(key);
-    Slot& slot = FindSlot(key, hash);
-    slot.hash = hash;
-    slot.node = 0;
-    slot.generation = generation_;
-    ++table_used_;
-    nodes_.push_back(s);
-    heap_.push_back({opt.epsilon * s.h, 0.0, 0});
+void LatticeSearch::PushStart(const SearchSetup& s, const PrimitiveState& start) {
+  Node n{};
+  for (int i = 0; i < 3; ++i) {
+    n.p[i] = start.p[i];
+    n.v[i] = i < s.dim ? start.v[i] : 0.0;
+    n.a[i] = (s.jrk && i < s.dim) ? start.a[i] : 0.0;
   }
+  n.g = 0.0;
+  n.h = Heuristic(s.hp, n.p, n.v, n.a);
+  n.parent = -1;
+  n.control = -1;
+  n.closed = false;
+  const Key key = MakeKey(n.p, n.v, n.a);
+  const std::uint64_t hash = Hash(key);
+  Slot& slot = FindSlot(key, hash);
+  slot.hash = hash;
+  slot.node = 0;
+  slot.generation = generation_;
+  ++table_used_;
+  nodes_.push_back(n);
+  heap_.push_back({s.opt->epsilon * n.h, 0.0, 0});
+}
 
-  const double edge_time_cost = opt.rho * opt.dt;
-  int goal_node = -1;
+std::int32_t LatticeSearch::PopOpen() {
   while (!heap_.empty()) {
     std::pop_heap(heap_.begin(), heap_.end(), HeapLess{});
     const HeapItem item = heap_.back();
     heap_.pop_back();
-    Node& cur = nodes_[static_cast<std::size_t>(item.node)];
-    if (cur.closed || item.g > cur.g) continue;  // stale entry (lazy deletion)
-    cur.closed = true;
-    ++result.expanded;
-    if (InGoalBox(hp, cur.p)) {
-      goal_node = item.node;
-      break;
-    }
-    if (result.expanded >= opt.max_expansions) {
-      result.status = PlanStatus::kBudgetExhausted;
-      return result;
-    }
-    if (opt.max_time_ms > 0.0 && (result.expanded & 63) == 0) {
-      const double ms =
-          std::chrono::duration<double, std::milli>(Clock::now() - t_begin).count();
-      if (ms > opt.max_time_ms) {
-        result.status = PlanStatus::kBudgetExhausted;
-        return result;
-      }
-    }
-    // Copy the node: nodes_ may reallocate below.
-    const int cur_index = item.node;
-    double p[3], v[3], a[3];
-    for (int i = 0; i < 3; ++i) {
-      p[i] = cur.p[i];
-      v[i] = cur.v[i];
-      a[i] = cur.a[i];
-    }
-    const double g = cur.g, g_jq = cur.jq, g_jc = cur.jc;
+    Node& n = nodes_[static_cast<std::size_t>(item.node)];
+    if (n.closed || item.g > n.g) continue;  // stale entry (lazy deletion)
+    n.closed = true;
+    return item.node;
+  }
+  return -1;
+}
 
-    // Per axis: the cached block of this axis state (limits, extents; sample tables on first
-    // use), and the end states of its controls from this node's own state.
-    int block_base[3] = {0, 0, 0};  // block * nc of axis i
-    for (int i = 0; i < dim; ++i) {
-      std::int64_t q[4] = {i, Round(p[i] * (1.0 / kStateQuantum)),
-                           Round(v[i] * (1.0 / kStateQuantum)),
-                           Round(a[i] * (1.0 / kStateQuantum))};
-      const std::uint64_t qh = AxisHash(&q[1], i);
-      bool added = false;
-      const std::int32_t block = FindOrAddAxisBlock(q, qh, &added);
-      block_base[i] = block * nc;
-      if (added) {
-        for (int c = 0; c < nc; ++c) {
-          const double u = ctrl[c];
-          const bool ok =
-              AxisWithinLimits(v[i], a[i], u, opt.dt, opt.order, opt.v_max, opt.a_max);
-          axis_ok_.push_back(ok);
-          axis_cells_.push_back(-1);
-          double ext = 0.0;
-          bool box_inside = false;
-          if (ok && distance != nullptr) {
-            // Extent of the axis motion: end point and stationary points.
-            ext = std::abs(AxisOffset(v[i], a[i], u, opt.dt, opt.order));
-            double ts[2];
-            const int n_st = AxisStationaryTimes(v[i], a[i], u, opt.dt, opt.order, ts);
-            for (int k = 0; k < n_st; ++k) {
-              ext = std::max(ext, std::abs(AxisOffset(v[i], a[i], u, ts[k], opt.order)));
-            }
-            ext += 1e-9;
-            const double o = grid.origin()[i];
-            box_inside = std::floor((p[i] - ext - o) / res) >= 0.0 &&
-                         std::floor((p[i] + ext - o) / res) < grid.size()[i];
-          }
-          axis_extent_.push_back(ext);
-          axis_box_inside_.push_back(box_inside);
-        }
+bool LatticeSearch::OverBudget(const SearchSetup& s, std::int64_t expanded) const {
+  if (expanded >= s.opt->max_expansions) return true;
+  // The clock is read every 64 expansions only.
+  if (s.opt->max_time_ms > 0.0 && (expanded & 63) == 0) {
+    const double ms = std::chrono::duration<double, std::milli>(Clock::now() - s.t_begin).count();
+    if (ms > s.opt->max_time_ms) return true;
+  }
+  return false;
+}
+
+void LatticeSearch::Expand(const SearchSetup& s, std::int32_t index) {
+  Expansion e;
+  e.index = index;
+  const Node& cur = nodes_[static_cast<std::size_t>(index)];
+  for (int i = 0; i < 3; ++i) {
+    e.p[i] = cur.p[i];
+    e.v[i] = cur.v[i];
+    e.a[i] = cur.a[i];
+  }
+  e.g = cur.g;
+  e.jq = cur.jq;
+  e.jc = cur.jc;
+  // Per axis: the cached block of this axis state, then its end states from this node.
+  for (int i = 0; i < s.dim; ++i) {
+    e.block_base[i] = AxisBlock(s, e, i) * s.nc;
+    AxisEndStates(s, e, i);
+  }
+  e.clearance = NodeClearance(s, e);
+  const int n_cand = CollectCandidates(s, e);
+  for (int k = 0; k < n_cand; ++k) Relax(s, e, candidates_[static_cast<std::size_t>(k)]);
+}
+
+std::int32_t LatticeSearch::AxisBlock(const SearchSetup& s, const Expansion& e, int i) {
+  const LatticeSearchOptions& opt = *s.opt;
+  const double p = e.p[i], v = e.v[i], a = e.a[i];
+  std::int64_t q[4] = {i, Round(p * (1.0 / kStateQuantum)), Round(v * (1.0 / kStateQuantum)),
+                       Round(a * (1.0 / kStateQuantum))};
+  const std::uint64_t qh = AxisHash(&q[1], i);
+  bool added = false;
+  const std::int32_t block = FindOrAddAxisBlock(q, qh, &added);
+  if (!added) return block;
+  // First sight of this axis state: limit checks and extents of its nc controls (sample tables
+  // are built on first use, in AxisSampleTables).
+  for (int c = 0; c < s.nc; ++c) {
+    const double u = s.ctrl[c];
+    const bool ok = AxisWithinLimits(v, a, u, opt.dt, opt.order, opt.v_max, opt.a_max);
+    axis_ok_.push_back(ok);
+    axis_cells_.push_back(-1);
+    double ext = 0.0;
+    bool box_inside = false;
+    if (ok && s.distance != nullptr) {
+      // Extent of the axis motion: end point and stationary points.
+      ext = std::abs(AxisOffset(v, a, u, opt.dt, opt.order));
+      double ts[2];
+      const int n_st = AxisStationaryTimes(v, a, u, opt.dt, opt.order, ts);
+      for (int k = 0; k < n_st; ++k) {
+        ext = std::max(ext, std::abs(AxisOffset(v, a, u, ts[k], opt.order)));
       }
-      for (int c = 0; c < nc; ++c) {
-        if (!axis_ok_[static_cast<std::size_t>(block_base[i] + c)]) continue;
-        const int ic = i * nc + c;
-        const double u = ctrl[c];
-        exp_end_[3 * ic] = p[i] + AxisOffset(v[i], a[i], u, opt.dt, opt.order);
-        exp_end_[3 * ic + 1] = AxisVelocity(v[i], a[i], u, opt.dt, opt.order);
-        exp_end_[3 * ic + 2] = jrk ? AxisAcceleration(a[i], u, opt.dt, opt.order) : 0.0;
-        for (int k = 0; k < 3; ++k) {
-          exp_q_[3 * ic + k] = Round(exp_end_[3 * ic + k] * (1.0 / kStateQuantum));
-        }
-        exp_hash_[ic] = AxisHash(&exp_q_[3 * ic], i);
-      }
+      ext += 1e-9;
+      const double o = s.grid->origin()[i];
+      box_inside = std::floor((p - ext - o) / s.res) >= 0.0 &&
+                   std::floor((p + ext - o) / s.res) < s.grid->size()[i];
     }
-    // Clearance of the expanded state's cell (see LatticeSearchOptions::distance).
-    double clearance = 0.0;
-    if (distance != nullptr) {
-      std::int64_t idx = 0;
+    axis_extent_.push_back(ext);
+    axis_box_inside_.push_back(box_inside);
+  }
+  return block;
+}
+
+void LatticeSearch::AxisEndStates(const SearchSetup& s, const Expansion& e, int i) {
+  // From the node's own state, so successors do not depend on the cache's rounding.
+  const LatticeSearchOptions& opt = *s.opt;
+  const double p = e.p[i], v = e.v[i], a = e.a[i];
+  for (int c = 0; c < s.nc; ++c) {
+    if (!axis_ok_[static_cast<std::size_t>(e.block_base[i] + c)]) continue;
+    const int ic = i * s.nc + c;
+    const double u = s.ctrl[c];
+    exp_end_[3 * ic] = p + AxisOffset(v, a, u, opt.dt, opt.order);
+    exp_end_[3 * ic + 1] = AxisVelocity(v, a, u, opt.dt, opt.order);
+    exp_end_[3 * ic + 2] = s.jrk ? AxisAcceleration(a, u, opt.dt, opt.order) : 0.0;
+    for (int k = 0; k < 3; ++k) {
+      exp_q_[3 * ic + k] = Round(exp_end_[3 * ic + k] * (1.0 / kStateQuantum));
+    }
+    exp_hash_[ic] = AxisHash(&exp_q_[3 * ic], i);
+  }
+}
+
+double LatticeSearch::NodeClearance(const SearchSetup& s, const Expansion& e) const {
+  // See LatticeSearchOptions::distance.
+  if (s.distance == nullptr) return 0.0;
+  std::int64_t idx = 0;
+  for (int i = 0; i < s.dim; ++i) {
+    idx +=
+        static_cast<std::int64_t>(std::floor((e.p[i] - s.grid->origin()[i]) / s.res)) * s.stride[i];
+  }
+  return s.distance[idx] - s.cell_diagonal;
+}
+
+int LatticeSearch::CollectCandidates(const SearchSetup& s, const Expansion& e) {
+  // The dynamically feasible successors, their keys, and prefetches of their hash slots (the
+  // table is far larger than the cache: overlapping the misses pays).
+  const int dim = s.dim, nc = s.nc;
+  int n_cand = 0;
+  int ci[3] = {0, 0, 0};
+  const int n_combo = dim == 3 ? nc * nc * nc : nc * nc;
+  const std::size_t mask = table_.size() - 1;
+  for (int combo = 0; combo < n_combo; ++combo) {
+    if (combo > 0) {
       for (int i = 0; i < dim; ++i) {
-        idx += static_cast<std::int64_t>(std::floor((p[i] - grid.origin()[i]) / res)) * stride[i];
+        if (++ci[i] < nc) break;
+        ci[i] = 0;
       }
-      clearance = distance[idx] - cell_diagonal;
     }
+    bool ok = true;
+    bool still = true;  // the primitive would leave the state unchanged
+    double jq = 0.0;
+    for (int i = 0; i < dim; ++i) {
+      if (!axis_ok_[static_cast<std::size_t>(e.block_base[i] + ci[i])]) {
+        ok = false;
+        break;
+      }
+      const double u = s.ctrl[ci[i]];
+      jq += u * u;
+      if (u != 0.0 || e.v[i] != 0.0 || e.a[i] != 0.0) still = false;
+    }
+    if (!ok || still) continue;
+    Candidate& cd = candidates_[static_cast<std::size_t>(n_cand++)];
+    cd.jq = jq * s.opt->dt;
+    cd.combo = combo;
+    for (int i = 0; i < 3; ++i) {
+      cd.ci[i] = ci[i];
+      if (i < dim) {
+        const int ic = i * nc + ci[i];
+        cd.p[i] = exp_end_[3 * ic];
+        cd.v[i] = exp_end_[3 * ic + 1];
+        cd.a[i] = exp_end_[3 * ic + 2];
+      } else {
+        cd.p[i] = e.p[i];
+        cd.v[i] = 0.0;
+        cd.a[i] = 0.0;
+      }
+    }
+    // Key and hash from the per-axis parts (identical to MakeKey/Hash of the state).
+    std::uint64_t ah[3] = {s.fixed_axis_hash, s.fixed_axis_hash, s.fixed_axis_hash};
+    for (int i = 0; i < 3; ++i) {
+      if (i < dim) {
+        const int ic = i * nc + ci[i];
+        for (int k = 0; k < 3; ++k) cd.key.q[3 * i + k] = exp_q_[3 * ic + k];
+        ah[i] = exp_hash_[ic];
+      } else {
+        for (int k = 0; k < 3; ++k) cd.key.q[3 * i + k] = s.fixed_key.q[3 * i + k];
+      }
+    }
+    cd.hash = CombineAxisHashes(ah[0], ah[1], ah[2]);
+    __builtin_prefetch(&table_[static_cast<std::size_t>(cd.hash) & mask]);
+  }
+  return n_cand;
+}
 
-    // Pass 1: the dynamically feasible successors, their keys, and prefetches of their hash
-    // slots (the table is far larger than the cache: overlapping the misses pays).
-    int n_cand = 0;
-    {
-      int ci[3] = {0, 0, 0};
-      const int n_combo = dim == 3 ? nc * nc * nc : nc * nc;
-      const std::size_t mask = table_.size() - 1;
-      for (int combo = 0; combo < n_combo; ++combo) {
-        if (combo > 0) {
-          for (int i = 0; i < dim; ++i) {
-            if (++ci[i] < nc) break;
-            ci[i] = 0;
+void LatticeSearch::Relax(const SearchSetup& s, const Expansion& e, const Candidate& cd) {
+  // Closed or non-improving successors are skipped before the collision test (consistent h).
+  Slot* slot = &FindSlot(cd.key, cd.hash);
+  const bool exists = slot->generation == generation_;
+  double old_g = std::numeric_limits<double>::infinity();
+  if (exists) {
+    const Node& n = nodes_[static_cast<std::size_t>(slot->node)];
+    if (n.closed) return;
+    old_g = n.g;
+  }
+  if (e.g + cd.jq + s.edge_time_cost >= old_g) return;  // cannot improve (Jc >= 0)
+
+  std::size_t base[3] = {0, 0, 0};  // per axis: offset of its sample table
+  if (!FreeByClearance(s, e, cd)) {
+    if (!AxisSampleTables(s, e, cd, base)) return;  // leaves the grid
+    if (!SweptCellsFree(s, base)) return;
+  }
+  const double jc = s.potential != nullptr ? CollisionCost(s, base) : 0.0;
+  const double g_new = e.g + cd.jq + s.edge_time_cost + s.opt->rho_c * jc;
+  if (g_new >= old_g) return;
+
+  std::int32_t child;
+  if (exists) {
+    child = slot->node;
+  } else {
+    child = AddNode(s, cd, slot);
+  }
+  Node& cn = nodes_[static_cast<std::size_t>(child)];
+  cn.g = g_new;
+  cn.jq = e.jq + cd.jq;
+  cn.jc = e.jc + jc;
+  cn.parent = e.index;
+  cn.control = cd.combo;
+  heap_.push_back({g_new + s.opt->epsilon * cn.h, g_new, child});
+  std::push_heap(heap_.begin(), heap_.end(), HeapLess{});
+}
+
+inline bool LatticeSearch::FreeByClearance(const SearchSetup& s, const Expansion& e,
+                                           const Candidate& cd) const {
+  // The primitive's bounding box stays within the node's clearance: no per-cell test needed.
+  if (s.distance == nullptr || !(e.clearance > 0.0)) return false;
+  double r2 = 0.0;
+  bool inside = true;
+  for (int i = 0; i < s.dim; ++i) {
+    const std::size_t ic = static_cast<std::size_t>(e.block_base[i] + cd.ci[i]);
+    r2 += axis_extent_[ic] * axis_extent_[ic];
+    inside = inside && axis_box_inside_[ic];
+  }
+  return inside && r2 < e.clearance * e.clearance;
+}
+
+bool LatticeSearch::AxisSampleTables(const SearchSetup& s, const Expansion& e, const Candidate& cd,
+                                     std::size_t* base) {
+  // Per-axis sample tables, built on first use in this search; false if one leaves the grid.
+  const LatticeSearchOptions& opt = *s.opt;
+  const int n_samples = s.n_samples;
+  for (int i = 0; i < s.dim; ++i) {
+    const std::size_t ic = static_cast<std::size_t>(e.block_base[i] + cd.ci[i]);
+    if (axis_cells_[ic] == -1) {
+      const double u = s.ctrl[cd.ci[i]];
+      const bool inside = AxisSweepCells(e.p[i], e.v[i], e.a[i], u, opt.dt, opt.order, n_samples,
+                                         s.grid->origin()[i], s.res, s.grid->size()[i], opt.sweep,
+                                         sweep_lo_.data(), sweep_hi_.data(), sweep_end_.data());
+      if (!inside) {
+        axis_cells_[ic] = -2;
+      } else {
+        axis_cells_[ic] = static_cast<std::int32_t>(axis_lo_.size() / n_samples);
+        for (int j = 0; j < n_samples; ++j) {
+          axis_lo_.push_back(sweep_lo_[j] * s.stride[i]);
+          axis_span_.push_back(sweep_hi_[j] - sweep_lo_[j]);
+          if (s.potential != nullptr) {
+            axis_endcell_.push_back(sweep_end_[j] * s.stride[i]);
+            axis_vel_.push_back(
+                AxisVelocity(e.v[i], e.a[i], u, SampleTime(j + 1, n_samples, opt.dt), opt.order));
           }
         }
-        bool ok = true;
-        bool still = true;  // the primitive would leave the state unchanged
-        double jq = 0.0;
-        for (int i = 0; i < dim; ++i) {
-          if (!axis_ok_[static_cast<std::size_t>(block_base[i] + ci[i])]) {
+      }
+    }
+    if (axis_cells_[ic] == -2) return false;
+    base[i] = static_cast<std::size_t>(axis_cells_[ic]) * static_cast<std::size_t>(n_samples);
+  }
+  return true;
+}
+
+inline bool LatticeSearch::SweptCellsFree(const SearchSetup& s, const std::size_t* base) const {
+  // Every cell of every piece's box is usable; a one-cell box is a single load.
+  const std::int8_t* cells = s.cells;
+  const std::int64_t* stride = s.stride;
+  const int n_samples = s.n_samples;
+  const std::int64_t* lo_x = &axis_lo_[base[0]];
+  const std::int64_t* lo_y = &axis_lo_[base[1]];
+  const std::int32_t* sp_x = &axis_span_[base[0]];
+  const std::int32_t* sp_y = &axis_span_[base[1]];
+  bool ok = true;
+  if (s.dim == 3) {
+    const std::int64_t* lo_z = &axis_lo_[base[2]];
+    const std::int32_t* sp_z = &axis_span_[base[2]];
+    for (int j = 0; j < n_samples && ok; ++j) {
+      if ((sp_x[j] | sp_y[j] | sp_z[j]) == 0) {
+        ok = cells[lo_x[j] + lo_y[j] + lo_z[j]] == 0;
+        continue;
+      }
+      for (int z = 0; z <= sp_z[j] && ok; ++z) {
+        for (int y = 0; y <= sp_y[j] && ok; ++y) {
+          const std::int64_t row = lo_x[j] + lo_y[j] + y * stride[1] + lo_z[j] + z * stride[2];
+          for (int x = 0; x <= sp_x[j]; ++x) {
+            if (cells[row + x] != 0) {
+              ok = false;
+              break;
+            }
+          }
+        }
+      }
+    }
+  } else {
+    for (int j = 0; j < n_samples && ok; ++j) {
+      if ((sp_x[j] | sp_y[j]) == 0) {
+        ok = cells[lo_x[j] + lo_y[j]] == 0;
+        continue;
+      }
+      for (int y = 0; y <= sp_y[j] && ok; ++y) {
+        const std::int64_t row = lo_x[j] + lo_y[j] + y * stride[1];
+        for (int x = 0; x <= sp_x[j]; ++x) {
+          if (cells[row + x] != 0) {
             ok = false;
             break;
           }
-          const double u = ctrl[ci[i]];
-          jq += u * u;
-          if (u != 0.0 || v[i] != 0.0 || a[i] != 0.0) still = false;
         }
-        if (!ok || still) continue;
-        Candidate& cd = candidates_[static_cast<std::size_t>(n_cand++)];
-        cd.jq = jq * opt.dt;
-        cd.combo = combo;
-        for (int i = 0; i < 3; ++i) {
-          cd.ci[i] = ci[i];
-          if (i < dim) {
-            const int ic = i * nc + ci[i];
-            cd.p[i] = exp_end_[3 * ic];
-            cd.v[i] = exp_end_[3 * ic + 1];
-            cd.a[i] = exp_end_[3 * ic + 2];
-          } else {
-            cd.p[i] = p[i];
-            cd.v[i] = 0.0;
-            cd.a[i] = 0.0;
-          }
-        }
-        // Key and hash from the per-axis parts (identical to MakeKey/Hash of the state).
-        std::uint64_t ah[3] = {fixed_axis_hash, fixed_axis_hash, fixed_axis_hash};
-        for (int i = 0; i < 3; ++i) {
-          if (i < dim) {
-            const int ic = i * nc + ci[i];
-            for (int k = 0; k < 3; ++k) cd.key.q[3 * i + k] = exp_q_[3 * ic + k];
-            ah[i] = exp_hash_[ic];
-          } else {
-            for (int k = 0; k < 3; ++k) cd.key.q[3 * i + k] = fixed_key.q[3 * i + k];
-          }
-        }
-        cd.hash = CombineAxisHashes(ah[0], ah[1], ah[2]);
-        __builtin_prefetch(&table_[static_cast<std::size_t>(cd.hash) & mask]);
       }
     }
+  }
+  return ok;
+}
 
-    // Pass 2: look up, skip closed or non-improving successors, collision check, relax.
-    for (int k = 0; k < n_cand; ++k) {
-      const Candidate& cd = candidates_[static_cast<std::size_t>(k)];
-      Slot* slot = &FindSlot(cd.key, cd.hash);
-      const bool exists = slot->generation == generation_;
-      double old_g = std::numeric_limits<double>::infinity();
-      if (exists) {
-        const Node& s = nodes_[static_cast<std::size_t>(slot->node)];
-        if (s.closed) continue;
-        old_g = s.g;
-      }
-      if (g + cd.jq + edge_time_cost >= old_g) continue;  // cannot improve (Jc >= 0)
-
-      bool ok = true;
-      bool free_by_clearance = false;
-      if (distance != nullptr && clearance > 0.0) {
-        double r2 = 0.0;
-        bool inside = true;
-        for (int i = 0; i < dim; ++i) {
-          const std::size_t ic = static_cast<std::size_t>(block_base[i] + cd.ci[i]);
-          r2 += axis_extent_[ic] * axis_extent_[ic];
-          inside = inside && axis_box_inside_[ic];
-        }
-        free_by_clearance = inside && r2 < clearance * clearance;
-      }
-      // Per-axis sample tables, built on first use in this search.
-      std::size_t base[3] = {0, 0, 0};
-      for (int i = 0; i < dim && !free_by_clearance; ++i) {
-        const std::size_t ic = static_cast<std::size_t>(block_base[i] + cd.ci[i]);
-        if (axis_cells_[ic] == -1) {
-          const double u = ctrl[cd.ci[i]];
-          const bool inside = AxisSweepCells(
-              p[i], v[i], a[i], u, opt.dt, opt.order, n_samples, grid.origin()[i], res,
-              grid.size()[i], opt.sweep, sweep_lo_.data(), sweep_hi_.data(), sweep_end_.data());
-          if (!inside) {
-            axis_cells_[ic] = -2;
-          } else {
-            axis_cells_[ic] = static_cast<std::int32_t>(axis_lo_.size() / n_samples);
-            for (int j = 0; j < n_samples; ++j) {
-              axis_lo_.push_back(sweep_lo_[j] * stride[i]);
-              axis_span_.push_back(sweep_hi_[j] - sweep_lo_[j]);
-              if (potential != nullptr) {
-                axis_endcell_.push_back(sweep_end_[j] * stride[i]);
-                axis_vel_.push_back(AxisVelocity(v[i], a[i], u,
-                                                 SampleTime(j + 1, n_samples, opt.dt), opt.order));
-              }
-            }
-          }
-        }
-        if (axis_cells_[ic] == -2) {
-          ok = false;
-          break;
-        }
-        base[i] = static_cast<std::size_t>(axis_cells_[ic]) * static_cast<std::size_t>(n_samples);
-      }
-      if (!ok) continue;
-      if (!free_by_clearance) {
-        const std::int64_t* lo_x = &axis_lo_[base[0]];
-        const std::int64_t* lo_y = &axis_lo_[base[1]];
-        const std::int32_t* sp_x = &axis_span_[base[0]];
-        const std::int32_t* sp_y = &axis_span_[base[1]];
-        if (dim == 3) {
-          const std::int64_t* lo_z = &axis_lo_[base[2]];
-          const std::int32_t* sp_z = &axis_span_[base[2]];
-          for (int j = 0; j < n_samples && ok; ++j) {
-            if ((sp_x[j] | sp_y[j] | sp_z[j]) == 0) {
-              ok = cells[lo_x[j] + lo_y[j] + lo_z[j]] == 0;
-              continue;
-            }
-            for (int z = 0; z <= sp_z[j] && ok; ++z) {
-              for (int y = 0; y <= sp_y[j] && ok; ++y) {
-                const std::int64_t row =
-                    lo_x[j] + lo_y[j] + y * stride[1] + lo_z[j] + z * stride[2];
-                for (int x = 0; x <= sp_x[j]; ++x) {
-                  if (cells[row + x] != 0) {
-                    ok = false;
-                    break;
-                  }
-                }
-              }
-            }
-          }
-        } else {
-          for (int j = 0; j < n_samples && ok; ++j) {
-            if ((sp_x[j] | sp_y[j]) == 0) {
-              ok = cells[lo_x[j] + lo_y[j]] == 0;
-              continue;
-            }
-            for (int y = 0; y <= sp_y[j] && ok; ++y) {
-              const std::int64_t row = lo_x[j] + lo_y[j] + y * stride[1];
-              for (int x = 0; x <= sp_x[j]; ++x) {
-                if (cells[row + x] != 0) {
-                  ok = false;
-                  break;
-                }
-              }
-            }
-          }
-        }
-        if (!ok) continue;
-      }
-
-      // Collision cost: right Riemann sum of U(p) |v| over the pieces.
-      double jc = 0.0;
-      if (potential != nullptr) {
-        for (int j = 0; j < n_samples; ++j) {
-          std::int64_t idx = 0;
-          double s2 = 0.0;
-          for (int i = 0; i < dim; ++i) {
-            idx += axis_endcell_[base[i] + j];
-            const double vi = axis_vel_[base[i] + j];
-            s2 += vi * vi;
-          }
-          const float u = potential[idx];
-          if (u > 0.0f) jc += u * std::sqrt(s2);
-        }
-        jc *= sample_dt;
-      }
-      const double g_new = g + cd.jq + edge_time_cost + opt.rho_c * jc;
-      if (g_new >= old_g) continue;
-
-      std::int32_t child;
-      if (exists) {
-        child = slot->node;
-      } else {
-        child = static_cast<std::int32_t>(nodes_.size());
-        slot->hash = cd.hash;
-        slot->node = child;
-        slot->generation = generation_;
-        ++table_used_;
-        Node n{};
-        for (int i = 0; i < 3; ++i) {
-          n.p[i] = cd.p[i];
-          n.v[i] = cd.v[i];
-          n.a[i] = cd.a[i];
-        }
-        n.h = Heuristic(hp, n.p, n.v, n.a);
-        n.closed = false;
-        nodes_.push_back(n);
-        if (2 * table_used_ > table_.size()) GrowTable();
-      }
-      Node& cn = nodes_[static_cast<std::size_t>(child)];
-      cn.g = g_new;
-      cn.jq = g_jq + cd.jq;
-      cn.jc = g_jc + jc;
-      cn.parent = cur_index;
-      cn.control = cd.combo;
-      heap_.push_back({g_new + opt.epsilon * cn.h, g_new, child});
-      std::push_heap(heap_.begin(), heap_.end(), HeapLess{});
+inline double LatticeSearch::CollisionCost(const SearchSetup& s, const std::size_t* base) const {
+  // Jc: right Riemann sum of U(p) |v| over the pieces.
+  double jc = 0.0;
+  for (int j = 0; j < s.n_samples; ++j) {
+    std::int64_t idx = 0;
+    double s2 = 0.0;
+    for (int i = 0; i < s.dim; ++i) {
+      idx += axis_endcell_[base[i] + j];
+      const double vi = axis_vel_[base[i] + j];
+      s2 += vi * vi;
     }
+    const float u = s.potential[idx];
+    if (u > 0.0f) jc += u * std::sqrt(s2);
   }
-  if (goal_node < 0) {
-    result.status = PlanStatus::kNoPath;
-    return result;
-  }
+  jc *= s.sample_dt;
+  return jc;
+}
 
-  // Reconstruct the primitives.
+std::int32_t LatticeSearch::AddNode(const SearchSetup& s, const Candidate& cd, Slot* slot) {
+  // Registers the candidate's state in `slot` (g, parent: set by the caller).
+  const std::int32_t child = static_cast<std::int32_t>(nodes_.size());
+  slot->hash = cd.hash;
+  slot->node = child;
+  slot->generation = generation_;
+  ++table_used_;
+  Node n{};
+  for (int i = 0; i < 3; ++i) {
+    n.p[i] = cd.p[i];
+    n.v[i] = cd.v[i];
+    n.a[i] = cd.a[i];
+  }
+  n.h = Heuristic(s.hp, n.p, n.v, n.a);
+  n.closed = false;
+  nodes_.push_back(n);
+  if (2 * table_used_ > table_.size()) GrowTable();
+  return child;
+}
+
+void LatticeSearch::Reconstruct(const SearchSetup& s, std::int32_t goal_node,
+                                LatticeSearchResult* result) const {
   const Node& gn = nodes_[static_cast<std::size_t>(goal_node)];
-  result.status = PlanStatus::kSuccess;
-  result.cost = gn.g;
-  result.control_cost = gn.jq;
-  result.collision_cost = gn.jc;
+  result->status = PlanStatus::kSuccess;
+  result->cost = gn.g;
+  result->control_cost = gn.jq;
+  result->collision_cost = gn.jc;
   for (int n = goal_node; nodes_[static_cast<std::size_t>(n)].parent >= 0;
        n = nodes_[static_cast<std::size_t>(n)].parent) {
     const Node& child = nodes_[static_cast<std::size_t>(n)];
     const Node& par = nodes_[static_cast<std::size_t>(child.parent)];
     Primitive pr;
-    pr.dt = opt.dt;
-    pr.order = opt.order;
+    pr.dt = s.opt->dt;
+    pr.order = s.opt->order;
     for (int i = 0; i < 3; ++i) {
       pr.start.p[i] = par.p[i];
       pr.start.v[i] = par.v[i];
       pr.start.a[i] = par.a[i];
     }
     int c = child.control;
-    for (int i = 0; i < dim; ++i) {
-      pr.u[i] = ctrl[c % nc];
-      c /= nc;
+    for (int i = 0; i < s.dim; ++i) {
+      pr.u[i] = s.ctrl[c % s.nc];
+      c /= s.nc;
     }
-    result.primitives.push_back(pr);
+    result->primitives.push_back(pr);
   }
-  std::reverse(result.primitives.begin(), result.primitives.end());
-  return result;
+  std::reverse(result->primitives.begin(), result->primitives.end());
 }
 
 }  // namespace quadloop::planner

@@ -20,6 +20,7 @@
 // end states are computed per expansion from the node itself; open-addressing hash with generation stamps
 // (no clearing between plans); binary heap with lazy deletion; closed successors are skipped
 // before collision checking (the heuristics are consistent); all buffers are reused.
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -123,7 +124,6 @@ class LatticeSearch {
   Slot& FindSlot(const Key& key, std::uint64_t hash);
   void GrowTable();
 
-  int dim_ = 2;
   std::vector<Node> nodes_;
   std::vector<Slot> table_;
   std::uint32_t generation_ = 0;
@@ -169,6 +169,41 @@ class LatticeSearch {
     int ci[3];
   };
   std::vector<Candidate> candidates_;
+
+  // The stages of Search (lattice_search.cc), in the order they run.
+  struct SearchSetup;  // per-search constants (sampling, usable cells, heuristic, key parts)
+  struct Expansion;    // the expanded node's state and what its successors share
+  SearchSetup MakeSetup(const PrimitiveState& start, const Eigen::Vector3d& goal,
+                        const OccupancyGrid& grid, const LatticeSearchOptions& options,
+                        std::chrono::steady_clock::time_point t_begin);
+  // Cells to test (0 = usable): the grid itself, or blocked_ built with the tunnel.
+  const std::int8_t* UsableCells(const OccupancyGrid& grid,
+                                 const std::vector<std::uint8_t>* allowed);
+  void ResetWorkspace(const SearchSetup& s);
+  void PushStart(const SearchSetup& s, const PrimitiveState& start);
+  // The next open node (stale heap entries skipped), now closed; -1 if the open list is empty.
+  std::int32_t PopOpen();
+  bool OverBudget(const SearchSetup& s, std::int64_t expanded) const;
+  void Expand(const SearchSetup& s, std::int32_t index);
+  // Axis cache: the block (first entry / nc) of axis i's state, filled on first sight.
+  std::int32_t AxisBlock(const SearchSetup& s, const Expansion& e, int i);
+  // exp_*: end states, their key parts and hashes for axis i's feasible controls.
+  void AxisEndStates(const SearchSetup& s, const Expansion& e, int i);
+  double NodeClearance(const SearchSetup& s, const Expansion& e) const;
+  // Fills candidates_ with the feasible, state-changing successors; returns their number.
+  int CollectCandidates(const SearchSetup& s, const Expansion& e);
+  // Look-up, pruning, swept-cell test, collision cost, and the open-list update of one successor.
+  void Relax(const SearchSetup& s, const Expansion& e, const Candidate& cd);
+  bool FreeByClearance(const SearchSetup& s, const Expansion& e, const Candidate& cd) const;
+  // Per axis the offset of cd's sample table in axis_lo_ etc. (built on first use) in base[i];
+  // false if the primitive leaves the grid.
+  bool AxisSampleTables(const SearchSetup& s, const Expansion& e, const Candidate& cd,
+                        std::size_t* base);
+  bool SweptCellsFree(const SearchSetup& s, const std::size_t* base) const;
+  double CollisionCost(const SearchSetup& s, const std::size_t* base) const;
+  // A new node for cd's state, registered in the empty `slot`; returns its index.
+  std::int32_t AddNode(const SearchSetup& s, const Candidate& cd, Slot* slot);
+  void Reconstruct(const SearchSetup& s, std::int32_t goal_node, LatticeSearchResult* result) const;
 };
 
 }  // namespace quadloop::planner
