@@ -79,27 +79,22 @@ double LqmtStepsHeuristic(const HeuristicParams& hp, const double* p, const doub
   return std::min(best, hp.rho * k * hp.dt);
 }
 
-double LqmtHeuristic(const HeuristicParams& hp, const double* p, const double* v,
-                     const double* a) {
-  const int k_min = MinStepsToGoal(hp, p);
-  if (k_min == 0) return 0.0;
-  if (!(hp.rho > 0.0)) return 0.0;
-  const bool jrk = hp.order == ControlOrder::kJrk;
-  const double tol = hp.goal_tolerance + kGoalSlack;
-  const double t_lo = k_min * hp.dt;
-  double best = LqmtCostAt(hp, p, v, a, t_lo);
-  const double t_hi = best / hp.rho;  // J(T) >= rho T
-  if (!(t_hi > t_lo)) return best;
+namespace {
 
-  // Per axis the offset of the drift from the goal, w_i(T) = c0 + c1 T + c2 T^2.
-  double w[3][3];
+// Per axis the offset of the free drift from the goal, w_i(T) = c0 + c1 T + c2 T^2.
+inline void DriftOffsets(const HeuristicParams& hp, const double* p, const double* v,
+                         const double* a, bool jrk, double w[3][3]) {
   for (int i = 0; i < hp.dim; ++i) {
     w[i][0] = p[i] - hp.goal[i];
     w[i][1] = v[i];
     w[i][2] = jrk ? 0.5 * a[i] : 0.0;
   }
-  // Piece ends: t_lo, the times in (t_lo, t_hi) where some w_i = +-tol, t_hi.
-  double ends[2 + 3 * 4];
+}
+
+// Piece ends, ascending: t_lo, the times in (t_lo, t_hi) where some w_i = +-tol, t_hi. Returns
+// their number (at most 2 + 4 dim).
+inline int PieceEnds(const HeuristicParams& hp, const double w[3][3], double tol, double t_lo,
+                     double t_hi, double* ends) {
   int n_ends = 0;
   ends[n_ends++] = t_lo;
   for (int i = 0; i < hp.dim; ++i) {
@@ -114,49 +109,82 @@ double LqmtHeuristic(const HeuristicParams& hp, const double* p, const double* v
   for (int k = 1; k < n_ends; ++k) {  // insertion sort of at most 14 values
     for (int j = k; j > 0 && ends[j] < ends[j - 1]; --j) std::swap(ends[j], ends[j - 1]);
   }
+  return n_ends;
+}
 
+// Q(T) = sum over the axes outside their slab at T = mid (so on the whole piece) of
+// (s_i w_i(T) - tol)^2, as coefficients q[0..4].
+inline void PieceSquaredOffset(const HeuristicParams& hp, const double w[3][3], double tol,
+                               double mid, double q[5]) {
+  for (int k = 0; k < 5; ++k) q[k] = 0.0;
+  for (int i = 0; i < hp.dim; ++i) {
+    const double wm = w[i][0] + mid * (w[i][1] + mid * w[i][2]);
+    if (std::abs(wm) <= tol) continue;
+    const double s = wm > 0.0 ? 1.0 : -1.0;
+    const double r0 = s * w[i][0] - tol, r1 = s * w[i][1], r2 = s * w[i][2];
+    q[0] += r0 * r0;
+    q[1] += 2.0 * r0 * r1;
+    q[2] += r1 * r1 + 2.0 * r0 * r2;
+    q[3] += 2.0 * r1 * r2;
+    q[4] += r2 * r2;
+  }
+}
+
+// J' has the sign of P(T) = rho T^m+1 - C sum_k (m - k) q_k T^k; for T in [a, b] the sum is at
+// most its positive terms at T = b, so P > 0 (J increasing, no interior minimum) if rho a^(m+1)
+// exceeds that.
+inline bool IncreasingOnPiece(double rho, const double q[5], double a_end, double b_end, bool jrk) {
+  const int m = jrk ? 5 : 3;
+  const double c_eff = jrk ? 20.0 : 3.0;
+  double upper = 0.0, bk = 1.0;
+  for (int k = 0; k < m; ++k, bk *= b_end) upper += std::max(0.0, (m - k) * q[k]) * bk;
+  double am = a_end;
+  for (int k = 0; k < m; ++k) am *= a_end;
+  return rho * am > c_eff * upper;
+}
+
+// Candidate stationary points of J on the piece (roots of J'(T) = 0; callers keep those in
+// (a_end, b_end)); returns their number.
+inline int StationaryPoints(double rho, const double q[5], double a_end, double b_end, bool jrk,
+                            double roots[6]) {
+  if (!jrk) {
+    // rho T^4 - 3 q2 T^2 - 6 q1 T - 9 q0 = 0, closed form.
+    return DepressedQuarticRoots(-3.0 * q[2] / rho, -6.0 * q[1] / rho, -9.0 * q[0] / rho, roots);
+  }
+  // rho T^6 - 20 (5 q0 + 4 q1 T + 3 q2 T^2 + 2 q3 T^3 + q4 T^4) = 0, root finding.
+  const double c[7] = {-100.0 * q[0], -80.0 * q[1], -60.0 * q[2], -40.0 * q[3],
+                       -20.0 * q[4],  0.0,          rho};
+  return PolynomialRootsInInterval(c, 6, a_end, b_end, roots);
+}
+
+}  // namespace
+
+double LqmtHeuristic(const HeuristicParams& hp, const double* p, const double* v, const double* a) {
+  const int k_min = MinStepsToGoal(hp, p);
+  if (k_min == 0) return 0.0;
+  if (!(hp.rho > 0.0)) return 0.0;
+  const bool jrk = hp.order == ControlOrder::kJrk;
+  const double tol = hp.goal_tolerance + kGoalSlack;
+  const double t_lo = k_min * hp.dt;
+  double best = LqmtCostAt(hp, p, v, a, t_lo);
+  const double t_hi = best / hp.rho;  // J(T) >= rho T
+  if (!(t_hi > t_lo)) return best;
+
+  double w[3][3];
+  DriftOffsets(hp, p, v, a, jrk, w);
+  // J is smooth between the times where a drift enters or leaves its slab.
+  double ends[2 + 3 * 4];
+  const int n_ends = PieceEnds(hp, w, tol, t_lo, t_hi, ends);
   for (int k = 0; k + 1 < n_ends; ++k) {
     const double a_end = ends[k], b_end = ends[k + 1];
     best = std::min(best, LqmtCostAt(hp, p, v, a, b_end));
     if (!(b_end > a_end)) continue;
-    // Q(T) = sum over the axes outside their slab in this piece of (s_i w_i(T) - tol)^2.
-    const double mid = 0.5 * (a_end + b_end);
-    double q[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
-    for (int i = 0; i < hp.dim; ++i) {
-      const double wm = w[i][0] + mid * (w[i][1] + mid * w[i][2]);
-      if (std::abs(wm) <= tol) continue;
-      const double s = wm > 0.0 ? 1.0 : -1.0;
-      const double r0 = s * w[i][0] - tol, r1 = s * w[i][1], r2 = s * w[i][2];
-      q[0] += r0 * r0;
-      q[1] += 2.0 * r0 * r1;
-      q[2] += r1 * r1 + 2.0 * r0 * r2;
-      q[3] += 2.0 * r1 * r2;
-      q[4] += r2 * r2;
-    }
-    // J' has the sign of P(T) = rho T^m+1 - C sum_k (m - k) q_k T^k; for T in [a, b] the sum is
-    // at most its positive terms at T = b, so P > 0 (J increasing, no interior minimum) if
-    // rho a^(m+1) exceeds that.
-    {
-      const int m = jrk ? 5 : 3;
-      const double c_eff = jrk ? 20.0 : 3.0;
-      double upper = 0.0, bk = 1.0;
-      for (int k = 0; k < m; ++k, bk *= b_end) upper += std::max(0.0, (m - k) * q[k]) * bk;
-      double am = a_end;
-      for (int k = 0; k < m; ++k) am *= a_end;
-      if (hp.rho * am > c_eff * upper) continue;
-    }
+    double q[5];
+    PieceSquaredOffset(hp, w, tol, 0.5 * (a_end + b_end), q);
+    // Cheap test first: most pieces have no interior minimum.
+    if (IncreasingOnPiece(hp.rho, q, a_end, b_end, jrk)) continue;
     double roots[6];
-    int n_roots = 0;
-    if (!jrk) {
-      // rho T^4 - 3 q2 T^2 - 6 q1 T - 9 q0 = 0, closed form.
-      n_roots = DepressedQuarticRoots(-3.0 * q[2] / hp.rho, -6.0 * q[1] / hp.rho,
-                                      -9.0 * q[0] / hp.rho, roots);
-    } else {
-      // rho T^6 - 20 (5 q0 + 4 q1 T + 3 q2 T^2 + 2 q3 T^3 + q4 T^4) = 0, root finding.
-      const double c[7] = {-100.0 * q[0], -80.0 * q[1], -60.0 * q[2], -40.0 * q[3],
-                           -20.0 * q[4],  0.0,          hp.rho};
-      n_roots = PolynomialRootsInInterval(c, 6, a_end, b_end, roots);
-    }
+    const int n_roots = StationaryPoints(hp.rho, q, a_end, b_end, jrk, roots);
     for (int r = 0; r < n_roots; ++r) {
       if (roots[r] > a_end && roots[r] < b_end) {
         best = std::min(best, LqmtCostAt(hp, p, v, a, roots[r]));
