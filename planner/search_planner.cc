@@ -108,37 +108,45 @@ double TrajectoryCollisionCost(const Trajectory& trajectory, const PlanningMap& 
   return jc;
 }
 
-PlanResult SearchPlanner::Plan(const PlanRequest& request, const PlanningMap& map) {
-  using Clock = std::chrono::steady_clock;
-  const Clock::time_point t_begin = Clock::now();
-  PlanResult out;
-  auto finish = [&](PlanStatus status) {
-    out.status = status;
-    out.planning_ms = std::chrono::duration<double, std::milli>(Clock::now() - t_begin).count();
-    return out;
-  };
-  const PlannerConfig& c = config_;
-  const int dim = map.dim();
-  if (dim != 2 && dim != 3) return finish(PlanStatus::kInvalidStart);
-  const bool jrk = c.control == "jrk";
+namespace {
 
+using Clock = std::chrono::steady_clock;
+
+double ElapsedMs(Clock::time_point t_begin) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t_begin).count();
+}
+
+// The search's start state: the first dim axes of the request's derivatives (acceleration only
+// under jrk control, where it is part of the state).
+PrimitiveState SearchStart(const PlanRequest& request, int dim, bool jrk) {
   PrimitiveState start;
   start.p = request.start_p;
   for (int i = 0; i < dim; ++i) {
     start.v[i] = request.start_v[i];
     if (jrk) start.a[i] = request.start_a[i];
   }
-  if (!map.IsFree(start.p)) return finish(PlanStatus::kInvalidStart);
-  for (int i = 0; i < dim; ++i) {
+  return start;
+}
+
+// kSuccess if the start is free and within the limits (up to round-off) and the goal is free.
+PlanStatus CheckEnds(const PlannerConfig& c, const PlanningMap& map, const PrimitiveState& start,
+                     const Eigen::Vector3d& goal) {
+  if (!map.IsFree(start.p)) return PlanStatus::kInvalidStart;
+  for (int i = 0; i < map.dim(); ++i) {
     if (!(std::abs(start.v[i]) <= c.v_max + kStartSlack) ||
         !(std::abs(start.a[i]) <= c.a_max + kStartSlack)) {
-      return finish(PlanStatus::kInvalidStart);
+      return PlanStatus::kInvalidStart;
     }
   }
-  if (!map.IsFree(request.goal_p)) return finish(PlanStatus::kInvalidGoal);
+  if (!map.IsFree(goal)) return PlanStatus::kInvalidGoal;
+  return PlanStatus::kSuccess;
+}
 
+// The lattice search of the nominal plan (no collision cost, no tunnel).
+LatticeSearchOptions NominalOptions(const PlannerConfig& c, const PlanningMap& map) {
+  const bool jrk = c.control == "jrk";
   LatticeSearchOptions opt;
-  opt.dim = dim;
+  opt.dim = map.dim();
   opt.order = jrk ? ControlOrder::kJrk : ControlOrder::kAcc;
   opt.axis_controls =
       AxisControlValues(c.u_max, c.samples, jrk ? c.EffectiveJerkLimit() : c.a_max);
@@ -153,60 +161,94 @@ PlanResult SearchPlanner::Plan(const PlanRequest& request, const PlanningMap& ma
   opt.max_time_ms = c.max_time_ms;
   opt.sweep = c.collision_check == "sweep";
   opt.distance = &map.inflated_distance_m;
+  return opt;
+}
 
+// config.smoothing through the primitives' end points with their times, if the result passes
+// CheckTrajectory on the same map and limits; false (trajectory untouched) otherwise.
+bool SmoothIfValid(const PlannerConfig& c, const PlanningMap& map, const PrimitiveState& start,
+                   const std::vector<Primitive>& primitives, Trajectory* trajectory) {
+  std::vector<Eigen::Vector3d> waypoints;
+  std::vector<double> times;
+  waypoints.push_back(primitives.front().start.p);
+  for (const Primitive& pr : primitives) {
+    waypoints.push_back(pr.Evaluate(pr.dt).p);
+    times.push_back(pr.dt);
+  }
+  SmoothingStart s0;
+  s0.v = start.v;
+  s0.a = start.a;
+  const Trajectory smooth =
+      SmoothThroughWaypoints(waypoints, times, s0, SmoothingOrderFromString(c.smoothing));
+  if (!CheckTrajectory(smooth, map, c.v_max, c.a_max, nullptr)) return false;
+  *trajectory = smooth;
+  return true;
+}
+
+}  // namespace
+
+PlanResult SearchPlanner::Plan(const PlanRequest& request, const PlanningMap& map) {
+  const Clock::time_point t_begin = Clock::now();
+  PlanResult out;
+  auto finish = [&](PlanStatus status) {
+    out.status = status;
+    out.planning_ms = ElapsedMs(t_begin);
+    return out;
+  };
+  const PlannerConfig& c = config_;
+  const int dim = map.dim();
+  if (dim != 2 && dim != 3) return finish(PlanStatus::kInvalidStart);
+  const PrimitiveState start = SearchStart(request, dim, c.control == "jrk");
+  const PlanStatus ends = CheckEnds(c, map, start, request.goal_p);
+  if (ends != PlanStatus::kSuccess) return finish(ends);
+
+  const LatticeSearchOptions opt = NominalOptions(c, map);
   LatticeSearchResult nominal = search_.Search(start, request.goal_p, map.inflated, opt);
   out.expanded = nominal.expanded;
   if (nominal.status != PlanStatus::kSuccess) return finish(nominal.status);
   std::vector<Primitive> primitives = std::move(nominal.primitives);
   out.cost = nominal.cost;
 
+  // search_collision_cost: the nominal plan stays if the re-plan in its tunnel fails.
   if (c.variant == "search_collision_cost" && c.collision_cost.rho_c > 0.0 &&
       !primitives.empty()) {
-    const Trajectory nominal_traj = TrajectoryFromPrimitives(primitives, start.p);
-    const std::vector<float> potential = CollisionPotentialGrid(map, c.collision_cost);
-    const std::vector<std::uint8_t> tunnel =
-        TunnelMask(map, nominal_traj, c.collision_cost.tunnel_radius);
-    LatticeSearchOptions opt2 = opt;
-    opt2.potential = &potential;
-    opt2.rho_c = c.collision_cost.rho_c;
-    opt2.allowed = &tunnel;
-    const double used_ms =
-        std::chrono::duration<double, std::milli>(Clock::now() - t_begin).count();
-    opt2.max_time_ms = std::max(1e-3, c.max_time_ms - used_ms);
-    opt2.max_expansions = std::max<std::int64_t>(1, c.max_expansions - out.expanded);
-    LatticeSearchResult refined = search_.Search(start, request.goal_p, map.inflated, opt2);
-    out.expanded += refined.expanded;
-    if (refined.status == PlanStatus::kSuccess) {
-      primitives = std::move(refined.primitives);
-      out.cost = refined.cost;
-    }
+    RefineInTunnel(start, request.goal_p, map, opt, t_begin, &primitives, &out);
   }
 
   out.trajectory = TrajectoryFromPrimitives(primitives, start.p);
-  bool smoothed = false;
-  if (c.smoothing != "none" && !primitives.empty()) {
-    std::vector<Eigen::Vector3d> waypoints;
-    std::vector<double> times;
-    waypoints.push_back(primitives.front().start.p);
-    for (const Primitive& pr : primitives) {
-      waypoints.push_back(pr.Evaluate(pr.dt).p);
-      times.push_back(pr.dt);
-    }
-    SmoothingStart s0;
-    s0.v = start.v;
-    s0.a = start.a;
-    const Trajectory smooth =
-        SmoothThroughWaypoints(waypoints, times, s0, SmoothingOrderFromString(c.smoothing));
-    if (CheckTrajectory(smooth, map, c.v_max, c.a_max, nullptr)) {
-      out.trajectory = smooth;
-      smoothed = true;
-    }
-  }
+  const bool smoothed = c.smoothing != "none" && !primitives.empty() &&
+                        SmoothIfValid(c, map, start, primitives, &out.trajectory);
+  // Jc with the search's own sampling of primitives (one per half cell for a smoothed plan).
   const int samples = smoothed ? 0 : LatticeSamplesPerPrimitive(c.v_max, c.dt, map.resolution());
   out.collision_cost = TrajectoryCollisionCost(out.trajectory, map, c.collision_cost, samples);
   out.min_clearance_m = CheckTrajectoryDetailed(out.trajectory, map, c.v_max, c.a_max)
                             .min_clearance_m;
   return finish(PlanStatus::kSuccess);
+}
+
+void SearchPlanner::RefineInTunnel(const PrimitiveState& start, const Eigen::Vector3d& goal,
+                                   const PlanningMap& map, const LatticeSearchOptions& nominal,
+                                   std::chrono::steady_clock::time_point t_begin,
+                                   std::vector<Primitive>* primitives, PlanResult* out) {
+  const PlannerConfig& c = config_;
+  const Trajectory nominal_traj = TrajectoryFromPrimitives(*primitives, start.p);
+  const std::vector<float> potential = CollisionPotentialGrid(map, c.collision_cost);
+  const std::vector<std::uint8_t> tunnel =
+      TunnelMask(map, nominal_traj, c.collision_cost.tunnel_radius);
+  LatticeSearchOptions opt = nominal;
+  opt.potential = &potential;
+  opt.rho_c = c.collision_cost.rho_c;
+  opt.allowed = &tunnel;
+  // What is left of both budgets after the nominal search.
+  const double used_ms = ElapsedMs(t_begin);
+  opt.max_time_ms = std::max(1e-3, c.max_time_ms - used_ms);
+  opt.max_expansions = std::max<std::int64_t>(1, c.max_expansions - out->expanded);
+  LatticeSearchResult refined = search_.Search(start, goal, map.inflated, opt);
+  out->expanded += refined.expanded;
+  if (refined.status == PlanStatus::kSuccess) {
+    *primitives = std::move(refined.primitives);
+    out->cost = refined.cost;
+  }
 }
 
 }  // namespace quadloop::planner

@@ -11,6 +11,7 @@
 //   inflated-map distance d. If the re-plan fails (budget) the nominal plan is returned.
 // PlanResult.collision_cost is always Jc of the returned trajectory (global potential, same
 // sampling as the search), min_clearance_m the sampled raw-map clearance.
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -28,6 +29,14 @@ class SearchPlanner : public Planner {
   const PlannerConfig& config() const { return config_; }
 
  private:
+  // search_collision_cost: re-plans inside the tunnel around *primitives with the collision
+  // cost and the budget left; on success replaces *primitives and out->cost. Adds the
+  // expansions to out->expanded.
+  void RefineInTunnel(const PrimitiveState& start, const Eigen::Vector3d& goal,
+                      const PlanningMap& map, const LatticeSearchOptions& nominal,
+                      std::chrono::steady_clock::time_point t_begin,
+                      std::vector<Primitive>* primitives, PlanResult* out);
+
   PlannerConfig config_;
   LatticeSearch search_;  // reused workspace
 };
