@@ -29,6 +29,138 @@ double FreeSpaceDistance(Eigen::Vector3i diff, int connectivity) {
   return kS3 * diff[0] + kS2 * (diff[1] - diff[0]) + (diff[2] - diff[1]);
 }
 
+// Moves of the neighbourhood `conn` on grid g (dz = 0 on a 2-D grid), with the cells each
+// diagonal move cuts (proper non-empty subsets of its moved axes), sorted and unique.
+std::vector<Neighbour> MakeNeighbours(const OccupancyGrid& g, int conn) {
+  std::vector<Neighbour> nbrs;
+  const int zr = g.dim() == 3 ? 1 : 0;
+  for (int dz = -zr; dz <= zr; ++dz) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int moved = std::abs(dx) + std::abs(dy) + std::abs(dz);
+        if (moved == 0 || ((conn == 4 || conn == 6) && moved > 1)) continue;
+        const Eigen::Vector3i d(dx, dy, dz);
+        Neighbour nb{d, g.Index(d), std::sqrt(static_cast<double>(moved)), {}};
+        for (int mask = 1; mask < 7; ++mask) {
+          Eigen::Vector3i sub = Eigen::Vector3i::Zero();
+          for (int i = 0; i < 3; ++i) {
+            if ((mask >> i) & 1) sub[i] = d[i];
+          }
+          const int sub_moved = sub.cwiseAbs().sum();
+          if (sub_moved > 0 && sub_moved < moved) {
+            nb.corners.push_back(g.Index(sub));
+          }
+        }
+        std::sort(nb.corners.begin(), nb.corners.end());
+        nb.corners.erase(std::unique(nb.corners.begin(), nb.corners.end()), nb.corners.end());
+        nbrs.push_back(std::move(nb));
+      }
+    }
+  }
+  return nbrs;
+}
+
+// kSuccess if both end cells are free (in bounds and not inflated), else which one is not.
+PlanStatus EndpointStatus(const PlanningMap& map, const Eigen::Vector3i& start,
+                          const Eigen::Vector3i& goal) {
+  if (!map.IsFreeCell(start)) return PlanStatus::kInvalidStart;
+  if (!map.IsFreeCell(goal)) return PlanStatus::kInvalidGoal;
+  return PlanStatus::kSuccess;
+}
+
+// One A* query on a grid: the open list and the per-cell cost, parent and closed flag.
+class GridAStarQuery {
+ public:
+  GridAStarQuery(const OccupancyGrid& g, int conn, const Eigen::Vector3i& goal)
+      : g_(g),
+        conn_(conn),
+        goal_(goal),
+        goal_idx_(g.Index(goal)),
+        size_(g.size()),
+        nbrs_(MakeNeighbours(g, conn)),
+        cost_(static_cast<std::size_t>(g.num_cells()), std::numeric_limits<double>::infinity()),
+        parent_(static_cast<std::size_t>(g.num_cells()), -1),
+        closed_(static_cast<std::size_t>(g.num_cells()), false) {}
+
+  // Expands from `start` until the goal cell is taken off the open list (kSuccess), the budget
+  // (< 0: none) is spent (kBudgetExhausted) or the open list is empty (kNoPath).
+  PlanStatus Run(const Eigen::Vector3i& start, std::int64_t max_expansions,
+                 std::int64_t* expanded) {
+    const std::int64_t s = g_.Index(start);
+    cost_[s] = 0.0;
+    open_.push({Heuristic(start), Heuristic(start), s});
+    while (!open_.empty()) {
+      const Entry e = open_.top();
+      open_.pop();
+      if (closed_[e.idx]) continue;
+      closed_[e.idx] = true;
+      ++*expanded;
+      if (e.idx == goal_idx_) return PlanStatus::kSuccess;
+      if (max_expansions >= 0 && *expanded >= max_expansions) {
+        return PlanStatus::kBudgetExhausted;
+      }
+      Expand(e.idx);
+    }
+    return PlanStatus::kNoPath;
+  }
+
+  // The cells from start to goal, their centres and the path length (after Run's kSuccess).
+  void TracePath(GridPath* out) const {
+    for (std::int64_t i = goal_idx_; i >= 0; i = parent_[i]) {
+      out->cells.push_back(g_.CellOfIndex(i));
+    }
+    std::reverse(out->cells.begin(), out->cells.end());
+    for (const Eigen::Vector3i& c : out->cells) out->points_W.push_back(g_.CenterOf(c));
+    out->length_m = cost_[goal_idx_] * g_.resolution();
+  }
+
+ private:
+  struct Entry {
+    double f, h;
+    std::int64_t idx;
+    // Min-heap on f; ties broken toward smaller h (deeper nodes), which expands fewer nodes.
+    bool operator<(const Entry& o) const { return f != o.f ? f > o.f : h > o.h; }
+  };
+
+  double Heuristic(const Eigen::Vector3i& c) const { return FreeSpaceDistance(goal_ - c, conn_); }
+
+  // Relaxes the free, open neighbours of cell idx reached without cutting a corner.
+  void Expand(std::int64_t idx) {
+    const std::vector<std::int8_t>& occ = g_.data();
+    const Eigen::Vector3i& size = size_;
+    const Eigen::Vector3i c = g_.CellOfIndex(idx);
+    // Away from the border every neighbour is in bounds: the bounds test is skipped.
+    const bool interior = c.x() > 0 && c.y() > 0 && c.x() < size.x() - 1 && c.y() < size.y() - 1 &&
+                          (g_.dim() != 3 || (c.z() > 0 && c.z() < size.z() - 1));
+    for (const Neighbour& nb : nbrs_) {
+      if (!interior && !g_.InBounds(c + nb.d)) continue;
+      const std::int64_t j = idx + nb.offset;
+      if (closed_[j] || occ[j] != kFree) continue;
+      bool cuts_corner = false;
+      for (std::int64_t off : nb.corners) cuts_corner = cuts_corner || occ[idx + off] != kFree;
+      if (cuts_corner) continue;
+      const double cj = cost_[idx] + nb.cost;
+      if (cj < cost_[j]) {
+        cost_[j] = cj;
+        parent_[j] = idx;
+        const double h = Heuristic(c + nb.d);
+        open_.push({cj + h, h, j});
+      }
+    }
+  }
+
+  const OccupancyGrid& g_;
+  const int conn_;
+  const Eigen::Vector3i goal_;
+  const std::int64_t goal_idx_;
+  const Eigen::Vector3i size_;
+  const std::vector<Neighbour> nbrs_;
+  std::vector<double> cost_;  // cells, from the start
+  std::vector<std::int64_t> parent_;
+  std::vector<bool> closed_;
+  std::priority_queue<Entry> open_;
+};
+
 }  // namespace
 
 int EffectiveConnectivity(int connectivity, int dim) {
@@ -49,101 +181,14 @@ GridPath GridAStarCells(const PlanningMap& map, const Eigen::Vector3i& start,
                         const Eigen::Vector3i& goal, const GridSearchOptions& options) {
   GridPath out;
   const OccupancyGrid& g = map.inflated;
+  // Checked first, so that a bad connectivity throws whatever the end points.
   const int conn = EffectiveConnectivity(options.connectivity, g.dim());
-  if (!map.IsFreeCell(start)) {
-    out.status = GridSearchStatus::kInvalidStart;
-    return out;
-  }
-  if (!map.IsFreeCell(goal)) {
-    out.status = GridSearchStatus::kInvalidGoal;
-    return out;
-  }
-  std::vector<Neighbour> nbrs;
-  const int zr = g.dim() == 3 ? 1 : 0;
-  for (int dz = -zr; dz <= zr; ++dz) {
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int moved = std::abs(dx) + std::abs(dy) + std::abs(dz);
-        if (moved == 0 || ((conn == 4 || conn == 6) && moved > 1)) continue;
-        const Eigen::Vector3i d(dx, dy, dz);
-        Neighbour nb{d, g.Index(d), std::sqrt(static_cast<double>(moved)), {}};
-        // Proper non-empty subsets of the moved axes: the cells around the diagonal.
-        for (int mask = 1; mask < 7; ++mask) {
-          Eigen::Vector3i sub = Eigen::Vector3i::Zero();
-          for (int i = 0; i < 3; ++i) {
-            if ((mask >> i) & 1) sub[i] = d[i];
-          }
-          const int sub_moved = sub.cwiseAbs().sum();
-          if (sub_moved > 0 && sub_moved < moved) {
-            nb.corners.push_back(g.Index(sub));
-          }
-        }
-        std::sort(nb.corners.begin(), nb.corners.end());
-        nb.corners.erase(std::unique(nb.corners.begin(), nb.corners.end()), nb.corners.end());
-        nbrs.push_back(std::move(nb));
-      }
-    }
-  }
-  const std::int64_t n = g.num_cells();
-  const std::vector<std::int8_t>& occ = g.data();
-  std::vector<double> cost(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
-  std::vector<std::int64_t> parent(static_cast<std::size_t>(n), -1);
-  std::vector<bool> closed(static_cast<std::size_t>(n), false);
-  struct Entry {
-    double f, h;
-    std::int64_t idx;
-    // Min-heap on f; ties broken toward smaller h (deeper nodes), which expands fewer nodes.
-    bool operator<(const Entry& o) const { return f != o.f ? f > o.f : h > o.h; }
-  };
-  std::priority_queue<Entry> open;
-  const std::int64_t s = g.Index(start), goal_idx = g.Index(goal);
-  auto heuristic = [&](const Eigen::Vector3i& c) { return FreeSpaceDistance(goal - c, conn); };
-  cost[s] = 0.0;
-  open.push({heuristic(start), heuristic(start), s});
-  const Eigen::Vector3i size = g.size();
-  bool found = false;
-  while (!open.empty()) {
-    const Entry e = open.top();
-    open.pop();
-    if (closed[e.idx]) continue;
-    closed[e.idx] = true;
-    ++out.expanded;
-    if (e.idx == goal_idx) {
-      found = true;
-      break;
-    }
-    if (options.max_expansions >= 0 && out.expanded >= options.max_expansions) {
-      out.status = GridSearchStatus::kBudgetExhausted;
-      return out;
-    }
-    const Eigen::Vector3i c = g.CellOfIndex(e.idx);
-    const bool interior = c.x() > 0 && c.y() > 0 && c.x() < size.x() - 1 && c.y() < size.y() - 1 &&
-                          (zr == 0 || (c.z() > 0 && c.z() < size.z() - 1));
-    for (const Neighbour& nb : nbrs) {
-      if (!interior && !g.InBounds(c + nb.d)) continue;
-      const std::int64_t j = e.idx + nb.offset;
-      if (closed[j] || occ[j] != kFree) continue;
-      bool cuts_corner = false;
-      for (std::int64_t off : nb.corners) cuts_corner = cuts_corner || occ[e.idx + off] != kFree;
-      if (cuts_corner) continue;
-      const double cj = cost[e.idx] + nb.cost;
-      if (cj < cost[j]) {
-        cost[j] = cj;
-        parent[j] = e.idx;
-        const double h = heuristic(c + nb.d);
-        open.push({cj + h, h, j});
-      }
-    }
-  }
-  if (!found) {
-    out.status = GridSearchStatus::kNoPath;
-    return out;
-  }
-  for (std::int64_t i = goal_idx; i >= 0; i = parent[i]) out.cells.push_back(g.CellOfIndex(i));
-  std::reverse(out.cells.begin(), out.cells.end());
-  for (const Eigen::Vector3i& c : out.cells) out.points_W.push_back(g.CenterOf(c));
-  out.length_m = cost[goal_idx] * g.resolution();
-  out.status = GridSearchStatus::kSuccess;
+  out.status = EndpointStatus(map, start, goal);
+  if (out.status != PlanStatus::kSuccess) return out;
+  GridAStarQuery query(g, conn, goal);
+  out.status = query.Run(start, options.max_expansions, &out.expanded);
+  // Cells, centres and length only for a path found.
+  if (out.status == PlanStatus::kSuccess) query.TracePath(&out);
   return out;
 }
 

@@ -5,19 +5,18 @@
 #include <cstdint>
 #include <vector>
 
+#include "planner/plan_status.h"
 #include "planner/planning_map.h"
 
 namespace quadloop::planner {
 
-enum class GridSearchStatus { kSuccess, kInvalidStart, kInvalidGoal, kNoPath, kBudgetExhausted };
-
 struct GridPath {
-  GridSearchStatus status = GridSearchStatus::kNoPath;
+  PlanStatus status = PlanStatus::kNoPath;
   std::vector<Eigen::Vector3i> cells;     // start cell .. goal cell (empty unless success)
   std::vector<Eigen::Vector3d> points_W;  // their centres, m (z = origin.z on a 2-D map)
   double length_m = 0.0;                  // path length through the cell centres, m
   std::int64_t expanded = 0;              // nodes taken off the open list
-  explicit operator bool() const { return status == GridSearchStatus::kSuccess; }
+  explicit operator bool() const { return status == PlanStatus::kSuccess; }
 };
 
 struct GridSearchOptions {

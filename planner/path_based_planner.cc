@@ -41,6 +41,46 @@ Trajectory FlattenZ(const Trajectory& traj, double z) {
   return out;
 }
 
+using Clock = std::chrono::steady_clock;
+
+double ElapsedMs(Clock::time_point t_begin) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t_begin).count();
+}
+
+// kSuccess if the start is free with finite derivatives and a speed within the limit (up to
+// round-off), and the goal is free.
+PlanStatus CheckEnds(const PlannerConfig& c, const PlanningMap& map, const Eigen::Vector3d& start,
+                     const SmoothingStart& s0, const Eigen::Vector3d& goal) {
+  if (!map.IsFree(start) || !s0.v.allFinite() || !s0.a.allFinite() ||
+      s0.v.cwiseAbs().maxCoeff() > c.v_max + kStartSlack) {
+    return PlanStatus::kInvalidStart;
+  }
+  if (!map.IsFree(goal)) return PlanStatus::kInvalidGoal;
+  return PlanStatus::kSuccess;
+}
+
+// The polynomial's waypoints: the exact start and goal around the path's cell centres (each
+// shares its cell with its neighbour, so the joining segments are collision-free), coincident
+// points dropped, then shortcut if configured. 2-D: all at height z.
+std::vector<Eigen::Vector3d> PathWaypoints(const PlannerConfig& c, const PlanningMap& map,
+                                           const Eigen::Vector3d& start,
+                                           const Eigen::Vector3d& goal, const GridPath& path) {
+  std::vector<Eigen::Vector3d> raw{start};
+  raw.insert(raw.end(), path.points_W.begin(), path.points_W.end());
+  raw.push_back(goal);
+  if (map.dim() == 2) {
+    for (Eigen::Vector3d& p : raw) p.z() = start.z();
+  }
+  std::vector<Eigen::Vector3d> pts;
+  for (const Eigen::Vector3d& p : raw) {
+    if (pts.empty() || (p - pts.back()).norm() > 1e-9) pts.push_back(p);
+  }
+  if (pts.size() == 1) pts.push_back(goal);  // start == goal: one segment in place
+  std::vector<Eigen::Vector3d> waypoints = c.path_based.shortcut ? ShortcutPath(map, pts) : pts;
+  if (waypoints.size() < 2) waypoints = pts;
+  return waypoints;
+}
+
 class PathBasedPlanner : public Planner {
  public:
   explicit PathBasedPlanner(const PlannerConfig& config)
@@ -62,21 +102,32 @@ class PathBasedPlanner : public Planner {
     return t;
   }
 
+  // Polynomial through the waypoints, refined until it is collision-free and within the
+  // limits: kSuccess with out's trajectory and costs set, or why not.
+  PlanStatus FitPolynomial(std::vector<Eigen::Vector3d> waypoints, const SmoothingStart& s0,
+                           const PlanningMap& map, double start_z, Clock::time_point t_begin,
+                           PlanResult* out) const;
+  // Splits every segment of traj that collides at its midpoint (on the free straight segment
+  // between its waypoints, so the polynomial is pulled toward it); each half keeps the time
+  // stretch already applied to the segment.
+  void SplitCollidingSegments(const Trajectory& traj, const PlanningMap& map,
+                              const SmoothingStart& s0, std::vector<Eigen::Vector3d>* waypoints,
+                              std::vector<double>* base_times, std::vector<double>* times) const;
+  // Uniform time scaling by s divides v by s and a by s^2 (exactly so from rest); a small
+  // margin covers the start state, which does not scale.
+  void StretchTimes(const TrajectoryCheck& check, std::vector<double>* times) const;
+
   PlannerConfig config_;
   SmoothingOrder order_;
 };
 
 PlanResult PathBasedPlanner::Plan(const PlanRequest& request, const PlanningMap& map) {
-  using Clock = std::chrono::steady_clock;
   const Clock::time_point t_begin = Clock::now();
   PlanResult out;
-  auto elapsed_ms = [&] {
-    return std::chrono::duration<double, std::milli>(Clock::now() - t_begin).count();
-  };
   auto finish = [&](PlanStatus status) {
     out.status = status;
     if (status != PlanStatus::kSuccess) out.trajectory = Trajectory();
-    out.planning_ms = elapsed_ms();
+    out.planning_ms = ElapsedMs(t_begin);
     return out;
   };
   const PlannerConfig& c = config_;
@@ -91,95 +142,85 @@ PlanResult PathBasedPlanner::Plan(const PlanRequest& request, const PlanningMap&
   }
   Eigen::Vector3d goal = request.goal_p;
   if (dim == 2) goal.z() = request.start_p.z();
-  if (!map.IsFree(request.start_p) || !s0.v.allFinite() || !s0.a.allFinite() ||
-      s0.v.cwiseAbs().maxCoeff() > c.v_max + kStartSlack) {
-    return finish(PlanStatus::kInvalidStart);
-  }
-  if (!map.IsFree(goal)) return finish(PlanStatus::kInvalidGoal);
+  const PlanStatus ends = CheckEnds(c, map, request.start_p, s0, goal);
+  if (ends != PlanStatus::kSuccess) return finish(ends);
 
   GridSearchOptions gopt;
   gopt.connectivity = c.path_based.connectivity;
   gopt.max_expansions = c.max_expansions;
   const GridPath path = GridAStar(map, request.start_p, goal, gopt);
   out.expanded = path.expanded;
-  switch (path.status) {
-    case GridSearchStatus::kSuccess:
-      break;
-    case GridSearchStatus::kInvalidStart:
-      return finish(PlanStatus::kInvalidStart);
-    case GridSearchStatus::kInvalidGoal:
-      return finish(PlanStatus::kInvalidGoal);
-    case GridSearchStatus::kNoPath:
-      return finish(PlanStatus::kNoPath);
-    case GridSearchStatus::kBudgetExhausted:
-      return finish(PlanStatus::kBudgetExhausted);
-  }
-  if (elapsed_ms() > c.max_time_ms) return finish(PlanStatus::kBudgetExhausted);
+  if (!path) return finish(path.status);
+  // max_time_ms is checked between stages.
+  if (ElapsedMs(t_begin) > c.max_time_ms) return finish(PlanStatus::kBudgetExhausted);
 
-  // Exact start and goal around the cell centres (each shares its cell with its neighbour, so
-  // the joining segments are collision-free); then drop coincident points.
-  std::vector<Eigen::Vector3d> raw{request.start_p};
-  raw.insert(raw.end(), path.points_W.begin(), path.points_W.end());
-  raw.push_back(goal);
-  if (dim == 2) {
-    for (Eigen::Vector3d& p : raw) p.z() = request.start_p.z();
-  }
-  std::vector<Eigen::Vector3d> pts;
-  for (const Eigen::Vector3d& p : raw) {
-    if (pts.empty() || (p - pts.back()).norm() > 1e-9) pts.push_back(p);
-  }
-  if (pts.size() == 1) pts.push_back(goal);  // start == goal: one segment in place
-  std::vector<Eigen::Vector3d> waypoints = c.path_based.shortcut ? ShortcutPath(map, pts) : pts;
-  if (waypoints.size() < 2) waypoints = pts;
+  return finish(FitPolynomial(PathWaypoints(c, map, request.start_p, goal, path), s0, map,
+                              request.start_p.z(), t_begin, &out));
+}
 
+PlanStatus PathBasedPlanner::FitPolynomial(std::vector<Eigen::Vector3d> waypoints,
+                                           const SmoothingStart& s0, const PlanningMap& map,
+                                           double start_z, Clock::time_point t_begin,
+                                           PlanResult* out) const {
+  const PlannerConfig& c = config_;
   std::vector<double> base_times = AllocateTimes(waypoints, s0.v);
   std::vector<double> times = base_times;
   int refinements = 0, stretches = 0;
   while (true) {
     Trajectory traj = SmoothThroughWaypoints(waypoints, times, s0, order_);
-    if (dim == 2) traj = FlattenZ(traj, request.start_p.z());
+    if (map.dim() == 2) traj = FlattenZ(traj, start_z);
     const TrajectoryCheck check = CheckTrajectoryDetailed(traj, map, c.v_max, c.a_max);
     if (check.collision_free && check.within_limits) {
       const double jq = IntegralSquaredDerivative(traj, c.control == "jrk" ? 3 : 2);
-      out.cost = jq + c.rho * traj.duration();
-      out.collision_cost = TrajectoryCollisionCost(traj, map, c.collision_cost, 0);
-      out.min_clearance_m = check.min_clearance_m;
-      out.trajectory = std::move(traj);
-      return finish(PlanStatus::kSuccess);
+      out->cost = jq + c.rho * traj.duration();
+      out->collision_cost = TrajectoryCollisionCost(traj, map, c.collision_cost, 0);
+      out->min_clearance_m = check.min_clearance_m;
+      out->trajectory = std::move(traj);
+      return PlanStatus::kSuccess;
     }
-    if (elapsed_ms() > c.max_time_ms) return finish(PlanStatus::kBudgetExhausted);
+    if (ElapsedMs(t_begin) > c.max_time_ms) return PlanStatus::kBudgetExhausted;
+    // A collision is fixed by more waypoints, a limit violation by more time.
     if (!check.collision_free) {
-      if (refinements >= c.path_based.max_refinements) return finish(PlanStatus::kNoPath);
+      if (refinements >= c.path_based.max_refinements) return PlanStatus::kNoPath;
       ++refinements;
-      // Split every colliding segment at its midpoint (on the free straight segment between
-      // its waypoints, so the polynomial is pulled toward it); each half keeps the time stretch
-      // already applied to the segment.
-      const std::vector<bool> colliding = CollidingSegments(traj, map);
-      std::vector<Eigen::Vector3d> w2{waypoints.front()};
-      std::vector<double> stretch2;
-      for (std::size_t k = 0; k < times.size(); ++k) {
-        const double stretch = times[k] / base_times[k];
-        if (colliding[k]) {
-          w2.push_back(0.5 * (waypoints[k] + waypoints[k + 1]));
-          stretch2.push_back(stretch);
-        }
-        w2.push_back(waypoints[k + 1]);
-        stretch2.push_back(stretch);
-      }
-      waypoints = std::move(w2);
-      base_times = AllocateTimes(waypoints, s0.v);
-      times = base_times;
-      for (std::size_t k = 0; k < times.size(); ++k) times[k] *= stretch2[k];
+      SplitCollidingSegments(traj, map, s0, &waypoints, &base_times, &times);
       continue;
     }
-    if (stretches >= kMaxTimeStretches) return finish(PlanStatus::kNoPath);
+    if (stretches >= kMaxTimeStretches) return PlanStatus::kNoPath;
     ++stretches;
-    // Uniform time scaling by s divides v by s and a by s^2 (exactly so from rest); a small
-    // margin covers the start state, which does not scale.
-    const double ratio = std::max(check.max_speed / c.v_max, std::sqrt(check.max_acc / c.a_max));
-    const double s = std::clamp(1.02 * ratio, kMinStretch, kMaxStretch);
-    for (double& t : times) t *= s;
+    StretchTimes(check, &times);
   }
+}
+
+void PathBasedPlanner::SplitCollidingSegments(const Trajectory& traj, const PlanningMap& map,
+                                              const SmoothingStart& s0,
+                                              std::vector<Eigen::Vector3d>* waypoints,
+                                              std::vector<double>* base_times,
+                                              std::vector<double>* times) const {
+  const std::vector<bool> colliding = CollidingSegments(traj, map);
+  std::vector<Eigen::Vector3d> w2{waypoints->front()};
+  std::vector<double> stretch2;
+  for (std::size_t k = 0; k < times->size(); ++k) {
+    const double stretch = (*times)[k] / (*base_times)[k];
+    if (colliding[k]) {
+      w2.push_back(0.5 * ((*waypoints)[k] + (*waypoints)[k + 1]));
+      stretch2.push_back(stretch);
+    }
+    w2.push_back((*waypoints)[k + 1]);
+    stretch2.push_back(stretch);
+  }
+  *waypoints = std::move(w2);
+  *base_times = AllocateTimes(*waypoints, s0.v);
+  *times = *base_times;
+  for (std::size_t k = 0; k < times->size(); ++k) (*times)[k] *= stretch2[k];
+}
+
+void PathBasedPlanner::StretchTimes(const TrajectoryCheck& check,
+                                    std::vector<double>* times) const {
+  const double ratio =
+      std::max(check.max_speed / config_.v_max, std::sqrt(check.max_acc / config_.a_max));
+  const double s = std::clamp(1.02 * ratio, kMinStretch, kMaxStretch);
+  for (double& t : *times) t *= s;
 }
 
 }  // namespace

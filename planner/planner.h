@@ -7,16 +7,12 @@
 
 #include <Eigen/Core>
 
+#include "planner/plan_status.h"
 #include "planner/planner_config.h"
 #include "planner/planning_map.h"
 #include "planner/trajectory.h"
 
 namespace quadloop::planner {
-
-enum class PlanStatus { kSuccess, kInvalidStart, kInvalidGoal, kNoPath, kBudgetExhausted };
-
-/// "success", "invalid_start", "invalid_goal", "no_path", "budget_exhausted".
-const char* ToString(PlanStatus status);
 
 /// One planning query, world frame.
 struct PlanRequest {

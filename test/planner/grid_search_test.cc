@@ -86,7 +86,7 @@ TEST(GridSearchTest, AStarIsOptimalAgainstBruteForce) {
         const GridPath path = GridAStarCells(map, s, t, options);
         const double truth = d[g.Index(t)];
         if (!std::isfinite(truth)) {
-          EXPECT_EQ(path.status, GridSearchStatus::kNoPath);
+          EXPECT_EQ(path.status, PlanStatus::kNoPath);
           ++unsolvable;
           continue;
         }
@@ -121,16 +121,16 @@ TEST(GridSearchTest, InvalidEndsAndBudget) {
   OccupancyGrid g(2, Eigen::Vector3d::Zero(), Eigen::Vector3i(50, 50, 1), 0.1);
   for (int y = 0; y < 50; ++y) g.Set(Eigen::Vector3i(25, y, 0), kOccupied);  // full wall
   const PlanningMap map = BuildPlanningMap(g, 0.1, false);
-  EXPECT_EQ(GridAStar(map, {2.55, 1, 0}, {4, 4, 0}).status, GridSearchStatus::kInvalidStart);
-  EXPECT_EQ(GridAStar(map, {-1, 1, 0}, {4, 4, 0}).status, GridSearchStatus::kInvalidStart);
-  EXPECT_EQ(GridAStar(map, {1, 1, 0}, {2.45, 4, 0}).status, GridSearchStatus::kInvalidGoal);
+  EXPECT_EQ(GridAStar(map, {2.55, 1, 0}, {4, 4, 0}).status, PlanStatus::kInvalidStart);
+  EXPECT_EQ(GridAStar(map, {-1, 1, 0}, {4, 4, 0}).status, PlanStatus::kInvalidStart);
+  EXPECT_EQ(GridAStar(map, {1, 1, 0}, {2.45, 4, 0}).status, PlanStatus::kInvalidGoal);
   const GridPath blocked = GridAStar(map, {1, 1, 0}, {4, 4, 0});
-  EXPECT_EQ(blocked.status, GridSearchStatus::kNoPath);
+  EXPECT_EQ(blocked.status, PlanStatus::kNoPath);
   EXPECT_EQ(blocked.expanded, 24 * 50);  // every free cell left of the inflated wall
   GridSearchOptions budget;
   budget.max_expansions = 10;
   const GridPath cut = GridAStar(map, {1, 1, 0}, {2, 4, 0}, budget);
-  EXPECT_EQ(cut.status, GridSearchStatus::kBudgetExhausted);
+  EXPECT_EQ(cut.status, PlanStatus::kBudgetExhausted);
   EXPECT_EQ(cut.expanded, 10);
   EXPECT_THROW(EffectiveConnectivity(5, 2), std::invalid_argument);
   EXPECT_EQ(EffectiveConnectivity(26, 2), 8);
