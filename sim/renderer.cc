@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/chase_camera.h"
 #include "sim/errors.h"
 #include "sim/render_context.h"
 #include "sim/simulator.h"
@@ -274,6 +275,9 @@ Renderer::Renderer(const Simulator& sim, const RenderConfig& config)
                     std::to_string(config_.width) + ": allowed a multiple of 4");
   }
   r.viewport = {0, 0, config_.width, config_.height};
+  if (config_.camera == "chase") {
+    chase_ = std::make_unique<ChaseCamera>(sim, config_.chase_distance, config_.chase_height);
+  }
   r.readback.resize(static_cast<std::size_t>(config_.width) * config_.height * 3);
 }
 
@@ -293,13 +297,18 @@ void Renderer::UpdateCamera() {
   cam.trackbodyid = -1;
   if (config_.camera == "chase") {
     const int b = sim_.vehicle_body();
-    const mjtNum* p = d->xpos + 3 * b;
-    const mjtNum* R = d->xmat + 9 * b;
-    const double yaw = std::atan2(R[3], R[0]);  // heading of body x in the world x-y plane
-    for (int i = 0; i < 3; ++i) cam.lookat[i] = p[i];
-    cam.distance = std::hypot(config_.chase_distance, config_.chase_height);
-    cam.azimuth = yaw * kRadToDeg;
-    cam.elevation = -std::atan2(config_.chase_height, config_.chase_distance) * kRadToDeg;
+    ChasePose pose;
+    pose.time_s = d->time;
+    pose.p_W = Eigen::Vector3d(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
+    pose.R_WB = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * b);
+    const controller::VehicleState state = sim_.TrueState();
+    pose.v_W = state.v_W;
+    pose.yaw_rate = (state.q_WB * state.w_B).z();
+    const ChasePlacement c = chase_->Update(pose);
+    for (int i = 0; i < 3; ++i) cam.lookat[i] = c.lookat_W[i];
+    cam.distance = c.distance_m;
+    cam.azimuth = c.azimuth_rad * kRadToDeg;
+    cam.elevation = c.elevation_rad * kRadToDeg;
   } else if (config_.camera == "top") {
     Eigen::Vector3d lo = config_.top_view_min, hi = config_.top_view_max;
     if (lo == hi) {
@@ -502,6 +511,11 @@ void Renderer::ReadFrame(Frame* frame) {
 void Renderer::Render(const RenderOverlay& overlay, Frame* frame) {
   Draw(overlay);
   ReadFrame(frame);
+}
+
+Eigen::Vector3d Renderer::CameraPosition() const {
+  const mjvGLCamera& c = impl_->drawn_camera;
+  return Eigen::Vector3d(c.pos[0], c.pos[1], c.pos[2]);
 }
 
 std::optional<Eigen::Vector2d> Renderer::Project(const Eigen::Vector3d& p_W) const {

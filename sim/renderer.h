@@ -9,7 +9,8 @@
 //
 // Cameras (RenderConfig::camera):
 //   chase  behind the vehicle along its heading, chase_distance back and chase_height up,
-//          looking at the vehicle
+//          looking at the vehicle; moved in along the line of sight, smoothly in sim time, while
+//          a world geom would hide the vehicle (sim/chase_camera.h)
 //   top    straight down on the top-view box (top_view_min/max, default the world's fly-away
 //          box), x to the right and y up in the image
 //   fixed  from fixed_pos looking at fixed_lookat
@@ -35,6 +36,7 @@ namespace quadloop::sim {
 
 class Simulator;
 class RenderContext;
+class ChaseCamera;
 
 /// What to draw on top of the world, world frame, m. Empty members draw nothing.
 struct RenderOverlay {
@@ -81,6 +83,8 @@ class Renderer {
   /// Pixel (column, row from the top, continuous: pixel centres at +0.5) where the world point
   /// p_W appears in the last drawn image; nullopt if it is behind the camera.
   std::optional<Eigen::Vector2d> Project(const Eigen::Vector3d& p_W) const;
+  /// Position of the camera of the last drawn image, world, m.
+  Eigen::Vector3d CameraPosition() const;
 
   const RenderConfig& config() const { return config_; }
   const RenderContext& context() const { return *context_; }
@@ -101,6 +105,7 @@ class Renderer {
   RenderConfig config_;
   std::unique_ptr<RenderContext> context_;
   std::unique_ptr<Impl> impl_;
+  std::unique_ptr<ChaseCamera> chase_;  // camera == "chase" only
   RenderTiming timing_;
   int overlay_geoms_ = 0;
   int overlay_dropped_ = 0;
