@@ -64,8 +64,8 @@ ChaseCamera::ChaseCamera(const Simulator& sim, double chase_distance, double cha
          p_W);
     add(c_B);
     const int type = m->geom_type[g];
-    const bool round = type == mjGEOM_SPHERE || type == mjGEOM_CYLINDER ||
-                       type == mjGEOM_CAPSULE || type == mjGEOM_ELLIPSOID;
+    const bool round = type == mjGEOM_SPHERE || type == mjGEOM_CYLINDER || type == mjGEOM_CAPSULE ||
+                       type == mjGEOM_ELLIPSOID;
     const Eigen::Vector3d radial(c_B.x(), c_B.y(), 0.0);
     if (round && radial.norm() > 0.05) add(c_B + radial.normalized() * m->geom_size[3 * g]);
   }

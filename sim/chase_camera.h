@@ -13,8 +13,9 @@
 //   look-ahead   the same for the pose extrapolated kLookAhead seconds ahead (velocity, yaw
 //                rate), so the camera starts moving in before a pillar crosses the line of sight;
 //   smoothing    in sim time: in towards the clear distance with time constant kTimeConstantIn
-//                but at most kSpeedIn m/s, out at kSpeedOut m/s, and never beyond the distance clear now, so no drawn frame
-//                is blocked. The camera is never nearer than kMinDistance.
+//                but at most kSpeedIn m/s, out at kSpeedOut m/s, and never beyond the distance
+//                clear now, so no drawn frame is blocked (unless even kMinDistance, the nearest
+//                the camera comes, is).
 // Unobstructed, the placement is exactly the wanted one. The state depends only on the sequence
 // of (time, pose) given to Update, hence only on the flight; a step back in time or a gap longer
 // than kMaxGap restarts the smoothing (e.g. a Simulator::Reset between frames).
@@ -31,9 +32,9 @@ class WorldGeometry;
 /// A placement of MuJoCo's free camera, world frame.
 struct ChasePlacement {
   Eigen::Vector3d lookat_W{Eigen::Vector3d::Zero()};  // m, the point looked at (vehicle origin)
-  double azimuth_rad = 0.0;    // heading of the line of sight in the x-y plane, rad
-  double elevation_rad = 0.0;  // of the line of sight, rad (negative: looking down)
-  double distance_m = 0.0;     // from the camera to lookat_W, m
+  double azimuth_rad = 0.0;        // heading of the line of sight in the x-y plane, rad
+  double elevation_rad = 0.0;      // of the line of sight, rad (negative: looking down)
+  double distance_m = 0.0;         // from the camera to lookat_W, m
   double wanted_distance_m = 0.0;  // hypot(chase_distance, chase_height), m
   /// Camera position, world, m.
   Eigen::Vector3d position_W() const;
@@ -41,27 +42,28 @@ struct ChasePlacement {
 
 /// The vehicle's pose for the chase camera, world frame.
 struct ChasePose {
-  double time_s = 0.0;                                    // sim time, s
-  Eigen::Vector3d p_W{Eigen::Vector3d::Zero()};           // vehicle body origin, m
-  Eigen::Matrix3d R_WB{Eigen::Matrix3d::Identity()};      // body-to-world rotation
-  Eigen::Vector3d v_W{Eigen::Vector3d::Zero()};           // velocity, m/s
-  double yaw_rate = 0.0;                                  // rad/s, about world z
+  double time_s = 0.0;                                // sim time, s
+  Eigen::Vector3d p_W{Eigen::Vector3d::Zero()};       // vehicle body origin, m
+  Eigen::Matrix3d R_WB{Eigen::Matrix3d::Identity()};  // body-to-world rotation
+  Eigen::Vector3d v_W{Eigen::Vector3d::Zero()};       // velocity, m/s
+  double yaw_rate = 0.0;                              // rad/s, about world z
 };
 
 class ChaseCamera {
  public:
-  static constexpr double kNearMargin = 0.2;       // m, cone radius at the camera
-  static constexpr double kMinDistance = 0.8;      // m, nearest camera distance
-  static constexpr double kLookAhead = 0.5;        // s, pose extrapolation horizon
-  static constexpr int kLookAheadSteps = 5;        // extrapolated poses within it
-  static constexpr double kTimeConstantIn = 0.1;   // s, moving in ...
-  static constexpr double kSpeedIn = 6.0;          // m/s, ... at most this fast
-  static constexpr double kSpeedOut = 1.0;         // m/s, moving back out
-  static constexpr double kMaxGap = 0.5;           // s, longer gaps restart the smoothing
+  static constexpr double kNearMargin = 0.2;      // m, cone radius at the camera
+  static constexpr double kMinDistance = 0.8;     // m, nearest camera distance
+  static constexpr double kLookAhead = 0.5;       // s, pose extrapolation horizon
+  static constexpr int kLookAheadSteps = 5;       // extrapolated poses within it
+  static constexpr double kTimeConstantIn = 0.1;  // s, moving in ...
+  static constexpr double kSpeedIn = 6.0;         // m/s, ... at most this fast
+  static constexpr double kSpeedOut = 1.0;        // m/s, moving back out
+  static constexpr double kMaxGap = 0.5;          // s, longer gaps restart the smoothing
 
   /// The world of `sim` (all geoms but the vehicle's) and the vehicle's sample points, from the
   /// sim's current state. chase_distance > 0, chase_height: RenderConfig's, m. `occlusion`
-  /// false: always the wanted placement (for comparison).
+  /// false: always the wanted placement (for comparison). Throws WorldGeometry's WorldError if a
+  /// world geom is not static.
   ChaseCamera(const Simulator& sim, double chase_distance, double chase_height,
               bool occlusion = true);
   ~ChaseCamera();

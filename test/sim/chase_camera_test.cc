@@ -94,7 +94,8 @@ TEST(ChaseCameraTest, MovesInFrontOfAWallSmoothlyAndBackOut) {
     EXPECT_GE(c.distance_m - last, -ChaseCamera::kSpeedIn / 30.0 - 1e-12) << "t " << t;
     EXPECT_LE(c.distance_m, camera.ClearDistance(pose)) << "t " << t;
     // The wanted camera is 3 m behind: it would touch the wall (x = 0.2) at p.x = 3.2 + margin.
-    if (pose.p_W.x() > 3.2 + ChaseCamera::kNearMargin && c.distance_m < wanted) moved_in_early = true;
+    if (pose.p_W.x() > 3.2 + ChaseCamera::kNearMargin && c.distance_m < wanted)
+      moved_in_early = true;
     last = c.distance_m;
   }
   EXPECT_TRUE(moved_in_early);

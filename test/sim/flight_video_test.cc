@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -74,8 +73,8 @@ std::string PaintedVehicle(const std::filesystem::path& dir) {
   std::ifstream in(std::string(QUADLOOP_SOURCE_DIR) + "/models/pelican.xml");
   std::stringstream text;
   text << in.rdbuf();
-  const std::string painted = std::regex_replace(
-      text.str(), std::regex("rgba=\"[^\"]*\""), std::string("rgba=\"") + kVehicleRgba + "\"");
+  const std::string painted = std::regex_replace(text.str(), std::regex("rgba=\"[^\"]*\""),
+                                                 std::string("rgba=\"") + kVehicleRgba + "\"");
   EXPECT_NE(painted, text.str());
   return test::WriteFile(dir / "pelican_violet.xml", painted);
 }
@@ -111,12 +110,13 @@ VehicleMask CountVehiclePixels(const Frame& f, const Renderer& renderer, const E
   return m;
 }
 
-// The default corridor flight rendered every 1/fps of sim time as FlightVideo does, with the
-// lidar hits and the text panel. FlightVideo's other overlays are drawn through and around the
-// vehicle (paths, funnel, goal marker), tint it, and are not obstacles of the camera: left out.
 // Vehicle pixels that make a frame count as showing the vehicle: the opaque hull alone is about
 // 1300 px from the wanted camera distance at 320x240.
 constexpr int kVisiblePixels = 100;
+
+// The default corridor flight rendered every 1/fps of sim time as FlightVideo does, with the
+// lidar hits and the text panel. FlightVideo's other overlays are drawn through and around the
+// vehicle (paths, funnel, goal marker), tint it, and are not obstacles of the camera: left out.
 
 TEST(FlightVideoTest, ChaseCameraKeepsTheVehicleInViewOverTheCorridor) {
   const auto dir = test::TempDir("chase_camera");
@@ -152,15 +152,13 @@ TEST(FlightVideoTest, ChaseCameraKeepsTheVehicleInViewOverTheCorridor) {
     const double distance = (renderer.CameraPosition() - p).norm();
     if (last_distance >= 0.0) max_step_m = std::max(max_step_m, std::abs(distance - last_distance));
     last_distance = distance;
-    if (std::getenv("QUADLOOP_TEST_DUMP") != nullptr)
-      std::printf("frame %d t %.3f inside %d outside %d distance %.3f\n", frames - 1,
-                  l.simulator().time(), m.inside, m.outside, distance);
   };
   const FlightSummary summary = loop.Run();
   const double fraction = static_cast<double>(visible) / frames;
-  std::printf("chase camera: vehicle visible in %d of %d frames (%.4f); mask pixels inside %ld, "
-              "outside %ld; largest distance change per frame %.3f m\n",
-              visible, frames, fraction, inside, outside, max_step_m);
+  std::printf(
+      "chase camera: vehicle visible in %d of %d frames (%.4f); mask pixels inside %ld, "
+      "outside %ld; largest distance change per frame %.3f m\n",
+      visible, frames, fraction, inside, outside, max_step_m);
   EXPECT_EQ(summary.outcome, Outcome::kGoal);
   EXPECT_GT(frames, 300);
   EXPECT_GE(fraction, 0.99);
