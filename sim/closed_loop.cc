@@ -10,6 +10,7 @@
 
 #include "controller/funnel.h"
 #include "planner/planning_map.h"
+#include "sim/config.h"
 #include "sim/lidar.h"
 #include "sim/errors.h"
 #include "sim/seed.h"
@@ -50,7 +51,27 @@ planner::Trajectory Hold(const Eigen::Vector3d& p, double yaw) {
   return t;
 }
 
+// What `sim` took from the world or defaulted, written into the scenario it was built from.
+void RecordResolved(const Simulator& sim, ScenarioConfig* config) {
+  config->model = ResolveDataPath(config->model, "model");
+  config->world = ResolveDataPath(config->world, "world");
+  config->mission.start = sim.mission_start();
+  config->mission.goal = sim.mission_goal();
+  if (!config->IsGiven("mission.start_velocity")) {
+    config->mission.start_velocity = Eigen::Vector3d::Zero();
+  }
+  config->given.insert({"model", "world", "mission.start", "mission.goal",
+                        "mission.start_velocity"});
+}
+
 }  // namespace
+
+ScenarioConfig ResolveScenario(const ScenarioConfig& config) {
+  ScenarioConfig resolved = config;
+  const Simulator sim(config);
+  RecordResolved(sim, &resolved);
+  return resolved;
+}
 
 planner::Trajectory MakeBrakingTrajectory(const planner::TrajectorySample& s, double a_max) {
   const double speed = s.v.cwiseAbs().maxCoeff();
@@ -81,6 +102,7 @@ void AppendTrajectory(planner::Trajectory* head, const planner::Trajectory& tail
 ClosedLoop::ClosedLoop(const ScenarioConfig& config, LoopParts parts)
     : config_(config), parts_(parts) {
   sim_ = std::make_unique<Simulator>(config_);
+  RecordResolved(*sim_, &config_);
   goal_ = sim_->mission_goal();
   const Eigen::Vector3d start = sim_->mission_start();
   if (config_.loop.planning_dim == 2) {
@@ -273,8 +295,8 @@ void ClosedLoop::Replan(FlightSummary* summary,
   planner::PlanResult result = planner_->Plan(req, map);
   const double wall_ms = Ms(Clock::now() - t_begin);
   summary->replans++;
-  summary->planning_ms_mean += wall_ms;  // divided at the end
-  summary->planning_ms_max = std::max(summary->planning_ms_max, wall_ms);
+  summary->timing.planning_ms_mean += wall_ms;  // divided at the end
+  summary->timing.planning_ms_max = std::max(summary->timing.planning_ms_max, wall_ms);
   rec.planning_ms = wall_ms;
   rec.status = planner::ToString(result.status);
   rec.expanded = result.expanded;
@@ -284,7 +306,7 @@ void ClosedLoop::Replan(FlightSummary* summary,
   last_status_ = rec.status;
 
   const double latency_s = config_.loop.latency_periods * period;
-  if (wall_ms / 1000.0 > latency_s) summary->deadline_overruns++;
+  if (wall_ms / 1000.0 > latency_s) summary->timing.deadline_overruns++;
   bool usable = static_cast<bool>(result) && !result.trajectory.empty();
   if (usable && config_.loop.charge_measured_latency && t_c + wall_ms / 1000.0 > t_s) {
     usable = false;
@@ -432,11 +454,12 @@ FlightSummary ClosedLoop::Run(const std::function<void(const LogRow&)>& on_row,
   summary.outcome = sim_->outcome();
   summary.outcome_detail = sim_->outcome_detail();
   summary.sim_time_s = sim_->time();
-  summary.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_begin).count();
-  summary.real_time_factor = summary.sim_time_s / std::max(1e-9, summary.wall_time_s);
+  summary.timing.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_begin).count();
+  summary.timing.real_time_factor =
+      summary.sim_time_s / std::max(1e-9, summary.timing.wall_time_s);
   summary.tracking_error_rms_m = std::sqrt(err_sq / std::max(1L, control_steps));
   summary.funnel_bound_m = funnel_bound_.norm();
-  if (summary.replans > 0) summary.planning_ms_mean /= summary.replans;
+  if (summary.replans > 0) summary.timing.planning_ms_mean /= summary.replans;
   if (!parts_.clearance) summary.min_clearance_m = summary.min_ref_clearance_m = 0.0;
   return summary;
 }

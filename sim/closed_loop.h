@@ -41,7 +41,7 @@ class WorldGeometry;
 struct PlanRecord {
   double time = 0.0;              // s, cycle start t_c
   std::string status;             // planner::ToString, or "dropped_late"
-  double planning_ms = 0.0;       // wall time of Plan()
+  double planning_ms = 0.0;       // wall time of Plan() (measured: timing.csv, not plans.csv)
   std::int64_t expanded = 0;
   double cost = 0.0;
   double collision_cost = 0.0;
@@ -62,13 +62,23 @@ struct LogRow {
   Eigen::Vector4d thrust_N{Eigen::Vector4d::Zero()};
 };
 
+/// What the machine measured during a flight (wall time): differs between two runs of the same
+/// flight, so it is kept apart (the `timing` object of summary.json and of a trial line) and
+/// left out of every determinism comparison. The flight itself depends on it only with
+/// loop.charge_measured_latency.
+struct FlightTiming {
+  double wall_time_s = 0.0;
+  double real_time_factor = 0.0;       // sim time / wall time
+  double planning_ms_mean = 0.0;       // wall time of Planner::Plan, mean over re-plans
+  double planning_ms_max = 0.0;
+  int deadline_overruns = 0;           // re-plans whose wall time exceeded the charged latency
+};
+
 /// The summary of one flight (summary.json, and one line of a Monte Carlo batch).
 struct FlightSummary {
   Outcome outcome = Outcome::kRunning;
   std::string outcome_detail;
   double sim_time_s = 0.0;
-  double wall_time_s = 0.0;
-  double real_time_factor = 0.0;
   double path_length_m = 0.0;
   double min_clearance_m = 0.0;        // vehicle centre to obstacles, min over the flight
   double min_ref_clearance_m = 0.0;    // reference to obstacles, min over the flight
@@ -79,13 +89,11 @@ struct FlightSummary {
   int plan_failures = 0;
   int keeps = 0;                       // failures that kept the current trajectory
   int brakes = 0;                      // failures that switched to braking
-  int deadline_overruns = 0;
   int switches = 0;                    // trajectories that took over
   double switch_jump_p_max_m = 0.0;    // largest reference position jump at a switch
   double switch_jump_v_max_mps = 0.0;  // largest reference velocity jump at a switch
-  double planning_ms_mean = 0.0;
-  double planning_ms_max = 0.0;
   std::uint64_t seed = 0;
+  FlightTiming timing;                 // measured, not part of the flight
 };
 
 /// Which parts run (for `quadloop bench sim`): the full loop by default.
@@ -111,6 +119,7 @@ class ClosedLoop {
   std::function<void(const ClosedLoop&)> on_step;
 
   const Simulator& simulator() const { return *sim_; }
+  /// The effective scenario of this flight (ResolveScenario of the one given).
   const ScenarioConfig& config() const { return config_; }
   const planner::LocalMap& map() const { return *map_; }
   const planner::Trajectory& trajectory() const { return active_.traj; }
@@ -160,6 +169,14 @@ class ClosedLoop {
   Eigen::Vector3d goal_{Eigen::Vector3d::Zero()};
   double a_brake_ = 1.0;
 };
+
+/// The effective scenario of `config`, with nothing left to the world or the working directory:
+/// mission.start, mission.goal and mission.start_velocity as the flight uses them (the world's
+/// quadloop_start/quadloop_goal numerics where the scenario does not give them), model and world
+/// as the absolute paths that were loaded. Flying the result flies the same flight, and so does
+/// flying it again from its YAML record (ScenarioToYaml). Loads the model and the world: throws
+/// WorldError or ConfigError as Simulator does.
+ScenarioConfig ResolveScenario(const ScenarioConfig& config);
 
 /// A trajectory from `s` (position, velocity, acceleration) to rest within acceleration a_max,
 /// stopping about where constant deceleration would; one quintic per axis.

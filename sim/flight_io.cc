@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include "sim/config.h"
 #include "sim/errors.h"
 
 namespace quadloop::sim {
@@ -24,8 +25,6 @@ nlohmann::ordered_json SummaryToJson(const FlightSummary& s) {
   j["outcome"] = ToString(s.outcome);
   j["outcome_detail"] = s.outcome_detail;
   j["sim_time_s"] = s.sim_time_s;
-  j["wall_time_s"] = s.wall_time_s;
-  j["real_time_factor"] = s.real_time_factor;
   j["path_length_m"] = s.path_length_m;
   j["min_clearance_m"] = s.min_clearance_m;
   j["min_ref_clearance_m"] = s.min_ref_clearance_m;
@@ -36,14 +35,74 @@ nlohmann::ordered_json SummaryToJson(const FlightSummary& s) {
   j["plan_failures"] = s.plan_failures;
   j["plan_keeps"] = s.keeps;
   j["plan_brakes"] = s.brakes;
-  j["deadline_overruns"] = s.deadline_overruns;
   j["switches"] = s.switches;
   j["switch_jump_p_max_m"] = s.switch_jump_p_max_m;
   j["switch_jump_v_max_mps"] = s.switch_jump_v_max_mps;
-  j["planning_ms_mean"] = s.planning_ms_mean;
-  j["planning_ms_max"] = s.planning_ms_max;
   j["seed"] = s.seed;
+  nlohmann::ordered_json& t = j[kTimingKey];
+  t["wall_time_s"] = s.timing.wall_time_s;
+  t["real_time_factor"] = s.timing.real_time_factor;
+  t["planning_ms_mean"] = s.timing.planning_ms_mean;
+  t["planning_ms_max"] = s.timing.planning_ms_max;
+  t["deadline_overruns"] = s.timing.deadline_overruns;
   return j;
+}
+
+nlohmann::json WithoutTiming(nlohmann::json record) {
+  record.erase(kTimingKey);
+  return record;
+}
+
+namespace {
+
+// A JSON value in YAML flow style: JSON's own number and string forms (nlohmann writes doubles
+// in a form that reads back to the same double; JSON string escapes are YAML's too).
+std::string YamlFlow(const nlohmann::ordered_json& v) {
+  if (v.is_array()) {
+    std::string out = "[";
+    for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + YamlFlow(v[i]);
+    return out + "]";
+  }
+  if (v.is_object()) {
+    std::string out = "{";
+    bool first = true;
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      out += (first ? "" : ", ") + it.key() + ": " + YamlFlow(it.value());
+      first = false;
+    }
+    return out + "}";
+  }
+  return v.dump();
+}
+
+// Block mappings for the sections, flow style for values.
+void EmitYaml(const nlohmann::ordered_json& obj, int indent, std::string* out) {
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    out->append(static_cast<size_t>(indent), ' ');
+    *out += it.key() + ":";
+    if (it->is_object() && !it->empty()) {
+      *out += "\n";
+      EmitYaml(it.value(), indent + 2, out);
+    } else {
+      *out += " " + YamlFlow(it.value()) + "\n";
+    }
+  }
+}
+
+}  // namespace
+
+std::string ScenarioToYaml(const ScenarioConfig& config, const std::string& comment) {
+  std::string out;
+  size_t pos = 0;
+  while (!comment.empty() && pos <= comment.size()) {
+    const size_t nl = comment.find('\n', pos);
+    out += "# " + comment.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos) +
+           "\n";
+    if (nl == std::string::npos) break;
+    pos = nl + 1;
+  }
+  EmitYaml(ScenarioToJson(config), 0, &out);
+  return out;
 }
 
 LogWriter::LogWriter(const std::string& path) : f_(Open(path)) {
@@ -77,8 +136,8 @@ void LogWriter::Write(const LogRow& r) {
 
 PlanWriter::PlanWriter(const std::string& path) : f_(Open(path)) {
   std::fprintf(f_,
-               "time,status,action,planning_ms,expanded,cost,collision_cost,min_clearance_m,"
-               "target_x,target_y,target_z\n");
+               "time,status,action,expanded,cost,collision_cost,min_clearance_m,target_x,target_y,"
+               "target_z\n");
 }
 
 PlanWriter::~PlanWriter() {
@@ -86,10 +145,22 @@ PlanWriter::~PlanWriter() {
 }
 
 void PlanWriter::Write(const PlanRecord& r) {
-  std::fprintf(f_, "%.4f,%s,%s,%.4f,%lld,%.6g,%.6g,%.4f,%.3f,%.3f,%.3f\n", r.time,
-               r.status.c_str(), r.action.c_str(), r.planning_ms,
-               static_cast<long long>(r.expanded), r.cost, r.collision_cost, r.min_clearance_m,
-               r.target.x(), r.target.y(), r.target.z());
+  std::fprintf(f_, "%.4f,%s,%s,%lld,%.6g,%.6g,%.4f,%.3f,%.3f,%.3f\n", r.time, r.status.c_str(),
+               r.action.c_str(), static_cast<long long>(r.expanded), r.cost, r.collision_cost,
+               r.min_clearance_m, r.target.x(), r.target.y(), r.target.z());
+  std::fflush(f_);
+}
+
+TimingWriter::TimingWriter(const std::string& path) : f_(Open(path)) {
+  std::fprintf(f_, "plan,time,planning_ms\n");
+}
+
+TimingWriter::~TimingWriter() {
+  if (f_) std::fclose(f_);
+}
+
+void TimingWriter::Write(const PlanRecord& r) {
+  std::fprintf(f_, "%ld,%.4f,%.4f\n", rows_++, r.time, r.planning_ms);
   std::fflush(f_);
 }
 

@@ -120,6 +120,11 @@ ojson SweepRecord(const SweepConfig& sweep, const std::string& sweep_source,
     e["level"] = c.level_name;
     e["config_hash"] = c.config_hash;
     e["config"] = ScenarioToJson(c.config);
+    if (c.resolve_error.empty()) {
+      e["scenario_record"] = "cells/" + c.variant_name + "/" + c.level_name + "/scenario.yaml";
+    } else {
+      e["resolve_error"] = c.resolve_error;
+    }
     all += c.config_hash;
     cj.push_back(std::move(e));
   }
@@ -244,6 +249,25 @@ std::mutex& ConstructionMutex() {
   return m;
 }
 
+// cells/<variant>/<level>/scenario.yaml of every cell whose scenario resolved.
+void WriteCellRecords(const std::string& dir, const SweepConfig& sweep,
+                      const std::vector<SweepCell>& cells) {
+  for (const SweepCell& c : cells) {
+    if (!c.resolve_error.empty()) continue;
+    const std::string path = CellScenarioPath(dir, c);
+    std::error_code ec;
+    fs::create_directories(fs::path(path).parent_path(), ec);
+    if (ec) throw UserError(path + ": cannot create its directory: " + ec.message());
+    ScenarioConfig record = c.config;
+    record.seed = DeriveSeed(sweep.seed, 0);
+    WriteFileAtomic(path, ScenarioToYaml(
+        record, "Effective scenario of Monte Carlo cell variant " + c.variant_name + " x level " +
+                    c.level_name + " (every key resolved), with the seed of trial 0.\n"
+                    "Trial k: quadloop run --config " + path + " --seed <seed of its "
+                    "trials.jsonl line>"));
+  }
+}
+
 }  // namespace
 
 void SweepAxisEntry::Validate() const {
@@ -326,6 +350,12 @@ std::vector<SweepCell> ResolveCells(const SweepConfig& sweep,
                           ": " + e.what());
       }
       c.config_hash = CellHash(c.config);
+      // The record is the effective scenario; a world that does not load fails its trials.
+      try {
+        c.config = ResolveScenario(c.config);
+      } catch (const UserError& e) {
+        c.resolve_error = e.what();
+      }
       cells.push_back(std::move(c));
     }
   }
@@ -350,10 +380,8 @@ TrialId TrialOf(const SweepConfig& sweep, std::int64_t index) {
   return id;
 }
 
-const std::vector<std::string>& WallClockKeys() {
-  static const std::vector<std::string> keys = {"wall_time_s", "real_time_factor",
-                                                "planning_ms_mean", "planning_ms_max"};
-  return keys;
+std::string CellScenarioPath(const std::string& dir, const SweepCell& cell) {
+  return dir + "/cells/" + cell.variant_name + "/" + cell.level_name + "/scenario.yaml";
 }
 
 ojson RunTrial(const SweepConfig& sweep, const SweepCell& cell, const TrialId& id) {
@@ -504,6 +532,7 @@ MonteCarloStats RunMonteCarlo(const SweepConfig& sweep_in, const std::string& sw
     std::ofstream(trials_path, std::ios::trunc);  // empty
     WriteFileAtomic(sweep_path, record.dump(2) + "\n");
   }
+  WriteCellRecords(dir, sweep, cells);
 
   std::vector<std::int64_t> pending;
   MonteCarloStats stats;
@@ -643,6 +672,15 @@ std::int64_t MergeMonteCarlo(const std::vector<std::string>& dirs, const std::st
   }
   WriteFileAtomic(out_dir + "/trials.jsonl", text);
   WriteFileAtomic(out_dir + "/sweep.json", record.dump(2) + "\n");
+  // The cells' scenario records (the same in every shard of one sweep): from the first input
+  // that has them (batches of earlier versions have none).
+  for (const std::string& d : dirs) {
+    if (!fs::is_directory(d + "/cells")) continue;
+    fs::copy(d + "/cells", out_dir + "/cells",
+             fs::copy_options::recursive | fs::copy_options::overwrite_existing, ec);
+    if (ec) throw UserError(out_dir + "/cells: cannot copy from " + d + ": " + ec.message());
+    break;
+  }
   const std::int64_t total = first["total_trials"].get<std::int64_t>();
   if (missing) *missing = total - static_cast<std::int64_t>(trials.size());
   WriteAggregates(out_dir);

@@ -18,6 +18,14 @@
 //                  killed run loses only the trials in flight; --resume drops a truncated last
 //                  line and runs what is missing).
 //   summary.json, summary.csv, funnels.csv   aggregates, always recomputed from trials.jsonl.
+//   cells/<variant>/<level>/scenario.yaml   each cell's effective scenario (ResolveScenario:
+//                  the world's start and goal, absolute paths, the cell's sets applied) with the
+//                  seed of trial 0; trial k flies it with the `seed` of its trials.jsonl line:
+//                  `quadloop run --config cells/V/L/scenario.yaml --seed S`.
+//
+// A trial line holds what the flight is, plus one `timing` object (wall time, planning wall
+// time, real-time factor, deadline overruns: what the machine measured). Two runs of one trial
+// give the same line apart from `timing` (WithoutTiming), whatever the jobs, shards or load.
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -88,12 +96,15 @@ struct SweepCell {
   int level = 0;
   std::string variant_name;
   std::string level_name;
-  ScenarioConfig config;
-  std::string config_hash;  // 16 hex digits, FNV-1a of the resolved config JSON without seed
+  ScenarioConfig config;     // effective scenario (ResolveScenario), or as composed if that failed
+  std::string config_hash;   // 16 hex digits, FNV-1a of the composed config JSON without seed
+                             // (before ResolveScenario, so batches of earlier versions resume)
+  std::string resolve_error;  // why ResolveScenario failed (its trials record outcome "error")
 };
 
 /// Resolves every cell: base scenario + sweep sets + variant sets + level sets + `cli_sets`
-/// (last wins). Throws ConfigError (the message names the cell) on any bad override.
+/// (last wins), then ResolveScenario (loads each cell's world). Throws ConfigError (the message
+/// names the cell) on any bad override; a world that does not load is left to the trials.
 std::vector<SweepCell> ResolveCells(const SweepConfig& sweep,
                                     const std::vector<std::string>& cli_sets);
 
@@ -119,8 +130,8 @@ struct TrialTrace {
 /// a std::exception becomes outcome "error" with its message).
 nlohmann::ordered_json RunTrial(const SweepConfig& sweep, const SweepCell& cell, const TrialId& id);
 
-/// Keys of a trial record that depend on wall-clock time (differ between identical runs).
-const std::vector<std::string>& WallClockKeys();
+/// Path of cell `cell`'s scenario record in batch directory `dir`.
+std::string CellScenarioPath(const std::string& dir, const SweepCell& cell);
 
 struct MonteCarloOptions {
   std::string out_dir = "out/montecarlo";

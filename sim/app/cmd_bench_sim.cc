@@ -44,10 +44,11 @@ void RegisterBenchSimCommand(CLI::App& bench) {
       sim::ClosedLoop loop(config, p.parts);
       const sim::FlightSummary s = loop.Run();
       out[p.name] = {{"sim_time_s", s.sim_time_s},
-                     {"wall_time_s", s.wall_time_s},
-                     {"real_time_factor", s.real_time_factor},
+                     {"wall_time_s", s.timing.wall_time_s},
+                     {"real_time_factor", s.timing.real_time_factor},
                      {"outcome", sim::ToString(s.outcome)}};
-      std::fprintf(stderr, "bench sim: %-22s %.0fx real time\n", p.name, s.real_time_factor);
+      std::fprintf(stderr, "bench sim: %-22s %.0fx real time\n", p.name,
+                   s.timing.real_time_factor);
     }
     std::cout << out.dump(2) << std::endl;
   });

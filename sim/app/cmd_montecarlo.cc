@@ -19,6 +19,7 @@
 #include "sim/app/commands.h"
 #include "sim/config.h"
 #include "sim/errors.h"
+#include "sim/flight_io.h"
 #include "sim/flight_video.h"
 #include "sim/montecarlo.h"
 
@@ -255,9 +256,8 @@ void RegisterBenchMonteCarloCommand(CLI::App& bench) {
       j["crashes"] = st.crashes;
       j["errors"] = st.errors;
       out["jobs" + std::to_string(jobs)] = j;
-      for (nlohmann::json t : sim::ReadTrials(mc.out_dir)) {
-        for (const std::string& k : sim::WallClockKeys()) t.erase(k);
-        lines[jobs].push_back(t.dump());
+      for (const nlohmann::json& t : sim::ReadTrials(mc.out_dir)) {
+        lines[jobs].push_back(sim::WithoutTiming(t).dump());
       }
       std::sort(lines[jobs].begin(), lines[jobs].end());
     }

@@ -27,8 +27,9 @@ struct RunOptions {
 void RegisterRunCommand(CLI::App& app) {
   auto opts = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "run", "Fly one scenario in closed loop (default: the corridor); write summary.json, "
-             "log.csv, plans.csv to --out");
+      "run", "Fly one scenario in closed loop (default: the corridor); write scenario.yaml (the "
+             "effective scenario: --config it to fly again), summary.json, log.csv, plans.csv, "
+             "timing.csv to --out");
   AddScenarioOptions(cmd, &opts->scenario);
   cmd->add_option("--out", opts->out, "Output directory (created)")->capture_default_str();
   cmd->add_option("--video", opts->video,
@@ -43,6 +44,14 @@ void RegisterRunCommand(CLI::App& app) {
                            ec.message());
     }
     sim::ClosedLoop loop(config);
+    // The effective scenario (world's start and goal, paths, seed), before the flight: a killed
+    // run keeps its record.
+    const sim::ScenarioConfig& flown = loop.config();
+    sim::WriteFileAtomic(
+        opts->out + "/scenario.yaml",
+        sim::ScenarioToYaml(flown, "Effective scenario of the flight in this directory (from " +
+                                       config.source + ", every key resolved).\n"
+                                       "Fly it again: quadloop run --config scenario.yaml"));
     std::unique_ptr<sim::FlightVideo> video;
     if (!opts->video.empty() || !opts->frames.empty()) {
       const auto parent = std::filesystem::path(opts->video).parent_path();
@@ -52,18 +61,21 @@ void RegisterRunCommand(CLI::App& app) {
     }
     sim::LogWriter log(opts->out + "/log.csv");
     sim::PlanWriter plans(opts->out + "/plans.csv");
-    const sim::FlightSummary s =
-        loop.Run([&](const sim::LogRow& r) { log.Write(r); },
-                 [&](const sim::PlanRecord& r) { plans.Write(r); });
+    sim::TimingWriter timing(opts->out + "/timing.csv");
+    const sim::FlightSummary s = loop.Run([&](const sim::LogRow& r) { log.Write(r); },
+                                          [&](const sim::PlanRecord& r) {
+                                            plans.Write(r);
+                                            timing.Write(r);
+                                          });
     if (video) video->Close();
     nlohmann::ordered_json j = sim::SummaryToJson(s);
-    j["config"] = sim::ScenarioToJson(config);
+    j["config"] = sim::ScenarioToJson(flown);
     sim::WriteFileAtomic(opts->out + "/summary.json", j.dump(2) + "\n");
     std::printf(
         "%s after %.2f s (sim) in %.2f s (wall, %.0fx real time): path %.1f m, min clearance "
         "%.2f m, tracking error rms %.3f m max %.3f m (funnel bound %.3f m), %d re-plans, %d "
         "failed -> %s/summary.json\n",
-        sim::ToString(s.outcome), s.sim_time_s, s.wall_time_s, s.real_time_factor,
+        sim::ToString(s.outcome), s.sim_time_s, s.timing.wall_time_s, s.timing.real_time_factor,
         s.path_length_m, s.min_clearance_m, s.tracking_error_rms_m, s.tracking_error_max_m,
         s.funnel_bound_m, s.replans, s.plan_failures, opts->out.c_str());
     if (video) {

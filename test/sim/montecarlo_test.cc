@@ -1,19 +1,25 @@
 // Monte Carlo batches: Wilson interval and quantiles against published values, sweep parsing,
-// trial enumeration, and the reproducibility properties of a batch: identical trials for 1 and
-// 2 jobs, for one run and two merged shards, and for a run killed midway and resumed.
+// trial enumeration, and the reproducibility properties of a batch: identical trials (timing
+// aside) for 1 and 2 jobs, for one run and two merged shards, for a run killed midway and
+// resumed, on a loaded machine, and for a trial re-flown from its cell's scenario record.
 #include "sim/montecarlo.h"
 
 #include <algorithm>
+#include <atomic>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "sim/config.h"
 #include "sim/errors.h"
+#include "sim/flight_io.h"
 #include "test/sim/test_util.h"
 
 namespace quadloop::sim {
@@ -139,13 +145,10 @@ TEST(Sweep, StrictParsingNamesFileKeyValue) {
   }
 }
 
-// Sorted trial lines without the wall-clock fields.
+// Sorted trial lines without their timing object (what the machine measured).
 std::vector<std::string> Canonical(const std::string& dir) {
   std::vector<std::string> out;
-  for (nlohmann::json t : ReadTrials(dir)) {
-    for (const std::string& k : WallClockKeys()) t.erase(k);
-    out.push_back(t.dump());
-  }
+  for (const nlohmann::json& t : ReadTrials(dir)) out.push_back(WithoutTiming(t).dump());
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -189,7 +192,14 @@ TEST_F(Batch, RecordsEveryTrialWithFunnelAndPath) {
     EXPECT_EQ(t["funnel_ref_clearance_min_m"].size(), static_cast<size_t>(kFunnelBins));
     EXPECT_TRUE(t["funnel_tracking_max_m"][0].is_number());  // the start bin is always visited
     EXPECT_GT(t["path_xy"].size(), 5u);
-    for (const std::string& k : WallClockKeys()) EXPECT_TRUE(t.contains(k)) << k;
+    // What the machine measured is in the timing object, and only there.
+    ASSERT_TRUE(t.contains(kTimingKey));
+    for (const char* k : {"wall_time_s", "real_time_factor", "planning_ms_mean", "planning_ms_max",
+                          "deadline_overruns"}) {
+      EXPECT_TRUE(t[kTimingKey].contains(k)) << k;
+      EXPECT_FALSE(t.contains(k)) << k;
+    }
+    EXPECT_GT(t[kTimingKey]["wall_time_s"].get<double>(), 0.0);
     EXPECT_EQ(t["seed"].get<std::uint64_t>(), TrialOf(SmallSweep(3), t["index"]).seed);
   }
   EXPECT_EQ(seen.size(), 6u);
@@ -235,6 +245,49 @@ TEST_F(Batch, MergedShardsEqualOneRun) {
                UserError);
 }
 
+// The record of each cell re-flies its trials: the cell's scenario.yaml plus the trial's seed
+// gives the trial's line (timing aside), through RunTrial and through `quadloop run`.
+TEST_F(Batch, ATrialReFliesFromItsCellRecordAndSeed) {
+  const SweepConfig sweep = SmallSweep(3);
+  const std::string dir = (*root_ / "j1").string();
+  const std::vector<SweepCell> cells = ResolveCells(sweep, {});
+  std::map<std::int64_t, nlohmann::json> recorded;
+  for (const nlohmann::json& t : ReadTrials(dir)) recorded[t["index"].get<std::int64_t>()] = t;
+  // Trial 1 of the second cell: neither the first cell nor the seed the record carries (trial 0's).
+  const TrialId id = TrialOf(sweep, 4);
+  ASSERT_EQ(id.variant, 1);
+  ASSERT_EQ(id.trial, 1);
+  const nlohmann::json& line = recorded.at(id.index);
+  ASSERT_EQ(line["seed"].get<std::uint64_t>(), id.seed);
+  const SweepCell& cell = cells[static_cast<size_t>(id.variant * sweep.levels.size() + id.level)];
+  const std::string record = CellScenarioPath(dir, cell);
+  ASSERT_TRUE(fs::is_regular_file(record)) << record;
+  const ScenarioConfig from_file = LoadScenario(record);
+  EXPECT_NE(from_file.seed, id.seed);
+  EXPECT_EQ(from_file.planner.variant, "search_collision_cost");
+  EXPECT_EQ(from_file.mission.start, Eigen::Vector3d(1, 0, 1.5));  // the corridor's, resolved
+
+  SweepCell from_record = cell;
+  from_record.config = LoadScenario(record, {"seed=" + std::to_string(id.seed)});
+  EXPECT_EQ(WithoutTiming(RunTrial(sweep, from_record, id)), WithoutTiming(line));
+
+  // The command the record's comment gives: its summary equals the trial line's fields.
+  const fs::path out = *root_ / "refly";
+  const test::CommandResult r = test::RunQuadloop(
+      "run --config '" + record + "' --seed " + std::to_string(id.seed) + " --out '" +
+      out.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::ifstream in(out / "summary.json");
+  const nlohmann::json summary = WithoutTiming(nlohmann::json::parse(in));
+  int compared = 0;
+  for (auto it = summary.begin(); it != summary.end(); ++it) {
+    if (it.key() == "config") continue;
+    EXPECT_EQ(it.value(), line[it.key()]) << it.key();
+    ++compared;
+  }
+  EXPECT_GT(compared, 15);
+}
+
 TEST_F(Batch, KilledAndResumedLosesAndDuplicatesNothing) {
   const fs::path dir = *root_ / "resume";
   MonteCarloOptions o = Options(dir, 2);
@@ -276,6 +329,69 @@ TEST_F(Batch, RefusesMismatchedOrExistingBatches) {
                UserError);
 }
 
+// Threads that keep the cores busy while they live: load beside a batch.
+class BusyThreads {
+ public:
+  explicit BusyThreads(int n) {
+    for (int i = 0; i < n; ++i) {
+      threads_.emplace_back([this] {
+        volatile double x = 1.0;
+        while (!stop_.load(std::memory_order_relaxed)) x = x * 1.0000001 + 1e-9;
+      });
+    }
+  }
+  ~BusyThreads() {
+    stop_ = true;
+    for (std::thread& t : threads_) t.join();
+  }
+  BusyThreads(const BusyThreads&) = delete;
+  BusyThreads& operator=(const BusyThreads&) = delete;
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::vector<std::thread> threads_;
+};
+
+// A loaded machine changes what it measures (the timing object), never the flights: 1 job,
+// 2 jobs and two merged shards, all beside 3 spinning threads, give the trials of an unloaded run.
+// The charged latency is 0.17 ms (sim time; it does not change the flights), about the median
+// planning wall time, so the measured deadline overruns vary from run to run.
+TEST(BatchUnderLoad, OneJobTwoJobsAndMergedShardsGiveIdenticalTrials) {
+  SweepConfig sweep = SmallSweep(1);
+  sweep.sets.push_back("loop.latency_periods=0.0005");
+  const fs::path dir = test::TempDir("mc_load");
+  RunMonteCarlo(sweep, "test", Options(dir / "idle", 2));
+  const std::vector<std::string> reference = Canonical((dir / "idle").string());
+  ASSERT_EQ(reference.size(), 2u);
+  {
+    const BusyThreads load(3);
+    RunMonteCarlo(sweep, "test", Options(dir / "j1", 1));
+    RunMonteCarlo(sweep, "test", Options(dir / "j2", 2));
+    for (int k = 1; k <= 2; ++k) {
+      MonteCarloOptions o = Options(dir / ("shard" + std::to_string(k)), 1);
+      o.shard_index = k;
+      o.shard_count = 2;
+      RunMonteCarlo(sweep, "test", o);
+    }
+  }
+  MergeMonteCarlo({(dir / "shard1").string(), (dir / "shard2").string()},
+                  (dir / "merged").string());
+  EXPECT_EQ(Canonical((dir / "j1").string()), reference);
+  EXPECT_EQ(Canonical((dir / "j2").string()), reference);
+  EXPECT_EQ(Canonical((dir / "merged").string()), reference);
+  // The measured part is there (and is what differs): overruns per run, for the log.
+  for (const char* run : {"idle", "j1", "j2", "merged"}) {
+    int overruns = 0;
+    for (const nlohmann::json& t : ReadTrials((dir / run).string())) {
+      overruns += t[kTimingKey]["deadline_overruns"].get<int>();
+    }
+    std::printf("%s: %d deadline overruns\n", run, overruns);
+  }
+  // The merge carries the cells' scenario records.
+  EXPECT_TRUE(fs::is_regular_file(dir / "merged" / "cells" / "cc" / "gusty" / "scenario.yaml"));
+  fs::remove_all(dir);
+}
+
 TEST(MonteCarlo, AFailingTrialIsRecordedAndTheBatchGoesOn) {
   const fs::path dir = test::TempDir("mc_error");
   SweepConfig s = SmallSweep(1);
@@ -295,6 +411,13 @@ TEST(MonteCarlo, AFailingTrialIsRecordedAndTheBatchGoesOn) {
     }
   }
   EXPECT_EQ(errors, 2);
+  // A cell whose world does not load has no scenario record; sweep.json says why.
+  EXPECT_TRUE(fs::is_regular_file(dir / "cells" / "search" / "gusty" / "scenario.yaml"));
+  EXPECT_FALSE(fs::exists(dir / "cells" / "search" / "broken"));
+  std::ifstream sweep_in(dir / "sweep.json");
+  const nlohmann::json sweep_json = nlohmann::json::parse(sweep_in);
+  EXPECT_NE(sweep_json["cells"][1]["resolve_error"].get<std::string>().find("nonexistent"),
+            std::string::npos);
   std::ifstream in(dir / "summary.json");
   const nlohmann::json summary = nlohmann::json::parse(in);
   EXPECT_EQ(summary["cells"][1]["errors"], 1);
