@@ -103,17 +103,31 @@ TEST(ResolveScenario, TakesStartGoalAndPathsFromTheWorld) {
   EXPECT_EQ(ScenarioToJson(ResolveScenario(resolved)).dump(), ScenarioToJson(resolved).dump());
 }
 
-// A short corridor flight in turbulence (so the seed matters) from the world's start toward its
-// goal (so start and goal matter), flown by the real program, then flown again from its
-// scenario.yaml in the run directory and from the repository root.
+// A short flight in turbulence (so the seed matters) through a copy of the corridor, from the
+// world's start toward its goal, flown by the real program; then the world's start and goal
+// numerics change, and the flight is flown again from its scenario.yaml, in the run directory
+// and from the repository root: the record alone fixes the flight.
 TEST(FlightRecord, ScenarioYamlReFliesByteIdentical) {
   const fs::path dir = test::TempDir("flight_record");
   const std::string root = QUADLOOP_SOURCE_DIR;
   const fs::path a = dir / "a", b = dir / "b", c = dir / "c";
+  const fs::path world = dir / "corridor.xml";
+  const std::string world_text = ReadText(fs::path(root) / "worlds" / "corridor.xml");
+  test::WriteFile(world, world_text);
   const test::CommandResult first = RunIn(
-      root, "run --seed 5 --set wind.model=dryden --set wind.preset=light --set "
-            "mission.max_time=6 --out '" + a.string() + "'");
+      root, "run --world '" + world.string() + "' --seed 5 --set wind.model=dryden --set "
+            "wind.preset=light --set mission.max_time=6 --out '" + a.string() + "'");
   ASSERT_EQ(first.status, 0) << first.output;
+  // The world now says other things; the record must not depend on them.
+  std::string moved = world_text;
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"data=\"1 0 1.5\"",
+                                                                     "data=\"2 0.5 1.5\""},
+                                 {"data=\"39 0 1.5\"", "data=\"30 0 1.5\""}}) {
+    const size_t at = moved.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    moved.replace(at, from.size(), to);
+  }
+  test::WriteFile(world, moved);
 
   // The record: the world's start and goal, the seed, an absolute world path.
   const ScenarioConfig record = LoadScenario((a / "scenario.yaml").string());
@@ -122,6 +136,7 @@ TEST(FlightRecord, ScenarioYamlReFliesByteIdentical) {
   EXPECT_EQ(record.seed, 5u);
   EXPECT_EQ(record.wind.model, "dryden");
   EXPECT_EQ(record.mission.max_time, 6.0);
+  EXPECT_TRUE(fs::equivalent(record.world, world)) << record.world;
   EXPECT_TRUE(fs::path(record.world).is_absolute()) << record.world;
   // summary.json's config is the same scenario.
   const nlohmann::ordered_json summary =

@@ -354,11 +354,12 @@ class BusyThreads {
 
 // A loaded machine changes what it measures (the timing object), never the flights: 1 job,
 // 2 jobs and two merged shards, all beside 3 spinning threads, give the trials of an unloaded run.
-// The charged latency is 0.17 ms (sim time; it does not change the flights), about the median
-// planning wall time, so the measured deadline overruns vary from run to run.
+// The charged latency is 17 ms (0.05 periods of sim time; it does not change the flights), inside
+// the spread of planning wall times (0.2 to 700 ms seen here), so the measured deadline overruns
+// vary from run to run.
 TEST(BatchUnderLoad, OneJobTwoJobsAndMergedShardsGiveIdenticalTrials) {
   SweepConfig sweep = SmallSweep(1);
-  sweep.sets.push_back("loop.latency_periods=0.0005");
+  sweep.sets.push_back("loop.latency_periods=0.05");
   const fs::path dir = test::TempDir("mc_load");
   RunMonteCarlo(sweep, "test", Options(dir / "idle", 2));
   const std::vector<std::string> reference = Canonical((dir / "idle").string());
@@ -379,14 +380,17 @@ TEST(BatchUnderLoad, OneJobTwoJobsAndMergedShardsGiveIdenticalTrials) {
   EXPECT_EQ(Canonical((dir / "j1").string()), reference);
   EXPECT_EQ(Canonical((dir / "j2").string()), reference);
   EXPECT_EQ(Canonical((dir / "merged").string()), reference);
-  // The measured part is there (and is what differs): overruns per run, for the log.
+  // The timing objects are there and differ (the comparison above ignored something real).
+  std::set<std::string> timings;
   for (const char* run : {"idle", "j1", "j2", "merged"}) {
     int overruns = 0;
     for (const nlohmann::json& t : ReadTrials((dir / run).string())) {
       overruns += t[kTimingKey]["deadline_overruns"].get<int>();
+      timings.insert(t[kTimingKey].dump());
     }
     std::printf("%s: %d deadline overruns\n", run, overruns);
   }
+  EXPECT_EQ(timings.size(), 4u * reference.size());
   // The merge carries the cells' scenario records.
   EXPECT_TRUE(fs::is_regular_file(dir / "merged" / "cells" / "cc" / "gusty" / "scenario.yaml"));
   fs::remove_all(dir);
