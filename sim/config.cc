@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "sim/config_archive.h"
+#include "sim/montecarlo.h"
 
 namespace quadloop::sim {
 namespace {
@@ -20,14 +21,21 @@ std::string Flow(const YAML::Node& node) {
   return s.empty() ? "(empty)" : s;
 }
 
+// "<file>" or "<file> (--set <key>)" when the key came from a --set.
+std::string Where(const std::string& source, const std::set<std::string>& set_keys,
+                  const std::string& key) {
+  return set_keys.count(key) ? source + " (--set " + key + ")" : source;
+}
+
 std::string Join(const std::vector<std::string>& items) {
   std::string out;
   for (size_t i = 0; i < items.size(); ++i) out += (i ? ", " : "") + items[i];
   return out;
 }
 
-// Strict reader: a key that Serialize does not visit is an error, and so is a value of the wrong
-// type. Records every key path it meets in `given`.
+// The one strict reader of config files (scenarios, sweeps): a key that Serialize does not visit
+// is an error, and so is a value of the wrong type. Records every key path it meets in `given`.
+// Ranges are not checked here but by the struct's Validate() (config::CheckParams).
 class YamlReader {
  public:
   YamlReader(const YAML::Node& map, std::string source, std::string prefix,
@@ -36,7 +44,7 @@ class YamlReader {
         set_keys_(set_keys) {}
 
   template <typename T>
-  void Visit(const char* key, T* field) {
+  void Visit(const char* key, T* field, const config::Param& = {}) {
     visited_.push_back(key);
     const YAML::Node child = map_[key];
     if (!child) return;
@@ -52,18 +60,16 @@ class YamlReader {
       bool known = false;
       for (const std::string& v : visited_) known = known || v == key;
       if (!known) {
-        Fail(prefix_ + key, Flow(kv.second),
-             "unknown key; allowed keys here: " + Join(visited_));
+        Fail(prefix_ + key, Flow(kv.second), "keys here: " + Join(visited_), "unknown key");
       }
     }
   }
 
  private:
   [[noreturn]] void Fail(const std::string& path, const std::string& value,
-                         const std::string& allowed) const {
-    std::string where = source_;
-    if (set_keys_->count(path)) where += " (--set " + path + ")";
-    throw ConfigError(where + ": " + path + ": " + value + ": " + allowed);
+                         const std::string& allowed, const std::string& problem = "") const {
+    throw ConfigError(Where(source_, *set_keys_, path) + ": " +
+                      config::BadValueMessage(path, value, allowed, problem));
   }
 
   void RequireScalar(const YAML::Node& n, const std::string& path, const char* allowed) const {
@@ -71,68 +77,68 @@ class YamlReader {
   }
 
   void Read(const YAML::Node& n, const std::string& path, bool* out) const {
-    RequireScalar(n, path, "allowed true or false");
-    if (!YAML::convert<bool>::decode(n, *out)) Fail(path, Flow(n), "allowed true or false");
+    RequireScalar(n, path, "true or false");
+    if (!YAML::convert<bool>::decode(n, *out)) Fail(path, Flow(n), "true or false");
   }
   void Read(const YAML::Node& n, const std::string& path, int* out) const {
-    RequireScalar(n, path, "allowed an integer");
+    RequireScalar(n, path, "an integer");
     try {
       *out = n.as<int>();
     } catch (const YAML::Exception&) {
-      Fail(path, Flow(n), "allowed an integer");
+      Fail(path, Flow(n), "an integer");
     }
   }
   void Read(const YAML::Node& n, const std::string& path, std::uint64_t* out) const {
-    RequireScalar(n, path, "allowed an integer in [0, 2^64)");
+    RequireScalar(n, path, "an integer in [0, 2^64)");
     const std::string& s = n.Scalar();
     if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) {
-      Fail(path, Flow(n), "allowed an integer in [0, 2^64)");
+      Fail(path, Flow(n), "an integer in [0, 2^64)");
     }
     try {
       *out = std::stoull(s);
     } catch (const std::exception&) {
-      Fail(path, Flow(n), "allowed an integer in [0, 2^64)");
+      Fail(path, Flow(n), "an integer in [0, 2^64)");
     }
   }
   void Read(const YAML::Node& n, const std::string& path, std::int64_t* out) const {
-    RequireScalar(n, path, "allowed an integer");
+    RequireScalar(n, path, "an integer");
     try {
       *out = n.as<std::int64_t>();
     } catch (const YAML::Exception&) {
-      Fail(path, Flow(n), "allowed an integer");
+      Fail(path, Flow(n), "an integer");
     }
   }
   double ReadDouble(const YAML::Node& n, const std::string& path) const {
-    RequireScalar(n, path, "allowed a finite number");
+    RequireScalar(n, path, "a finite number");
     double v = 0.0;
     try {
       v = n.as<double>();
     } catch (const YAML::Exception&) {
-      Fail(path, Flow(n), "allowed a finite number");
+      Fail(path, Flow(n), "a finite number");
     }
-    if (!std::isfinite(v)) Fail(path, Flow(n), "allowed a finite number");
+    if (!std::isfinite(v)) Fail(path, Flow(n), "a finite number");
     return v;
   }
   void Read(const YAML::Node& n, const std::string& path, double* out) const {
     *out = ReadDouble(n, path);
   }
   void Read(const YAML::Node& n, const std::string& path, std::string* out) const {
-    RequireScalar(n, path, "allowed a string");
+    RequireScalar(n, path, "a string");
     *out = n.Scalar();
   }
   void Read(const YAML::Node& n, const std::string& path, Eigen::Vector3d* out) const {
-    if (!n.IsSequence() || n.size() != 3) Fail(path, Flow(n), "allowed [x, y, z], three numbers");
+    if (!n.IsSequence() || n.size() != 3) Fail(path, Flow(n), "[x, y, z], three numbers");
     for (int i = 0; i < 3; ++i) (*out)[i] = ReadDouble(n[i], path + "[" + std::to_string(i) + "]");
   }
   void Read(const YAML::Node& n, const std::string& path, std::vector<double>* out) const {
-    if (!n.IsSequence()) Fail(path, Flow(n), "allowed a list of numbers");
+    if (!n.IsSequence()) Fail(path, Flow(n), "a list of numbers");
     out->clear();
     for (size_t i = 0; i < n.size(); ++i) {
       out->push_back(ReadDouble(n[i], path + "[" + std::to_string(i) + "]"));
     }
   }
   void Read(const YAML::Node& n, const std::string& path, std::vector<std::string>* out) const {
-    if (!n.IsSequence()) Fail(path, Flow(n), "allowed a list of strings");
+    if (!n.IsSequence()) Fail(path, Flow(n), "a list of strings");
     out->clear();
     for (size_t i = 0; i < n.size(); ++i) {
       std::string e;
@@ -142,7 +148,7 @@ class YamlReader {
   }
   template <typename T>
   void Read(const YAML::Node& n, const std::string& path, std::vector<T>* out) const {
-    if (!n.IsSequence()) Fail(path, Flow(n), "allowed a list of mappings");
+    if (!n.IsSequence()) Fail(path, Flow(n), "a list of mappings");
     out->clear();
     for (size_t i = 0; i < n.size(); ++i) {
       T element{};
@@ -154,7 +160,7 @@ class YamlReader {
   void Read(const YAML::Node& n, const std::string& path, T* nested) const {
     static_assert(std::is_class_v<T>, "config field of an unsupported type");
     if (n.IsNull()) return;  // `key:` with nothing: keep the defaults
-    if (!n.IsMap()) Fail(path, Flow(n), "allowed a mapping of keys");
+    if (!n.IsMap()) Fail(path, Flow(n), "a mapping of keys");
     YamlReader sub(n, source_, path + ".", given_, set_keys_);
     nested->Serialize(&sub);
     sub.Finish();
@@ -230,149 +236,226 @@ YAML::Node LoadRoot(const std::string& yaml_path) {
   }
   if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   if (!root.IsMap()) {
-    throw ConfigError(yaml_path + ": top level: " + Flow(root) +
-                      ": allowed a mapping of keys");
+    throw ConfigError(yaml_path + ": " +
+                      config::BadValueMessage("top level", Flow(root), "a mapping of keys"));
   }
   return root;
 }
 
-nlohmann::ordered_json ToJsonTree(const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Map: {
-      nlohmann::ordered_json j = nlohmann::ordered_json::object();
-      for (const auto& kv : n) j[kv.first.as<std::string>()] = ToJsonTree(kv.second);
-      return j;
-    }
-    case YAML::NodeType::Sequence: {
-      nlohmann::ordered_json j = nlohmann::ordered_json::array();
-      for (const auto& e : n) j.push_back(ToJsonTree(e));
-      return j;
-    }
-    case YAML::NodeType::Scalar: {
-      const std::string& s = n.Scalar();
-      if (n.Tag() == "!") return s;  // quoted: always a string
-      std::int64_t i;
-      std::uint64_t u;
-      double d;
-      bool b;
-      if (s.find_first_not_of("0123456789") == std::string::npos && !s.empty() &&
-          YAML::convert<std::uint64_t>::decode(n, u)) {
-        return u;
+// Writes config/default.yaml: every visited key with its default and, as a comment, its unit,
+// range and help (from the config::Param of each Visit).
+class DefaultsWriter {
+ public:
+  DefaultsWriter(std::string* out, std::string indent) : out_(out), indent_(std::move(indent)) {}
+
+  template <typename T>
+  void Visit(const char* key, T* field, const config::Param& param = {}) {
+    if constexpr (IsSection<T>::value) {
+      if (indent_.empty()) *out_ += "\n";
+      Line(indent_ + key + ":", Comment(param));
+      DefaultsWriter sub(out_, indent_ + "  ");
+      field->Serialize(&sub);
+    } else if (param.elsewhere) {
+      Line(indent_ + "# " + key + ":", Comment(param));
+    } else {
+      Line(indent_ + key + ": " + Value(*field), Comment(param));
+      if constexpr (IsSectionList<T>::value) {
+        // The keys of one element, commented.
+        typename T::value_type element{};
+        DefaultsWriter sub(out_, indent_ + "#   ");
+        element.Serialize(&sub);
       }
-      if (YAML::convert<std::int64_t>::decode(n, i)) return i;
-      if (YAML::convert<double>::decode(n, d) && std::isfinite(d)) return d;
-      if (YAML::convert<bool>::decode(n, b)) return b;
-      return s;
     }
-    default:
-      return nullptr;
   }
+
+ private:
+  template <typename T>
+  struct IsSectionList : std::false_type {};
+  template <typename T>
+  struct IsSectionList<std::vector<T>> : std::is_class<T> {};
+  template <typename T>
+  struct IsSection
+      : std::bool_constant<std::is_class_v<T> && !std::is_same_v<T, std::string> &&
+                           !std::is_same_v<T, Eigen::Vector3d> && !IsSectionList<T>::value &&
+                           !std::is_same_v<T, std::vector<double>> &&
+                           !std::is_same_v<T, std::vector<std::string>>> {};
+
+  static constexpr size_t kCommentColumn = 31;
+  static constexpr size_t kWidth = 100;
+
+  static std::string Comment(const config::Param& p) {
+    std::string head = p.unit;
+    if (*p.range) head += (head.empty() ? "" : ", ") + std::string(p.range);
+    if (!*p.help) return head;
+    return head.empty() ? p.help : head + "; " + p.help;
+  }
+
+  // `code`, then the comment from kCommentColumn (or two spaces on), wrapped at kWidth.
+  void Line(const std::string& code, const std::string& comment) {
+    if (comment.empty()) {
+      *out_ += code + "\n";
+      return;
+    }
+    const size_t column = code.size() < kCommentColumn - 1 ? kCommentColumn : code.size() + 2;
+    std::string line = code + std::string(column - code.size(), ' ') + "#";
+    std::istringstream words(comment);
+    bool first_word = true;
+    for (std::string word; words >> word;) {
+      if (!first_word && line.size() + 1 + word.size() > kWidth) {
+        *out_ += line + "\n";
+        line = std::string(column, ' ') + "#";
+      }
+      line += " " + word;
+      first_word = false;
+    }
+    *out_ += line + "\n";
+  }
+
+  static std::string Value(bool v) { return v ? "true" : "false"; }
+  static std::string Value(int v) { return std::to_string(v); }
+  static std::string Value(std::int64_t v) { return std::to_string(v); }
+  static std::string Value(std::uint64_t v) { return std::to_string(v); }
+  // Shortest text that reads back as the same double (nlohmann's round-trip printing).
+  static std::string Value(double v) { return nlohmann::json(v).dump(); }
+  static std::string Value(const std::string& v) {
+    const bool plain = !v.empty() && v.find_first_not_of("abcdefghijklmnopqrstuvwxyz"
+                                                         "ABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                         "0123456789_./-") == std::string::npos;
+    YAML::Node n = YAML::Load(v);
+    double d;
+    bool b;
+    const bool reads_as_other = !plain || n.IsNull() || YAML::convert<double>::decode(n, d) ||
+                                YAML::convert<bool>::decode(n, b);
+    return reads_as_other ? nlohmann::json(v).dump() : v;
+  }
+  static std::string Value(const Eigen::Vector3d& v) {
+    return "[" + Value(v.x()) + ", " + Value(v.y()) + ", " + Value(v.z()) + "]";
+  }
+  template <typename T>
+  static std::string Value(const std::vector<T>& v) {
+    std::string s = "[";
+    for (size_t i = 0; i < v.size(); ++i) {
+      if constexpr (std::is_class_v<T> && !std::is_same_v<T, std::string>) {
+        s += (i ? ", " : "") + ToJson(v[i]).dump();
+      } else {
+        s += (i ? ", " : "") + Value(v[i]);
+      }
+    }
+    return s + "]";
+  }
+
+  std::string* out_;
+  std::string indent_;
+};
+
+constexpr const char* kDefaultsHeader =
+    "# quadloop default scenario: the Pelican flies the obstacle corridor in still air.\n"
+    "# Generated by `quadloop config --defaults` from the key declarations (each config struct's\n"
+    "# Serialize, config/param.h); test/sim/config_defaults_test.cc fails when they differ.\n"
+    "# Every key is listed with its unit, allowed range and help. Any key can be overridden on "
+    "the\n"
+    "# command line: --set key.path=value (value read as YAML), e.g. --set "
+    "mission.goal=[30,0,1.5].\n"
+    "# Paths are absolute, relative to the working directory, or relative to the source tree.\n"
+    "\n";
+
+// Validate() of a section with its key prefixed: "<section>.<key>: ...".
+template <typename F>
+void ValidateSection(const char* name, F&& validate) {
+  try {
+    validate();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(name) + "." + e.what());
+  }
+}
+
+// Validates a loaded struct; a failure becomes ConfigError "<file>[ (--set key)]: <message>".
+template <typename T>
+void ValidateLoaded(const T& config, const std::string& source,
+                    const std::set<std::string>& set_keys) {
+  try {
+    config.Validate();
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    throw ConfigError(Where(source, set_keys, msg.substr(0, msg.find(':'))) + ": " + msg);
+  }
+}
+
+// Reads `config` strictly from the YAML file + `sets`, then validates it.
+template <typename T>
+void Load(const std::string& yaml_path, const std::vector<std::string>& sets,
+          const std::string& source, std::set<std::string>* given, T* config) {
+  YAML::Node root = LoadRoot(yaml_path);
+  std::set<std::string> set_keys;
+  for (const std::string& s : sets) set_keys.insert(ApplySet(&root, s));
+  YamlReader reader(root, source, "", given, &set_keys);
+  config->Serialize(&reader);
+  reader.Finish();
+  ValidateLoaded(*config, source, set_keys);
 }
 
 }  // namespace
 
-void JsonReader::ConfigErrorFromArchive(const std::string& message) { throw ConfigError(message); }
+void SimConfig::Validate() const { config::CheckParams(*this); }
 
-nlohmann::ordered_json LoadYamlTree(const std::string& yaml_path, const std::vector<std::string>& sets) {
-  YAML::Node root = LoadRoot(yaml_path);
-  for (const std::string& s : sets) ApplySet(&root, s);
-  return ToJsonTree(root);
-}
-
-void SimConfig::Validate() const {
-  if (!(timestep > 0.0 && timestep <= 0.01)) {
-    throw std::invalid_argument("timestep: " + std::to_string(timestep) + ": allowed (0, 0.01] s");
-  }
-  if (integrator != "euler" && integrator != "rk4") {
-    throw std::invalid_argument("integrator: " + integrator + ": allowed euler | rk4");
-  }
-}
-
-void MissionConfig::Validate() const {
-  if (!(max_time > 0.0 && max_time <= 36000.0)) {
-    throw std::invalid_argument("max_time: " + std::to_string(max_time) + ": allowed (0, 36000] s");
-  }
-  if (!(goal_radius > 0.0 && goal_radius <= 10.0)) {
-    throw std::invalid_argument("goal_radius: " + std::to_string(goal_radius) +
-                                ": allowed (0, 10] m");
-  }
-  if (!(goal_speed > 0.0 && goal_speed <= 10.0)) {
-    throw std::invalid_argument("goal_speed: " + std::to_string(goal_speed) +
-                                ": allowed (0, 10] m/s");
-  }
-}
+void MissionConfig::Validate() const { config::CheckParams(*this); }
 
 void LoopConfig::Validate() const {
-  auto bad = [](const std::string& key, double v, const std::string& allowed) {
-    std::ostringstream s;
-    s << key << ": " << v << ": allowed " << allowed;
-    throw std::invalid_argument(s.str());
-  };
-  if (!(replan_hz > 0.0 && replan_hz <= 50.0)) bad("replan_hz", replan_hz, "(0, 50] Hz");
-  if (!(horizon_periods > 0.0 && horizon_periods <= 10.0)) {
-    bad("horizon_periods", horizon_periods, "(0, 10] planning periods");
+  config::CheckParams(*this);
+  if (!(latency_periods <= horizon_periods)) {
+    config::FailValue("latency_periods", config::FormatValue(latency_periods),
+                      "(0, horizon_periods]");
   }
-  if (!(latency_periods > 0.0 && latency_periods <= horizon_periods)) {
-    bad("latency_periods", latency_periods, "(0, horizon_periods]");
-  }
-  if (planning_dim != 2 && planning_dim != 3) bad("planning_dim", planning_dim, "2 | 3");
-  if (!(altitude_m > 0.0 && altitude_m <= 100.0)) bad("altitude_m", altitude_m, "(0, 100] m");
-  if (!(ground_filter_m >= 0.0)) bad("ground_filter_m", ground_filter_m, ">= 0 m");
-  if (!(stuck_time_s > 0.0)) bad("stuck_time_s", stuck_time_s, "> 0 s");
-  if (!(stuck_progress_m > 0.0)) bad("stuck_progress_m", stuck_progress_m, "> 0 m");
-  if (!(goal_edge_margin_m >= 0.0)) bad("goal_edge_margin_m", goal_edge_margin_m, ">= 0 m");
-  if (log_every < 1) bad("log_every", log_every, "an integer >= 1");
 }
 
 void ScenarioConfig::Validate() const {
-  auto section = [](const char* name, auto&& validate) {
-    try {
-      validate();
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(std::string(name) + "." + e.what());
-    }
-  };
-  if (model.empty()) throw std::invalid_argument("model: \"\": allowed a path to an MJCF file");
-  if (world.empty()) throw std::invalid_argument("world: \"\": allowed a path to an MJCF file");
-  section("sim", [&] { sim.Validate(); });
-  section("mission", [&] { mission.Validate(); });
-  section("vehicle", [&] { vehicle.Validate(); });
-  section("wind", [&] { wind.Validate(); });
-  section("lidar", [&] { lidar.Validate(); });
-  section("controller", [&] { controller.Validate(); });
-  section("planner", [&] { planner.Validate(); });
-  section("map", [&] { map.Validate(); });
-  section("loop", [&] { loop.Validate(); });
-  section("render", [&] { render.Validate(); });
+  config::CheckParams(*this);  // every declared range, with its full key path
+  if (model.empty()) config::FailValue("model", "\"\"", "a path to an MJCF file");
+  if (world.empty()) config::FailValue("world", "\"\"", "a path to an MJCF file");
+  // the cross-key checks of each section
+  ValidateSection("sim", [&] { sim.Validate(); });
+  ValidateSection("mission", [&] { mission.Validate(); });
+  ValidateSection("vehicle", [&] { vehicle.Validate(); });
+  ValidateSection("wind", [&] { wind.Validate(); });
+  ValidateSection("lidar", [&] { lidar.Validate(); });
+  ValidateSection("controller", [&] { controller.Validate(); });
+  ValidateSection("planner", [&] { planner.Validate(); });
+  ValidateSection("map", [&] { map.Validate(); });
+  ValidateSection("loop", [&] { loop.Validate(); });
+  ValidateSection("render", [&] { render.Validate(); });
 }
 
 ScenarioConfig LoadScenario(const std::string& yaml_path, const std::vector<std::string>& sets) {
   ScenarioConfig config;
   if (!yaml_path.empty()) config.source = yaml_path;
-  YAML::Node root = LoadRoot(yaml_path);
-  std::set<std::string> set_keys;
-  for (const std::string& s : sets) set_keys.insert(ApplySet(&root, s));
   if (!sets.empty() && yaml_path.empty()) config.source = "<defaults>";
-  YamlReader reader(root, config.source, "", &config.given, &set_keys);
-  config.Serialize(&reader);
-  reader.Finish();
-  try {
-    config.Validate();
-  } catch (const std::invalid_argument& e) {
-    std::string msg = e.what();
-    std::string key = msg.substr(0, msg.find(':'));
-    std::string where = config.source;
-    if (set_keys.count(key)) where += " (--set " + key + ")";
-    throw ConfigError(where + ": " + msg);
-  }
+  Load(yaml_path, sets, config.source, &config.given, &config);
   return config;
 }
+
+template <typename T>
+T LoadConfigStruct(const std::string& yaml_path, const std::vector<std::string>& sets) {
+  T config{};
+  std::set<std::string> given;
+  Load(yaml_path, sets, yaml_path.empty() ? "<defaults>" : yaml_path, &given, &config);
+  return config;
+}
+template SweepConfig LoadConfigStruct<SweepConfig>(const std::string&,
+                                                   const std::vector<std::string>&);
 
 ScenarioConfig DefaultScenario() { return LoadScenario(""); }
 
 std::string DefaultConfigPath() { return std::string(QUADLOOP_SOURCE_DIR) + "/config/default.yaml"; }
 
 nlohmann::ordered_json ScenarioToJson(const ScenarioConfig& config) { return ToJson(config); }
+
+std::string DefaultsYaml() {
+  std::string out = kDefaultsHeader;
+  ScenarioConfig config;
+  DefaultsWriter writer(&out, "");
+  config.Serialize(&writer);
+  return out;
+}
 
 std::string ResolveDataPath(const std::string& path, const std::string& what) {
   namespace fs = std::filesystem;

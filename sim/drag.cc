@@ -1,28 +1,7 @@
 #include "sim/drag.h"
 
-#include <cmath>
-#include <sstream>
-#include <stdexcept>
-#include <string>
 
 namespace quadloop::sim {
-namespace {
-
-void RequireNonNegative(double v, const char* key) {
-  if (std::isfinite(v) && v >= 0.0) return;
-  std::ostringstream s;
-  s << key << ": " << v << ": allowed >= 0";
-  throw std::invalid_argument(s.str());
-}
-
-}  // namespace
-
-void DragConfig::Validate() const {
-  RequireNonNegative(rotor_drag_xy, "rotor_drag_xy");
-  RequireNonNegative(rotor_drag_z, "rotor_drag_z");
-  RequireNonNegative(body_drag_quadratic, "body_drag_quadratic");
-}
-
 Eigen::Vector3d DragForce_W(const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& v_air_rel_W,
                             const DragConfig& config) {
   const Eigen::Vector3d v_rel_B = R_WB.transpose() * v_air_rel_W;

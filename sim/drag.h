@@ -1,9 +1,6 @@
 // Aerodynamic drag on the vehicle: linear rotor drag plus quadratic body (parasitic) drag.
 //
-// DragConfig is the `vehicle:` section of a scenario YAML. Keys (unit, default, allowed range):
-//   rotor_drag_xy        N/(m/s)      0.4    >= 0; linear rotor drag along body x and y
-//   rotor_drag_z         N/(m/s)      0.1    >= 0; linear drag along body z
-//   body_drag_quadratic  N/(m/s)^2    0.025  >= 0; c = 0.5 rho Cd A of the airframe
+// DragConfig is the `vehicle:` section of a scenario YAML (keys declared in Serialize).
 //
 // Model (world frame, force on the CoM):
 //   F_W = -R_WB D R_WB^T v_rel_W - c |v_rel_W| v_rel_W,   D = diag(d_xy, d_xy, d_z),
@@ -20,22 +17,26 @@
 
 #include <Eigen/Core>
 
+#include "config/param.h"
+
 namespace quadloop::sim {
 
-/// The `vehicle:` section: drag coefficients (see the key list above).
+/// The `vehicle:` section: drag coefficients.
 struct DragConfig {
-  double rotor_drag_xy = 0.4;          // linear drag along body x, y, N/(m/s)
-  double rotor_drag_z = 0.1;           // linear drag along body z, N/(m/s)
-  double body_drag_quadratic = 0.025;  // 0.5 rho Cd A, N/(m/s)^2
+  double rotor_drag_xy = 0.4;
+  double rotor_drag_z = 0.1;
+  double body_drag_quadratic = 0.025;
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("rotor_drag_xy", &rotor_drag_xy);
-    a->Visit("rotor_drag_z", &rotor_drag_z);
-    a->Visit("body_drag_quadratic", &body_drag_quadratic);
+    a->Visit("rotor_drag_xy", &rotor_drag_xy,
+             {"N/(m/s)", ">= 0", "linear rotor drag along body x and y"});
+    a->Visit("rotor_drag_z", &rotor_drag_z, {"N/(m/s)", ">= 0", "linear drag along body z"});
+    a->Visit("body_drag_quadratic", &body_drag_quadratic,
+             {"N/(m/s)^2", ">= 0", "quadratic body drag c = 0.5 rho Cd A of the airframe"});
   }
   /// Throws std::invalid_argument "<key>: <value>: allowed >= 0".
-  void Validate() const;
+  void Validate() const { config::CheckParams(*this); }
 };
 
 /// Drag force on the CoM in world, N. R_WB: body-to-world rotation; v_air_rel_W: vehicle

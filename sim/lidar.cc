@@ -20,10 +20,6 @@ std::string Str(T v) {
   return s.str();
 }
 
-void Require(bool ok, const char* key, double value, const char* allowed) {
-  if (!ok) throw std::invalid_argument(std::string(key) + ": " + Str(value) + ": " + allowed);
-}
-
 // mj_ray's visibility rules for geomgroup == NULL, flg_static == 1 (engine_ray.c,
 // ray_eliminate), apart from the body exclusion.
 bool VisibleToMjRay(const mjModel* m, int g) {
@@ -99,18 +95,10 @@ Cut BoxCut(const double v[3], const double a[3][3], double* from, double* width,
 }  // namespace
 
 void LidarConfig::Validate() const {
-  Require(rate_hz > 0.0 && rate_hz <= 1000.0, "rate_hz", rate_hz, "allowed (0, 1000]");
-  Require(fov_deg > 0.0 && fov_deg <= 360.0, "fov_deg", fov_deg, "allowed (0, 360]");
-  Require(beams >= 1 && beams <= 100000, "beams", beams, "allowed [1, 100000]");
-  Require(range_max > 0.0 && range_max <= 1000.0, "range_max", range_max, "allowed (0, 1000]");
-  Require(range_min >= 0.0 && range_min < range_max, "range_min", range_min,
-          "allowed [0, range_max)");
-  Require(noise_sigma_near >= 0.0 && noise_sigma_near <= 1.0, "noise_sigma_near",
-          noise_sigma_near, "allowed [0, 1]");
-  Require(noise_sigma_far >= 0.0 && noise_sigma_far <= 1.0, "noise_sigma_far", noise_sigma_far,
-          "allowed [0, 1]");
-  Require(noise_switch_range >= 0.0 && noise_switch_range <= 1000.0, "noise_switch_range",
-          noise_switch_range, "allowed [0, 1000]");
+  config::CheckParams(*this);
+  if (!(range_min < range_max)) {
+    config::FailValue("range_min", config::FormatValue(range_min), "[0, range_max)");
+  }
 }
 
 Lidar::Lidar(const mjModel* m, const LidarConfig& config, int site_id, int vehicle_root_body,

@@ -76,7 +76,7 @@ bool ValidName(const std::string& s) {
 
 void ValidateAxis(const std::vector<SweepAxisEntry>& axis, const std::string& key) {
   if (axis.empty()) {
-    throw std::invalid_argument(key + ": []: allowed a list of at least one {name, sets}");
+    config::FailValue(key, "[]", "a list of at least one {name, sets}");
   }
   std::set<std::string> names;
   for (size_t i = 0; i < axis.size(); ++i) {
@@ -87,8 +87,7 @@ void ValidateAxis(const std::vector<SweepAxisEntry>& axis, const std::string& ke
       throw std::invalid_argument(at + "." + e.what());
     }
     if (!names.insert(axis[i].name).second) {
-      throw std::invalid_argument(at + ".name: " + axis[i].name +
-                                  ": allowed a name not used before on this axis");
+      config::FailValue(at + ".name", axis[i].name, "a name not used before on this axis");
     }
   }
 }
@@ -247,35 +246,28 @@ std::mutex& ConstructionMutex() {
 }  // namespace
 
 void SweepAxisEntry::Validate() const {
+  config::CheckParams(*this);
   if (!ValidName(name)) {
-    throw std::invalid_argument("name: \"" + name + "\": allowed a non-empty name of letters, "
-                                "digits, '_', '-', '.'");
+    config::FailValue("name", "\"" + name + "\"",
+                      "a non-empty name of letters, digits, '_', '-', '.'");
   }
   for (size_t i = 0; i < sets.size(); ++i) {
     const size_t eq = sets[i].find('=');
     if (eq == std::string::npos || eq == 0) {
-      throw std::invalid_argument("sets[" + std::to_string(i) + "]: \"" + sets[i] +
-                                  "\": allowed key.path=value, e.g. wind.preset=light");
+      config::FailValue("sets[" + std::to_string(i) + "]", "\"" + sets[i] + "\"",
+                        "key.path=value, e.g. wind.preset=light");
     }
   }
 }
 
 void SweepConfig::Validate() const {
-  if (scenario.empty()) {
-    throw std::invalid_argument("scenario: \"\": allowed a path to a scenario YAML");
-  }
+  config::CheckParams(*this);
+  if (scenario.empty()) config::FailValue("scenario", "\"\"", "a path to a scenario YAML");
   for (size_t i = 0; i < sets.size(); ++i) {
     if (sets[i].find('=') == std::string::npos || sets[i].find('=') == 0) {
-      throw std::invalid_argument("sets[" + std::to_string(i) + "]: \"" + sets[i] +
-                                  "\": allowed key.path=value");
+      config::FailValue("sets[" + std::to_string(i) + "]", "\"" + sets[i] + "\"",
+                        "key.path=value");
     }
-  }
-  if (trials < 1 || trials > 1000000) {
-    throw std::invalid_argument("trials: " + std::to_string(trials) + ": allowed [1, 1000000]");
-  }
-  if (!(path_sample_s > 0.0 && path_sample_s <= 10.0)) {
-    throw std::invalid_argument("path_sample_s: " + std::to_string(path_sample_s) +
-                                ": allowed (0, 10] s");
   }
   ValidateAxis(variants, "variants");
   ValidateAxis(levels, "levels");

@@ -16,26 +16,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kLowAltitudeMinFt = 10.0;
 constexpr double kLowAltitudeMaxFt = 1000.0;
 
-std::string Format(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-std::string Format(const std::string& v) { return v; }
-std::string Format(const Eigen::Vector3d& v) {
-  std::ostringstream s;
-  s << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
-  return s.str();
-}
-
-// Throws "<key>: <value>: <allowed>" unless ok.
-template <typename T>
-void Require(bool ok, const std::string& key, const T& value, const std::string& allowed) {
-  if (!ok) throw std::invalid_argument(key + ": " + Format(value) + ": " + allowed);
-}
-
-bool IsNonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
-bool IsPositive(double v) { return std::isfinite(v) && v > 0.0; }
+std::string Format(double v) { return config::FormatValue(v); }
 
 bool ModelUsesGusts(const std::string& model) { return model == "gusts" || model == "dryden"; }
 
@@ -155,37 +136,11 @@ class StandardWindModel final : public WindModel {
 
 }  // namespace
 
-void GustConfig::Validate(const std::string& key_prefix) const {
-  Require(IsNonNegative(start_s), key_prefix + "start_s", start_s, "allowed >= 0");
-  Require(IsPositive(duration_s), key_prefix + "duration_s", duration_s, "allowed > 0");
-  Require(amplitude.allFinite(), key_prefix + "amplitude", amplitude, "allowed finite");
-}
-
-void WindConfig::Validate() const {
-  Require(model == "none" || model == "constant" || model == "gusts" || model == "dryden", "model",
-          model, "allowed none | constant | gusts | dryden");
-  Require(mean.allFinite(), "mean", mean, "allowed finite");
-  for (std::size_t i = 0; i < gusts.size(); ++i) {
-    gusts[i].Validate("gusts[" + std::to_string(i) + "].");
-  }
-  Require(preset == "light" || preset == "moderate" || preset == "severe", "preset", preset,
-          "allowed light | moderate | severe");
-  Require(IsNonNegative(w20_mps), "w20_mps", w20_mps, "allowed >= 0 (0: use the preset)");
-  Require(sigma_override.allFinite() && (sigma_override.array() >= 0.0).all(), "sigma_override",
-          sigma_override, "allowed each >= 0 (all 0: use the formula)");
-  Require(IsNonNegative(altitude_m), "altitude_m", altitude_m,
-          "allowed >= 0 (0: the vehicle's altitude)");
-  Require(IsPositive(airspeed_min_mps), "airspeed_min_mps", airspeed_min_mps, "allowed > 0");
-  Require(force_constant_N.allFinite(), "force_constant_N", force_constant_N, "allowed finite");
-  Require(IsNonNegative(force_sigma_N), "force_sigma_N", force_sigma_N, "allowed >= 0");
-  Require(IsPositive(force_tau_s), "force_tau_s", force_tau_s, "allowed > 0");
-}
-
 double PresetW20Mps(const std::string& preset) {
   if (preset == "light") return 15.0 * kKnotToMps;
   if (preset == "moderate") return 30.0 * kKnotToMps;
   if (preset == "severe") return 45.0 * kKnotToMps;
-  throw std::invalid_argument("preset: " + preset + ": allowed light | moderate | severe");
+  config::FailValue("preset", config::FormatValue(preset), "light | moderate | severe");
 }
 
 DrydenParameters DrydenLowAltitude(const WindConfig& config, double altitude_m) {

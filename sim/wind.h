@@ -1,32 +1,11 @@
 // Wind: the air velocity at the vehicle and an optional direct force disturbance.
 //
-// WindConfig is the `wind:` section of a scenario YAML. Keys (unit, default, allowed range):
-//   model             --      none     none | constant | gusts | dryden. Components used:
-//                                      none: no wind; constant: mean; gusts: mean + gusts;
-//                                      dryden: mean + gusts + Dryden turbulence
-//   mean              m/s     [0,0,0]  finite; steady air velocity, world frame
-//   gusts             --      []       discrete 1-cosine gusts (used by gusts and dryden):
-//     start_s           s       0        >= 0; window start
-//     duration_s        s       1        > 0; window length
-//     amplitude         m/s     [0,0,0]  finite; peak air velocity (at mid-window), world
-//                                        v(t) = A/2 (1 - cos(2 pi (t - start)/duration)) inside
-//                                        [start, start + duration], zero outside; gusts add up
-//   preset            --      light    light | moderate | severe: W20 = 15 | 30 | 45 kt
-//                                      (wind speed 20 ft above ground, MIL-F-8785C)
-//   w20_mps           m/s     0        >= 0; overrides the preset's W20 when > 0
-//   sigma_override    m/s     [0,0,0]  each >= 0; turbulence sigmas [u, v, w]; all zero: use the
-//                                      low-altitude formula; otherwise used as given (a zero
-//                                      component switches that axis off)
-//   altitude_m        m       0        >= 0; altitude for the scale lengths and sigmas. 0: the
-//                                      vehicle's altitude p_W.z at each sample. The value is
-//                                      clamped to the low-altitude range [10 ft, 1000 ft]
-//                                      = [3.048, 304.8] m.
-//   airspeed_min_mps  m/s     2        > 0; lower bound on the airspeed V of the
-//                                      spatial-to-temporal conversion (see below)
-//   force_constant_N  N       [0,0,0]  finite; constant force on the body CoM, world frame
-//   force_sigma_N     N       0        >= 0; stationary std dev (per world axis) of a random
-//                                      force: first-order Gauss-Markov process
-//   force_tau_s       s       1        > 0; correlation time of that random force
+// WindConfig is the `wind:` section of a scenario YAML; its keys (unit, default, range, help) are
+// declared in WindConfig::Serialize and listed in config/default.yaml. A discrete 1-cosine gust
+// adds v(t) = A/2 (1 - cos(2 pi (t - start)/duration)) inside [start, start + duration], zero
+// outside; gusts add up. Presets: W20 = 15 | 30 | 45 kt (wind speed 20 ft above ground,
+// MIL-F-8785C). The Dryden altitude is clamped to the low-altitude range [10 ft, 1000 ft] =
+// [3.048, 304.8] m.
 // The force disturbance is applied whatever the model (it is independent of the air velocity).
 //
 // Dryden turbulence, MIL-F-8785C low-altitude form (h < 1000 ft), also in MIL-HDBK-1797 and the
@@ -66,57 +45,82 @@
 #include <string>
 #include <vector>
 
+#include "config/param.h"
+
 namespace quadloop::sim {
 
 constexpr double kFootToMeter = 0.3048;
 constexpr double kKnotToMps = 1852.0 / 3600.0;
 
-/// One discrete 1-cosine gust (see the key list above).
+/// One discrete 1-cosine gust (see above).
 struct GustConfig {
-  double start_s = 0.0;                                // window start, s
-  double duration_s = 1.0;                             // window length, s
-  Eigen::Vector3d amplitude{Eigen::Vector3d::Zero()};  // peak air velocity, world, m/s
+  double start_s = 0.0;
+  double duration_s = 1.0;
+  Eigen::Vector3d amplitude{Eigen::Vector3d::Zero()};
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("start_s", &start_s);
-    a->Visit("duration_s", &duration_s);
-    a->Visit("amplitude", &amplitude);
+    a->Visit("start_s", &start_s, {"s", ">= 0", "window start"});
+    a->Visit("duration_s", &duration_s, {"s", "> 0", "window length"});
+    a->Visit("amplitude", &amplitude,
+             {"m/s", "", "peak air velocity (at mid-window), world"});
   }
   /// Throws std::invalid_argument "<prefix>start_s: <value>: allowed ...".
-  void Validate(const std::string& key_prefix = "") const;
+  void Validate(const std::string& key_prefix = "") const {
+    config::CheckParams(*this, key_prefix);
+  }
 };
 
-/// The `wind:` section (see the key list above).
+/// The `wind:` section (see above).
 struct WindConfig {
-  std::string model = "none";                                 // none|constant|gusts|dryden
-  Eigen::Vector3d mean{Eigen::Vector3d::Zero()};              // steady air velocity, world, m/s
-  std::vector<GustConfig> gusts;                              // discrete gusts
-  std::string preset = "light";                               // light|moderate|severe
-  double w20_mps = 0.0;                                       // W20 override, m/s (0: preset)
-  Eigen::Vector3d sigma_override{Eigen::Vector3d::Zero()};    // [su, sv, sw] m/s (0: formula)
-  double altitude_m = 0.0;                                    // fixed altitude, m (0: vehicle's)
-  double airspeed_min_mps = 2.0;                              // floor on Dryden airspeed V, m/s
-  Eigen::Vector3d force_constant_N{Eigen::Vector3d::Zero()};  // constant force, world, N
-  double force_sigma_N = 0.0;                                 // random force std per axis, N
-  double force_tau_s = 1.0;                                   // random force correlation time, s
+  std::string model = "none";
+  Eigen::Vector3d mean{Eigen::Vector3d::Zero()};
+  std::vector<GustConfig> gusts;
+  std::string preset = "light";
+  double w20_mps = 0.0;
+  Eigen::Vector3d sigma_override{Eigen::Vector3d::Zero()};
+  double altitude_m = 0.0;
+  double airspeed_min_mps = 2.0;
+  Eigen::Vector3d force_constant_N{Eigen::Vector3d::Zero()};
+  double force_sigma_N = 0.0;
+  double force_tau_s = 1.0;
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("model", &model);
-    a->Visit("mean", &mean);
-    a->Visit("gusts", &gusts);
-    a->Visit("preset", &preset);
-    a->Visit("w20_mps", &w20_mps);
-    a->Visit("sigma_override", &sigma_override);
-    a->Visit("altitude_m", &altitude_m);
-    a->Visit("airspeed_min_mps", &airspeed_min_mps);
-    a->Visit("force_constant_N", &force_constant_N);
-    a->Visit("force_sigma_N", &force_sigma_N);
-    a->Visit("force_tau_s", &force_tau_s);
+    a->Visit("model", &model,
+             {"", "none | constant | gusts | dryden",
+              "components used: none: no wind; constant: mean; gusts: mean + gusts; dryden: "
+              "mean + gusts + Dryden turbulence. The force disturbance applies whatever the "
+              "model"});
+    a->Visit("mean", &mean, {"m/s", "", "steady air velocity, world"});
+    a->Visit("gusts", &gusts, {"", "", "discrete 1-cosine gusts (models gusts and dryden)"});
+    a->Visit("preset", &preset,
+             {"", "light | moderate | severe",
+              "Dryden intensity: W20 = 15 | 30 | 45 kt (wind speed 20 ft above ground)"});
+    a->Visit("w20_mps", &w20_mps,
+             {"m/s", ">= 0 (0: use the preset)", "overrides the preset's W20 when > 0"});
+    a->Visit("sigma_override", &sigma_override,
+             {"m/s", "each >= 0 (all 0: use the formula)",
+              "turbulence sigmas [su, sv, sw]; all zero: the low-altitude formula; otherwise "
+              "used as given (a zero component switches that axis off)"});
+    a->Visit("altitude_m", &altitude_m,
+             {"m", ">= 0 (0: the vehicle's altitude)",
+              "altitude for the scale lengths and sigmas (0: p_W.z at each sample); clamped to "
+              "[3.048, 304.8] m"});
+    a->Visit("airspeed_min_mps", &airspeed_min_mps,
+             {"m/s", "> 0",
+              "floor on the airspeed V of the spatial-to-temporal conversion of the Dryden "
+              "filters"});
+    a->Visit("force_constant_N", &force_constant_N,
+             {"N", "", "constant direct force on the body CoM, world"});
+    a->Visit("force_sigma_N", &force_sigma_N,
+             {"N", ">= 0",
+              "stationary std dev (per world axis) of a random force: first-order Gauss-Markov "
+              "process"});
+    a->Visit("force_tau_s", &force_tau_s, {"s", "> 0", "correlation time of that random force"});
   }
   /// Throws std::invalid_argument "<key>: <value>: <allowed>"; gusts as "gusts[i].duration_s".
-  void Validate() const;
+  void Validate() const { config::CheckParams(*this); }
 };
 
 /// W20 of a preset name in m/s (light 15 kt, moderate 30 kt, severe 45 kt); throws

@@ -12,6 +12,7 @@ void RegisterCommands(CLI::App& app) {
   RegisterBenchMonteCarloCommand(*bench);
   RegisterPlanCommand(app);
   RegisterCheckCommand(app);
+  RegisterConfigCommand(app);
   RegisterRunCommand(app);
   RegisterMonteCarloCommand(app);
   RegisterMergeCommand(app);

@@ -11,6 +11,7 @@ void RegisterCommands(CLI::App& app);
 
 void RegisterRunCommand(CLI::App& app);           // quadloop run
 void RegisterCheckCommand(CLI::App& app);         // quadloop check
+void RegisterConfigCommand(CLI::App& app);        // quadloop config --defaults
 void RegisterPlanCommand(CLI::App& app);          // quadloop plan
 void RegisterBenchLidarCommand(CLI::App& bench);  // quadloop bench lidar
 void RegisterBenchPlannerCommand(CLI::App& bench);  // quadloop bench planner

@@ -15,7 +15,7 @@ struct KeyRecorder {
   std::vector<std::string> keys;
   std::string prefix;
   template <typename T>
-  void Visit(const char* key, T* value) {
+  void Visit(const char* key, T* value, const config::Param& = {}) {
     if constexpr (std::is_class_v<T> && !std::is_same_v<T, std::string> &&
                   !std::is_same_v<T, Eigen::Vector3d>) {
       KeyRecorder inner;
@@ -67,7 +67,7 @@ TEST(ControllerConfigTest, ValidateNamesKeyValueAndRange) {
   EXPECT_EQ(ValidateMessage(c), "rate_hz: -1: allowed > 0");
   c = ControllerConfig();
   c.kd = Eigen::Vector3d(1, 0, 1);
-  EXPECT_EQ(ValidateMessage(c), "kd: [1, 0, 1]: allowed: each > 0");
+  EXPECT_EQ(ValidateMessage(c), "kd: [1, 0, 1]: allowed each > 0");
   c = ControllerConfig();
   c.max_tilt_deg = 90;
   EXPECT_EQ(ValidateMessage(c), "max_tilt_deg: 90: allowed (0, 80]");

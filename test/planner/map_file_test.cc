@@ -246,7 +246,7 @@ TEST(MapConfigTest, DefaultsValidateAndBadValuesNameKey) {
 struct KeyRecorder {
   std::vector<std::string> keys;
   template <typename T>
-  void Visit(const char* key, T*) {
+  void Visit(const char* key, T*, const config::Param& = {}) {
     keys.push_back(key);
   }
 };

@@ -82,7 +82,7 @@ TEST(DragConfig, ValidateAndKeys) {
 
   struct Recorder {
     std::vector<std::string> keys;
-    void Visit(const char* k, double*) { keys.emplace_back(k); }
+    void Visit(const char* k, double*, const config::Param& = {}) { keys.emplace_back(k); }
   } r;
   DragConfig d;
   d.Serialize(&r);

@@ -492,7 +492,7 @@ TEST(WindConfig, ValidateReportsKeyValueAndAllowed) {
 struct KeyRecorder {
   std::vector<std::string> keys;
   template <typename T>
-  void Visit(const char* key, T*) {
+  void Visit(const char* key, T*, const config::Param& = {}) {
     keys.emplace_back(key);
   }
 };

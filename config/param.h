@@ -1,0 +1,263 @@
+#pragma once
+// What a config key is: config::Param (unit, allowed range, help), given once per key as the third
+// argument of Visit in a config struct's Serialize, next to the field that holds its default.
+// CheckParams walks Serialize and enforces every declared range; config/default.yaml is generated
+// from the same declarations (`quadloop config --defaults`), so nothing else restates them.
+//
+// Lives in config/ (header-only, std + Eigen) because planner/ and controller/ both declare keys
+// and may not depend on each other or on sim/: one header next to the files it describes, rather
+// than a copy in each module.
+//
+// Range grammar (Param::range), shown verbatim in messages and in default.yaml:
+//   ""                     numbers: finite; strings, bools: anything
+//   "> a" ">= a" "< a" "<= a"   one bound          "(a, b]" "[a, b]" "[a, b)" "(a, b)"  interval
+//   "x | y | z"            choices (strings or integers)
+//   "each <range>"         every component of a vector ("each" alone: finite)
+//   "even <range>"         an even integer in the range
+//   any of them followed by "(note)" or "; note": text shown with the range, not checked.
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace quadloop::config {
+
+/// One key's declaration. Its default is the field's in-class initialiser.
+struct Param {
+  const char* unit = "";   // e.g. "m/s"; "" for unitless or non-numeric keys
+  const char* range = "";  // allowed values, grammar above
+  const char* help = "";   // one sentence: what the key does
+  bool elsewhere = false;  // the effective default comes from elsewhere (e.g. the world file):
+                           // default.yaml lists the key commented out
+};
+
+/// The one shape of a bad-value message: "<key>: <value>: [<problem>; ]allowed <allowed>".
+/// Loaders prefix it with the file ("<file>: <key.path>: <value>: allowed <...>").
+inline std::string BadValueMessage(const std::string& key, const std::string& value,
+                                   const std::string& allowed, const std::string& problem = "") {
+  return key + ": " + value + ": " + (problem.empty() ? "" : problem + "; ") + "allowed " +
+         allowed;
+}
+
+/// Throws std::invalid_argument(BadValueMessage(...)): cross-field checks in Validate() use it.
+[[noreturn]] inline void FailValue(const std::string& key, const std::string& value,
+                                   const std::string& allowed) {
+  throw std::invalid_argument(BadValueMessage(key, value, allowed));
+}
+
+/// A value as messages show it: numbers as std::ostream prints them, vectors as "[x, y, z]".
+inline std::string FormatValue(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+inline std::string FormatValue(int v) { return std::to_string(v); }
+inline std::string FormatValue(std::int64_t v) { return std::to_string(v); }
+inline std::string FormatValue(std::uint64_t v) { return std::to_string(v); }
+inline std::string FormatValue(bool v) { return v ? "true" : "false"; }
+inline std::string FormatValue(const std::string& v) { return v.empty() ? "\"\"" : v; }
+inline std::string FormatValue(const Eigen::Vector3d& v) {
+  return "[" + FormatValue(v.x()) + ", " + FormatValue(v.y()) + ", " + FormatValue(v.z()) + "]";
+}
+
+/// A parsed Param::range.
+struct Range {
+  bool each = false;
+  bool even = false;
+  bool has_lo = false, lo_open = false, has_hi = false, hi_open = false;
+  double lo = 0.0, hi = 0.0;
+  std::vector<std::string> choices;
+  std::string text;  // the spec as written ("finite" for an empty numeric spec)
+
+  /// Throws std::logic_error for a spec outside the grammar (a programmer error).
+  static Range Parse(const std::string& spec) {
+    Range r;
+    r.text = spec;
+    std::string s = spec;
+    auto bad = [&]() { throw std::logic_error("config::Range: malformed range '" + spec + "'"); };
+    auto strip_prefix = [&](const char* p) {
+      const std::string pre = p;
+      if (s.compare(0, pre.size(), pre) != 0) return false;
+      s = s.substr(pre.size());
+      return true;
+    };
+    auto number = [&](size_t* pos) {
+      const char* begin = s.c_str() + *pos;
+      char* end = nullptr;
+      const double v = std::strtod(begin, &end);
+      if (end == begin) bad();
+      *pos += static_cast<size_t>(end - begin);
+      return v;
+    };
+    auto skip_spaces = [&](size_t* pos) {
+      while (*pos < s.size() && s[*pos] == ' ') ++*pos;
+    };
+    if (strip_prefix("each")) {
+      r.each = true;
+      if (!s.empty() && s[0] != ' ') bad();
+      while (!s.empty() && s[0] == ' ') s.erase(0, 1);
+    }
+    if (strip_prefix("even ")) r.even = true;
+    size_t pos = 0;
+    if (s.empty() || s[0] == ';') {
+      // no bound: finite / anything (the rest is a note)
+    } else if (s[0] == '(' || s[0] == '[') {
+      r.has_lo = r.has_hi = true;
+      r.lo_open = s[0] == '(';
+      pos = 1;
+      skip_spaces(&pos);
+      r.lo = number(&pos);
+      skip_spaces(&pos);
+      if (pos >= s.size() || s[pos] != ',') bad();
+      ++pos;
+      skip_spaces(&pos);
+      r.hi = number(&pos);
+      skip_spaces(&pos);
+      if (pos >= s.size() || (s[pos] != ')' && s[pos] != ']')) bad();
+      r.hi_open = s[pos] == ')';
+      ++pos;
+    } else if (s[0] == '>' || s[0] == '<') {
+      const bool lower = s[0] == '>';
+      const bool open = !(s.size() > 1 && s[1] == '=');
+      pos = open ? 1 : 2;
+      skip_spaces(&pos);
+      const double v = number(&pos);
+      if (lower) {
+        r.has_lo = true, r.lo_open = open, r.lo = v;
+      } else {
+        r.has_hi = true, r.hi_open = open, r.hi = v;
+      }
+    } else {
+      // choices: words separated by '|'
+      while (true) {
+        skip_spaces(&pos);
+        const size_t start = pos;
+        while (pos < s.size() && (std::isalnum(static_cast<unsigned char>(s[pos])) ||
+                                  s[pos] == '_' || s[pos] == '-' || s[pos] == '.')) {
+          ++pos;
+        }
+        if (pos == start) bad();
+        r.choices.push_back(s.substr(start, pos - start));
+        skip_spaces(&pos);
+        if (pos < s.size() && s[pos] == '|') {
+          ++pos;
+          continue;
+        }
+        break;
+      }
+    }
+    skip_spaces(&pos);
+    // What follows the range is a note: "(...)" or "; ...".
+    if (pos < s.size() && s[pos] != '(' && s[pos] != ';') bad();
+    return r;
+  }
+
+  bool AdmitsNumber(double v) const {
+    if (!std::isfinite(v)) return false;
+    if (has_lo && (lo_open ? !(v > lo) : !(v >= lo))) return false;
+    if (has_hi && (hi_open ? !(v < hi) : !(v <= hi))) return false;
+    if (!choices.empty()) {
+      bool found = false;
+      for (const std::string& c : choices) found = found || std::strtod(c.c_str(), nullptr) == v;
+      if (!found) return false;
+    }
+    return true;
+  }
+  bool AdmitsInteger(std::int64_t v) const {
+    if (even && v % 2 != 0) return false;
+    return AdmitsNumber(static_cast<double>(v));
+  }
+  bool AdmitsText(const std::string& v) const {
+    if (choices.empty()) return true;
+    for (const std::string& c : choices) {
+      if (c == v) return true;
+    }
+    return false;
+  }
+  /// What messages show after "allowed ".
+  std::string Allowed() const { return text.empty() ? "finite" : text; }
+};
+
+/// Archive that enforces every declared range: throws std::invalid_argument
+/// "<prefix><key>: <value>: allowed <range>" at the first value outside its range (nested keys as
+/// "section.key", list elements as "key[i].sub").
+class ParamChecker {
+ public:
+  explicit ParamChecker(std::string prefix = "") : prefix_(std::move(prefix)) {}
+
+  template <typename T>
+  void Visit(const char* key, T* field, const Param& param = {}) {
+    Check(prefix_ + key, *field, param.range);
+  }
+
+ private:
+  static void Require(bool ok, const std::string& path, const std::string& value,
+                      const Range& r) {
+    if (!ok) FailValue(path, value, r.Allowed());
+  }
+  static void Check(const std::string& path, double v, const char* spec) {
+    const Range r = Range::Parse(spec);
+    Require(r.AdmitsNumber(v), path, FormatValue(v), r);
+  }
+  template <typename I, typename = std::enable_if_t<std::is_integral_v<I> &&
+                                                    !std::is_same_v<I, bool>>>
+  static void Check(const std::string& path, I v, const char* spec) {
+    const Range r = Range::Parse(spec);
+    if (r.text.empty()) return;
+    Require(r.AdmitsInteger(static_cast<std::int64_t>(v)), path, FormatValue(v), r);
+  }
+  static void Check(const std::string&, bool, const char* spec) { Range::Parse(spec); }
+  static void Check(const std::string& path, const std::string& v, const char* spec) {
+    const Range r = Range::Parse(spec);
+    Require(r.AdmitsText(v), path, FormatValue(v), r);
+  }
+  static void Check(const std::string& path, const Eigen::Vector3d& v, const char* spec) {
+    const Range r = Range::Parse(spec);
+    bool ok = true;
+    for (int i = 0; i < 3; ++i) ok = ok && r.AdmitsNumber(v[i]);
+    Require(ok, path, FormatValue(v), r);
+  }
+  static void Check(const std::string& path, const std::vector<double>& v, const char* spec) {
+    for (size_t i = 0; i < v.size(); ++i) Check(Index(path, i), v[i], spec);
+  }
+  static void Check(const std::string& path, const std::vector<std::string>& v,
+                    const char* spec) {
+    for (size_t i = 0; i < v.size(); ++i) Check(Index(path, i), v[i], spec);
+  }
+  template <typename T>
+  static void Check(const std::string& path, const std::vector<T>& v, const char*) {
+    for (size_t i = 0; i < v.size(); ++i) CheckSection(Index(path, i), v[i]);
+  }
+  template <typename T, typename = std::enable_if_t<std::is_class_v<T>>>
+  static void Check(const std::string& path, const T& section, const char*) {
+    CheckSection(path, section);
+  }
+  template <typename T>
+  static void CheckSection(const std::string& path, const T& section) {
+    T copy = section;  // Serialize is non-const by design (one member for reading and writing)
+    ParamChecker sub(path + ".");
+    copy.Serialize(&sub);
+  }
+  static std::string Index(const std::string& path, size_t i) {
+    return path + "[" + std::to_string(i) + "]";
+  }
+
+  std::string prefix_;
+};
+
+/// Enforces every range declared in config.Serialize (keys prefixed with `prefix`).
+template <typename T>
+void CheckParams(const T& config, const std::string& prefix = "") {
+  T copy = config;
+  ParamChecker checker(prefix);
+  copy.Serialize(&checker);
+}
+
+}  // namespace quadloop::config
