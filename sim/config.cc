@@ -409,10 +409,10 @@ void LoopConfig::Validate() const {
 }
 
 void ScenarioConfig::Validate() const {
-  config::CheckParams(*this);  // every declared range, with its full key path
+  // model, world and seed declare no range; each section checks its own declared ranges (so a
+  // section whose Validate forgot them fails test/sim/config_defaults_test.cc).
   if (model.empty()) config::FailValue("model", "\"\"", "a path to an MJCF file");
   if (world.empty()) config::FailValue("world", "\"\"", "a path to an MJCF file");
-  // the cross-key checks of each section
   ValidateSection("sim", [&] { sim.Validate(); });
   ValidateSection("mission", [&] { mission.Validate(); });
   ValidateSection("vehicle", [&] { vehicle.Validate(); });

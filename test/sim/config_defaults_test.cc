@@ -1,6 +1,7 @@
 // config/default.yaml is generated from the key declarations (config::Param in each Serialize):
 // the checked-in file must equal the generated text, load to the built-in defaults, and every
 // declared range must be the one Validate() enforces.
+#include <algorithm>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -27,12 +28,26 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
 TEST(ConfigDefaults, CheckedInFileEqualsGeneratedText) {
-  const std::string file = ReadFile(sim::DefaultConfigPath());
-  const std::string generated = sim::DefaultsYaml();
-  EXPECT_EQ(file, generated)
-      << "config/default.yaml differs from the declarations; regenerate it with\n"
-         "  build/tools/quadloop config --defaults > config/default.yaml";
+  const std::vector<std::string> file = Lines(ReadFile(sim::DefaultConfigPath()));
+  const std::vector<std::string> generated = Lines(sim::DefaultsYaml());
+  for (size_t i = 0; i < std::max(file.size(), generated.size()); ++i) {
+    const std::string f = i < file.size() ? file[i] : "<end of file>";
+    const std::string g = i < generated.size() ? generated[i] : "<end of text>";
+    if (f != g) {
+      ADD_FAILURE() << "config/default.yaml differs from the key declarations at line " << i + 1
+                    << ":\n  file:      " << f << "\n  generated: " << g
+                    << "\nRegenerate: build/tools/quadloop config --defaults > config/default.yaml";
+      break;
+    }
+  }
 }
 
 TEST(ConfigDefaults, SubcommandPrintsTheGeneratedText) {
