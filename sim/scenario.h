@@ -103,7 +103,8 @@ struct ScenarioConfig {
     a->Visit("mission", &mission);
     a->Visit("vehicle", &vehicle, {"", "", "drag on the air-relative velocity (sim/drag.h)"});
     a->Visit("wind", &wind,
-             {"", "", "air velocity = mean + gusts + turbulence, plus a direct force (sim/wind.h)"});
+             {"", "",
+              "air velocity = mean + gusts + turbulence, plus a direct force (sim/wind.h)"});
     a->Visit("lidar", &lidar,
              {"", "", "Hokuyo UTM-30LX-class planar scanner on top (sim/lidar.h)"});
     a->Visit("controller", &controller,

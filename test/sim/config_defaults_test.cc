@@ -57,7 +57,8 @@ TEST(ConfigDefaults, SubcommandPrintsTheGeneratedText) {
 }
 
 TEST(ConfigDefaults, FileLoadsToTheBuiltInDefaults) {
-  const nlohmann::ordered_json file = sim::ScenarioToJson(sim::LoadScenario(sim::DefaultConfigPath()));
+  const nlohmann::ordered_json file =
+      sim::ScenarioToJson(sim::LoadScenario(sim::DefaultConfigPath()));
   const nlohmann::ordered_json code = sim::ScenarioToJson(sim::DefaultScenario());
   // key by key, so a failure names the key
   const nlohmann::json diff = nlohmann::json::diff(nlohmann::json(code), nlohmann::json(file));
@@ -206,7 +207,8 @@ TEST(ParamRange, GrammarAndChecks) {
 }
 
 TEST(ParamRange, MessagesHaveOneShape) {
-  EXPECT_EQ(config::BadValueMessage("planner.u_max", "-1", "> 0"), "planner.u_max: -1: allowed > 0");
+  EXPECT_EQ(config::BadValueMessage("planner.u_max", "-1", "> 0"),
+            "planner.u_max: -1: allowed > 0");
   EXPECT_EQ(config::BadValueMessage("seeed", "3", "keys here: seed", "unknown key"),
             "seeed: 3: unknown key; allowed keys here: seed");
   sim::ScenarioConfig c;
