@@ -1,21 +1,22 @@
-# quadloop_sim: MuJoCo composition, wind, lidar, config loading, closed loop.
-file(GLOB QUADLOOP_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-add_library(quadloop_sim STATIC ${QUADLOOP_SIM_SOURCES})
-add_library(quadloop::sim ALIAS quadloop_sim)
-target_include_directories(quadloop_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(quadloop_sim PUBLIC quadloop::planner quadloop::controller quadloop_mujoco
-                      Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-                      PRIVATE yaml-cpp)
-target_compile_definitions(quadloop_sim PUBLIC
-  QUADLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# sim/: MuJoCo composes the planner and the controller into flights. One library per role; each
+# links only the roles below it, so CMake enforces the direction docs/ARCHITECTURE.md draws:
+#   app -> montecarlo -> loop -> {core, sensors} -> scenario -> {planner, controller}
+#   app -> render -> loop
+# No mjModel/mjData type leaves sim/; only scenario/config.cc sees yaml-cpp.
 
-# quadloop_app: the subcommands of the `quadloop` program (CLI11).
-file(GLOB QUADLOOP_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cc)
-add_library(quadloop_app STATIC ${QUADLOOP_APP_SOURCES})
-add_library(quadloop::app ALIAS quadloop_app)
-target_link_libraries(quadloop_app PUBLIC quadloop::sim CLI11::CLI11)
+# quadloop_sim_<role>(ROLE SOURCES ... LIBS ...): the library of one sim/ role.
+function(quadloop_sim_library role)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_library(quadloop_sim_${role} STATIC ${ARG_SOURCES})
+  add_library(quadloop::sim_${role} ALIAS quadloop_sim_${role})
+  target_include_directories(quadloop_sim_${role} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(quadloop_sim_${role} PUBLIC ${ARG_LIBS})
+endfunction()
 
-# Off-screen rendering back ends (OSMesa, EGL): link lines kept beside the renderer.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/render.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/render.cmake)
-endif()
+add_subdirectory(scenario)
+add_subdirectory(core)
+add_subdirectory(sensors)
+add_subdirectory(loop)
+add_subdirectory(render)
+add_subdirectory(montecarlo)
+add_subdirectory(app)

@@ -25,21 +25,17 @@ function(quadloop_add_test name)
                        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endfunction()
 
-# Every test/<module>/<name>_test.cc becomes one binary linked with its module.
+# Every test/<module>/<name>_test.cc becomes one binary linked with its module, and every
+# test/sim/<role>/<name>_test.cc one linked with that sim role's library only (a physics test
+# links neither the renderer nor the app). Binaries are named <module>_<name> (sim_<name>).
 # Files named *_long_test.cc carry the label `long` (statistical runs, excluded from CI's fast set).
-foreach(module planner controller sim)
-  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*_test.cc)
+function(quadloop_add_module_tests dir module libs main)
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cc)
   foreach(src ${tests})
     get_filename_component(stem ${src} NAME_WE)
-    set(labels ${module})
+    set(labels ${module} ${ARGN})
     if(stem MATCHES "_long_test$")
       list(APPEND labels long)
-    endif()
-    set(libs quadloop::${module})
-    set(main GTest::gtest_main)
-    if(module STREQUAL "sim")
-      set(libs quadloop::app)
-      set(main quadloop_sim_test_main)
     endif()
     quadloop_add_test(${module}_${stem} SOURCES ${src} LIBS ${libs} LABELS ${labels} MAIN ${main})
     if(module STREQUAL "sim")
@@ -48,4 +44,16 @@ foreach(module planner controller sim)
       add_dependencies(${module}_${stem} quadloop)
     endif()
   endforeach()
-endforeach()
+endfunction()
+
+quadloop_add_module_tests(planner planner quadloop::planner GTest::gtest_main)
+quadloop_add_module_tests(controller controller quadloop::controller GTest::gtest_main)
+quadloop_add_module_tests(sim sim quadloop::sim_core quadloop_sim_test_main)
+quadloop_add_module_tests(sim/scenario sim quadloop::sim_scenario quadloop_sim_test_main scenario)
+quadloop_add_module_tests(sim/core sim quadloop::sim_core quadloop_sim_test_main core)
+quadloop_add_module_tests(sim/sensors sim "quadloop::sim_sensors;quadloop::sim_core"
+                          quadloop_sim_test_main sensors)
+quadloop_add_module_tests(sim/loop sim quadloop::sim_loop quadloop_sim_test_main loop)
+quadloop_add_module_tests(sim/render sim quadloop::sim_render quadloop_sim_test_main render)
+quadloop_add_module_tests(sim/montecarlo sim quadloop::sim_montecarlo quadloop_sim_test_main
+                          montecarlo)

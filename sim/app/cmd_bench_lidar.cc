@@ -18,8 +18,8 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/app/commands.h"
-#include "sim/errors.h"
-#include "sim/lidar.h"
+#include "sim/scenario/errors.h"
+#include "sim/sensors/lidar.h"
 
 namespace quadloop::app {
 namespace {

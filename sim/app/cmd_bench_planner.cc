@@ -16,7 +16,7 @@
 #include "planner/map_file.h"
 #include "planner/planner.h"
 #include "sim/app/commands.h"
-#include "sim/errors.h"
+#include "sim/scenario/errors.h"
 
 namespace quadloop::app {
 

@@ -7,8 +7,8 @@
 
 #include "sim/app/commands.h"
 #include "sim/app/common_options.h"
-#include "sim/closed_loop.h"
-#include "sim/config.h"
+#include "sim/loop/closed_loop.h"
+#include "sim/scenario/config.h"
 
 namespace quadloop::app {
 

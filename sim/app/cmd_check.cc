@@ -7,8 +7,8 @@
 
 #include "sim/app/commands.h"
 #include "sim/app/common_options.h"
-#include "sim/config.h"
-#include "sim/simulator.h"
+#include "sim/scenario/config.h"
+#include "sim/core/simulator.h"
 
 namespace quadloop::app {
 

@@ -3,7 +3,7 @@
 #include <memory>
 
 #include "sim/app/commands.h"
-#include "sim/config.h"
+#include "sim/scenario/config.h"
 
 namespace quadloop::app {
 

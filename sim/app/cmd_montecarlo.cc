@@ -17,11 +17,11 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/app/commands.h"
-#include "sim/config.h"
-#include "sim/errors.h"
-#include "sim/flight_io.h"
-#include "sim/flight_video.h"
-#include "sim/montecarlo.h"
+#include "sim/scenario/config.h"
+#include "sim/scenario/errors.h"
+#include "sim/loop/flight_io.h"
+#include "sim/render/flight_video.h"
+#include "sim/montecarlo/montecarlo.h"
 
 namespace quadloop::app {
 

@@ -13,8 +13,8 @@
 #include "planner/map_file.h"
 #include "planner/planner.h"
 #include "sim/app/commands.h"
-#include "sim/config.h"
-#include "sim/errors.h"
+#include "sim/scenario/config.h"
+#include "sim/scenario/errors.h"
 
 namespace quadloop::app {
 

@@ -8,10 +8,10 @@
 
 #include "sim/app/commands.h"
 #include "sim/app/common_options.h"
-#include "sim/closed_loop.h"
-#include "sim/config.h"
-#include "sim/flight_io.h"
-#include "sim/flight_video.h"
+#include "sim/loop/closed_loop.h"
+#include "sim/scenario/config.h"
+#include "sim/loop/flight_io.h"
+#include "sim/render/flight_video.h"
 
 namespace quadloop::app {
 

@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-#include "sim/config.h"
+#include "sim/scenario/config.h"
 
 namespace quadloop::app {
 

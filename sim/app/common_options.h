@@ -6,7 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "sim/scenario.h"
+#include "sim/scenario/scenario.h"
 
 namespace quadloop::app {
 

@@ -8,7 +8,7 @@
 
 #include <sys/wait.h>
 
-#include "sim/config.h"
+#include "sim/scenario/config.h"
 
 namespace quadloop::test {
 

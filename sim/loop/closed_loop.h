@@ -1,0 +1,191 @@
+#pragma once
+// ClosedLoop: the navigation system of one flight. The vehicle starts with no map, builds one
+// from its lidar, and re-plans in a receding-horizon loop until it reaches the goal or fails.
+//
+// Data path, per physics step (sim.timestep, 1 kHz by default):
+//   lidar scan (40 Hz)  -> LocalMap (sliding window, scans inserted)       [sim -> planner]
+//   re-plan (3 Hz)      -> PlanningMap (inflated, distance fields) -> Planner -> Trajectory
+//   controller (500 Hz) -> reference = active trajectory at t -> TrackingController -> thrusts
+//   physics             -> Simulator::Step (wind, drag, rotor lag, MuJoCo, outcome checks)
+//
+// Re-planning cycle at t_c: plan from the reference state at t_s = t_c + delta on the current
+// trajectory toward the goal (or toward its projection on the known map's edge). The new
+// trajectory replaces the old one from t_s on, so position and velocity are continuous there
+// (acceleration too under jerk control). Latency is charged in sim time: the plan is ready at
+// t_c + latency (fixed, deterministic) or t_c + measured wall time (option); a plan not ready by
+// t_s is dropped. A failed plan keeps the current trajectory while it is collision-free in the
+// latest map, else switches to a braking trajectory to rest.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "controller/state_noise.h"
+#include "controller/tracking_controller.h"
+#include "planner/local_map.h"
+#include "planner/planner.h"
+#include "planner/planning_map.h"
+#include "sim/scenario/scenario.h"
+#include "sim/core/simulator.h"
+
+namespace quadloop::sim {
+
+class Lidar;
+struct LidarScan;
+class WorldGeometry;
+
+/// One re-planning cycle, a row of plans.csv.
+struct PlanRecord {
+  double time = 0.0;              // s, cycle start t_c
+  std::string status;             // planner::ToString, or "dropped_late"
+  double planning_ms = 0.0;       // wall time of Plan() (measured: timing.csv, not plans.csv)
+  std::int64_t expanded = 0;
+  double cost = 0.0;
+  double collision_cost = 0.0;
+  double min_clearance_m = 0.0;   // of the plan, on the planner's map
+  std::string action;             // "replace" | "keep" | "brake" | "hold"
+  Eigen::Vector3d target{Eigen::Vector3d::Zero()};  // goal given to the planner
+};
+
+/// One controller step, a row of log.csv.
+struct LogRow {
+  double t = 0.0;
+  controller::VehicleState state;
+  controller::Reference ref;
+  double tracking_error_m = 0.0;       // |p - p_ref|
+  double clearance_m = 0.0;            // vehicle centre to the nearest obstacle surface
+  double ref_clearance_m = 0.0;        // reference position to the nearest obstacle surface
+  Eigen::Vector3d air_W{Eigen::Vector3d::Zero()};
+  Eigen::Vector4d thrust_N{Eigen::Vector4d::Zero()};
+};
+
+/// What the machine measured during a flight (wall time): differs between two runs of the same
+/// flight, so it is kept apart (the `timing` object of summary.json and of a trial line) and
+/// left out of every determinism comparison. The flight itself depends on it only with
+/// loop.charge_measured_latency.
+struct FlightTiming {
+  double wall_time_s = 0.0;
+  double real_time_factor = 0.0;       // sim time / wall time
+  double planning_ms_mean = 0.0;       // wall time of Planner::Plan, mean over re-plans
+  double planning_ms_max = 0.0;
+  int deadline_overruns = 0;           // re-plans whose wall time exceeded the charged latency
+};
+
+/// The summary of one flight (summary.json, and one line of a Monte Carlo batch).
+struct FlightSummary {
+  Outcome outcome = Outcome::kRunning;
+  std::string outcome_detail;
+  double sim_time_s = 0.0;
+  double path_length_m = 0.0;
+  double min_clearance_m = 0.0;        // vehicle centre to obstacles, min over the flight
+  double min_ref_clearance_m = 0.0;    // reference to obstacles, min over the flight
+  double tracking_error_rms_m = 0.0;
+  double tracking_error_max_m = 0.0;
+  double funnel_bound_m = 0.0;         // computed bound (norm of the per-axis bound)
+  int replans = 0;
+  int plan_failures = 0;
+  int keeps = 0;                       // failures that kept the current trajectory
+  int brakes = 0;                      // failures that switched to braking
+  int switches = 0;                    // trajectories that took over
+  double switch_jump_p_max_m = 0.0;    // largest reference position jump at a switch
+  double switch_jump_v_max_mps = 0.0;  // largest reference velocity jump at a switch
+  std::uint64_t seed = 0;
+  FlightTiming timing;                 // measured, not part of the flight
+};
+
+/// Which parts run (for `quadloop bench sim`): the full loop by default.
+struct LoopParts {
+  bool control = true;    // false: rotors held at hover thrust
+  bool lidar = true;
+  bool mapping = true;    // insert scans and re-plan
+  bool clearance = true;  // clearances against the true geometry each controller step
+};
+
+class ClosedLoop {
+ public:
+  /// Builds the simulator, controller, lidar, map and planner of `config`.
+  /// Throws UserError for bad input.
+  explicit ClosedLoop(const ScenarioConfig& config, LoopParts parts = {});
+  ~ClosedLoop();
+
+  /// Flies until an outcome. `on_row` (optional) sees every log row; `on_plan` every plan.
+  FlightSummary Run(const std::function<void(const LogRow&)>& on_row = {},
+                    const std::function<void(const PlanRecord&)>& on_plan = {});
+
+  /// Called (if set) at every physics step after the step, for renderers: read-only access.
+  std::function<void(const ClosedLoop&)> on_step;
+
+  const Simulator& simulator() const { return *sim_; }
+  /// The effective scenario of this flight (ResolveScenario of the one given).
+  const ScenarioConfig& config() const { return config_; }
+  const planner::LocalMap& map() const { return *map_; }
+  const planner::Trajectory& trajectory() const { return active_.traj; }
+  double trajectory_start() const { return active_.t0; }
+  const LidarScan* last_scan() const;
+  const controller::Reference& reference() const { return ref_; }
+  const std::vector<Eigen::Vector3d>& flown_path() const { return flown_; }
+  /// Per-axis funnel bound of the configured controller and wind, m.
+  const Eigen::Vector3d& funnel_bound() const { return funnel_bound_; }
+  const std::string& planner_status() const { return last_status_; }
+  /// Reference of `traj` (started at t0) at time t, held at rest past its end; in 2-D flights
+  /// z is the flight altitude.
+  controller::Reference ReferenceAt(const planner::Trajectory& traj, double t0, double t) const;
+
+ private:
+  void Scan();
+  void Replan(FlightSummary* summary, const std::function<void(const PlanRecord&)>& on_plan);
+  Eigen::Vector3d PlannerTarget(const planner::PlanningMap& map, const Eigen::Vector3d& from) const;
+
+  ScenarioConfig config_;
+  LoopParts parts_;
+  std::unique_ptr<Simulator> sim_;
+  std::unique_ptr<controller::TrackingController> controller_;
+  std::unique_ptr<controller::StateNoise> noise_;
+  std::unique_ptr<Lidar> lidar_;
+  std::unique_ptr<LidarScan> scan_;
+  std::unique_ptr<planner::LocalMap> map_;
+  planner::PlanningMap planning_map_;  // rebuilt in place at every re-plan
+  std::unique_ptr<planner::Planner> planner_;
+  std::unique_ptr<WorldGeometry> geometry_;
+  // A trajectory and the sim time at which it starts (and takes over).
+  struct Scheduled {
+    planner::Trajectory traj;
+    double t0 = 0.0;
+    bool ends_at_goal = false;  // it comes to rest at the mission goal
+  };
+  const Scheduled& Latest() const { return queue_.empty() ? active_ : queue_.back(); }
+  bool CollisionFree(const Scheduled& s, double from_t, const planner::PlanningMap& map) const;
+
+  Scheduled active_;               // the trajectory flown now
+  std::vector<Scheduled> queue_;   // the next ones, by increasing t0
+
+  controller::Reference ref_;
+  std::vector<Eigen::Vector3d> flown_;
+  Eigen::Vector3d funnel_bound_{Eigen::Vector3d::Zero()};
+  std::string last_status_ = "none";
+  Eigen::Vector3d goal_{Eigen::Vector3d::Zero()};
+  double a_brake_ = 1.0;
+};
+
+/// The effective scenario of `config`, with nothing left to the world or the working directory:
+/// mission.start, mission.goal and mission.start_velocity as the flight uses them (the world's
+/// quadloop_start/quadloop_goal numerics where the scenario does not give them), model and world
+/// as the absolute paths that were loaded. Flying the result flies the same flight, and so does
+/// flying it again from its YAML record (ScenarioToYaml). Loads the model and the world: throws
+/// WorldError or ConfigError as Simulator does.
+ScenarioConfig ResolveScenario(const ScenarioConfig& config);
+
+/// A trajectory from `s` (position, velocity, acceleration) to rest within acceleration a_max,
+/// stopping about where constant deceleration would; one quintic per axis.
+planner::Trajectory MakeBrakingTrajectory(const planner::TrajectorySample& s, double a_max);
+/// A quintic from `s` to rest at `goal` (zero velocity and acceleration), duration from the
+/// distance, speed and a_max.
+planner::Trajectory MakeSettleTrajectory(const planner::TrajectorySample& s,
+                                         const Eigen::Vector3d& goal, double v_max, double a_max);
+/// Appends `tail` (which must start where `head` ends) to `head`.
+void AppendTrajectory(planner::Trajectory* head, const planner::Trajectory& tail);
+
+}  // namespace quadloop::sim

@@ -1,0 +1,180 @@
+#include "sim/loop/flight_io.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <Eigen/Geometry>
+
+#include "sim/scenario/config.h"
+#include "sim/scenario/errors.h"
+
+namespace quadloop::sim {
+namespace {
+
+std::FILE* Open(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw UserError(path + ": cannot open for writing");
+  return f;
+}
+
+}  // namespace
+
+nlohmann::ordered_json SummaryToJson(const FlightSummary& s) {
+  nlohmann::ordered_json j;
+  j["outcome"] = ToString(s.outcome);
+  j["outcome_detail"] = s.outcome_detail;
+  j["sim_time_s"] = s.sim_time_s;
+  j["path_length_m"] = s.path_length_m;
+  j["min_clearance_m"] = s.min_clearance_m;
+  j["min_ref_clearance_m"] = s.min_ref_clearance_m;
+  j["tracking_error_rms_m"] = s.tracking_error_rms_m;
+  j["tracking_error_max_m"] = s.tracking_error_max_m;
+  j["funnel_bound_m"] = s.funnel_bound_m;
+  j["replans"] = s.replans;
+  j["plan_failures"] = s.plan_failures;
+  j["plan_keeps"] = s.keeps;
+  j["plan_brakes"] = s.brakes;
+  j["switches"] = s.switches;
+  j["switch_jump_p_max_m"] = s.switch_jump_p_max_m;
+  j["switch_jump_v_max_mps"] = s.switch_jump_v_max_mps;
+  j["seed"] = s.seed;
+  nlohmann::ordered_json& t = j[kTimingKey];
+  t["wall_time_s"] = s.timing.wall_time_s;
+  t["real_time_factor"] = s.timing.real_time_factor;
+  t["planning_ms_mean"] = s.timing.planning_ms_mean;
+  t["planning_ms_max"] = s.timing.planning_ms_max;
+  t["deadline_overruns"] = s.timing.deadline_overruns;
+  return j;
+}
+
+nlohmann::json WithoutTiming(nlohmann::json record) {
+  record.erase(kTimingKey);
+  return record;
+}
+
+namespace {
+
+// A JSON value in YAML flow style: JSON's own number and string forms (nlohmann writes doubles
+// in a form that reads back to the same double; JSON string escapes are YAML's too).
+std::string YamlFlow(const nlohmann::ordered_json& v) {
+  if (v.is_array()) {
+    std::string out = "[";
+    for (size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + YamlFlow(v[i]);
+    return out + "]";
+  }
+  if (v.is_object()) {
+    std::string out = "{";
+    bool first = true;
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      out += (first ? "" : ", ") + it.key() + ": " + YamlFlow(it.value());
+      first = false;
+    }
+    return out + "}";
+  }
+  return v.dump();
+}
+
+// Block mappings for the sections, flow style for values.
+void EmitYaml(const nlohmann::ordered_json& obj, int indent, std::string* out) {
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    out->append(static_cast<size_t>(indent), ' ');
+    *out += it.key() + ":";
+    if (it->is_object() && !it->empty()) {
+      *out += "\n";
+      EmitYaml(it.value(), indent + 2, out);
+    } else {
+      *out += " " + YamlFlow(it.value()) + "\n";
+    }
+  }
+}
+
+}  // namespace
+
+std::string ScenarioToYaml(const ScenarioConfig& config, const std::string& comment) {
+  std::string out;
+  size_t pos = 0;
+  while (!comment.empty() && pos <= comment.size()) {
+    const size_t nl = comment.find('\n', pos);
+    out += "# " + comment.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos) +
+           "\n";
+    if (nl == std::string::npos) break;
+    pos = nl + 1;
+  }
+  EmitYaml(ScenarioToJson(config), 0, &out);
+  return out;
+}
+
+LogWriter::LogWriter(const std::string& path) : f_(Open(path)) {
+  std::fprintf(f_,
+               "t,px,py,pz,vx,vy,vz,qw,qx,qy,qz,roll,pitch,yaw,ref_px,ref_py,ref_pz,ref_vx,ref_vy,"
+               "ref_vz,ref_ax,ref_ay,ref_az,tracking_error_m,clearance_m,ref_clearance_m,air_vx,"
+               "air_vy,air_vz,thrust0,thrust1,thrust2,thrust3\n");
+}
+
+LogWriter::~LogWriter() {
+  if (f_) std::fclose(f_);
+}
+
+void LogWriter::Write(const LogRow& r) {
+  const auto& s = r.state;
+  const Eigen::Matrix3d R = s.q_WB.toRotationMatrix();
+  const double roll = std::atan2(R(2, 1), R(2, 2));
+  const double pitch = std::asin(std::max(-1.0, std::min(1.0, -R(2, 0))));
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  std::fprintf(f_,
+               "%.4f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.6f,%.6f,"
+               "%.6f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.6f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
+               "%.4f\n",
+               r.t, s.p_W.x(), s.p_W.y(), s.p_W.z(), s.v_W.x(), s.v_W.y(), s.v_W.z(), s.q_WB.w(),
+               s.q_WB.x(), s.q_WB.y(), s.q_WB.z(), roll, pitch, yaw, r.ref.p_W.x(), r.ref.p_W.y(),
+               r.ref.p_W.z(), r.ref.v_W.x(), r.ref.v_W.y(), r.ref.v_W.z(), r.ref.a_W.x(),
+               r.ref.a_W.y(), r.ref.a_W.z(), r.tracking_error_m, r.clearance_m, r.ref_clearance_m,
+               r.air_W.x(), r.air_W.y(), r.air_W.z(), r.thrust_N[0], r.thrust_N[1], r.thrust_N[2],
+               r.thrust_N[3]);
+}
+
+PlanWriter::PlanWriter(const std::string& path) : f_(Open(path)) {
+  std::fprintf(f_,
+               "time,status,action,expanded,cost,collision_cost,min_clearance_m,target_x,target_y,"
+               "target_z\n");
+}
+
+PlanWriter::~PlanWriter() {
+  if (f_) std::fclose(f_);
+}
+
+void PlanWriter::Write(const PlanRecord& r) {
+  std::fprintf(f_, "%.4f,%s,%s,%lld,%.6g,%.6g,%.4f,%.3f,%.3f,%.3f\n", r.time, r.status.c_str(),
+               r.action.c_str(), static_cast<long long>(r.expanded), r.cost, r.collision_cost,
+               r.min_clearance_m, r.target.x(), r.target.y(), r.target.z());
+  std::fflush(f_);
+}
+
+TimingWriter::TimingWriter(const std::string& path) : f_(Open(path)) {
+  std::fprintf(f_, "plan,time,planning_ms\n");
+}
+
+TimingWriter::~TimingWriter() {
+  if (f_) std::fclose(f_);
+}
+
+void TimingWriter::Write(const PlanRecord& r) {
+  std::fprintf(f_, "%ld,%.4f,%.4f\n", rows_++, r.time, r.planning_ms);
+  std::fflush(f_);
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw UserError(path + ": cannot open for writing");
+    out << text;
+    if (!out) throw UserError(path + ": write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw UserError(path + ": cannot rename " + tmp + ": " + ec.message());
+}
+
+}  // namespace quadloop::sim

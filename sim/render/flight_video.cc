@@ -1,0 +1,99 @@
+#include "sim/render/flight_video.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "planner/occupancy_grid.h"
+#include "sim/sensors/lidar.h"
+
+namespace quadloop::sim {
+
+FlightVideo::FlightVideo(const ClosedLoop& loop, const RenderConfig& config,
+                         const std::string& mp4_path, const std::string& frames_dir)
+    : config_(config) {
+  renderer_ = std::make_unique<Renderer>(loop.simulator(), config_);
+  if (!mp4_path.empty()) {
+    VideoOptions vo;
+    vo.width = config_.width;
+    vo.height = config_.height;
+    vo.fps = config_.fps;
+    vo.preset = config_.video_preset;
+    vo.crf = config_.video_crf;
+    vo.threads = config_.video_threads;
+    mp4_ = std::make_unique<Mp4Writer>(mp4_path, vo);
+  }
+  if (!frames_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(frames_dir, ec);
+    png_ = std::make_unique<PngFrameWriter>(frames_dir);
+  }
+}
+
+FlightVideo::~FlightVideo() = default;
+
+RenderOverlay FlightVideo::Overlay(const ClosedLoop& loop) const {
+  RenderOverlay o;
+  const double t = loop.simulator().time();
+  // The active plan from now on, and the funnel bound as a tube around the reference.
+  const planner::Trajectory& traj = loop.trajectory();
+  const double t0 = loop.trajectory_start();
+  const double bound = loop.funnel_bound().head<2>().norm();
+  for (double tau = std::max(0.0, t - t0); tau <= traj.duration() + 1e-9; tau += 0.1) {
+    const Eigen::Vector3d p = loop.ReferenceAt(traj, t0, t0 + tau).p_W;
+    o.planned_path.push_back(p);
+    o.funnel_centres.push_back(p);
+    o.funnel_radii.push_back(bound);
+  }
+  o.flown_path = loop.flown_path();
+  if (const LidarScan* scan = loop.last_scan()) {
+    for (const LidarBeam& b : scan->beams) {
+      if (b.hit) o.lidar_hits.push_back(b.point_W);
+    }
+  }
+  const planner::OccupancyGrid& g = loop.map().grid();
+  o.cell_size = g.resolution();
+  const auto& data = g.data();
+  for (int z = 0; z < g.size().z(); ++z) {
+    for (int y = 0; y < g.size().y(); ++y) {
+      for (int x = 0; x < g.size().x(); ++x) {
+        const Eigen::Vector3i c(x, y, z);
+        if (data[g.Index(c)] == planner::kOccupied) {
+          Eigen::Vector3d p = g.CenterOf(c);
+          if (g.dim() == 2) p.z() = 0.02;
+          o.occupied_cells.push_back(p);
+        }
+      }
+    }
+  }
+  if (loop.config().planner.variant == "search_collision_cost") {
+    o.tunnel_centres = o.planned_path;
+    o.tunnel_radius = loop.config().planner.collision_cost.tunnel_radius;
+  }
+  o.goal = loop.simulator().mission_goal();
+  o.planner_status = loop.planner_status();
+  char text[160];
+  std::snprintf(text, sizeof(text), "variant %s\ntracking error %.3f m (bound %.3f m)",
+                loop.config().planner.variant.c_str(),
+                (loop.simulator().TrueState().p_W - loop.reference().p_W).norm(),
+                loop.funnel_bound().norm());
+  o.text = text;
+  return o;
+}
+
+void FlightVideo::OnStep(const ClosedLoop& loop) {
+  const double t = loop.simulator().time();
+  if (t + 1e-9 < frames_ / config_.fps) return;
+  renderer_->Render(Overlay(loop), &frame_);
+  frame_.time = t;
+  if (mp4_) mp4_->Write(frame_);
+  if (png_) png_->Write(frame_);
+  ++frames_;
+}
+
+void FlightVideo::Close() {
+  if (mp4_) mp4_->Close();
+  if (png_) png_->Close();
+}
+
+}  // namespace quadloop::sim

@@ -1,0 +1,67 @@
+#include "sim/scenario/sweep_config.h"
+
+#include <cctype>
+#include <set>
+#include <stdexcept>
+
+namespace quadloop::sim {
+namespace {
+
+bool ValidName(const std::string& s) {
+  if (s.empty()) return false;
+  for (char c : s) {
+    const bool ok = std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+void ValidateAxis(const std::vector<SweepAxisEntry>& axis, const std::string& key) {
+  if (axis.empty()) {
+    config::FailValue(key, "[]", "a list of at least one {name, sets}");
+  }
+  std::set<std::string> names;
+  for (size_t i = 0; i < axis.size(); ++i) {
+    const std::string at = key + "[" + std::to_string(i) + "]";
+    try {
+      axis[i].Validate();
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(at + "." + e.what());
+    }
+    if (!names.insert(axis[i].name).second) {
+      config::FailValue(at + ".name", axis[i].name, "a name not used before on this axis");
+    }
+  }
+}
+
+}  // namespace
+
+void SweepAxisEntry::Validate() const {
+  config::CheckParams(*this);
+  if (!ValidName(name)) {
+    config::FailValue("name", "\"" + name + "\"",
+                      "a non-empty name of letters, digits, '_', '-', '.'");
+  }
+  for (size_t i = 0; i < sets.size(); ++i) {
+    const size_t eq = sets[i].find('=');
+    if (eq == std::string::npos || eq == 0) {
+      config::FailValue("sets[" + std::to_string(i) + "]", "\"" + sets[i] + "\"",
+                        "key.path=value, e.g. wind.preset=light");
+    }
+  }
+}
+
+void SweepConfig::Validate() const {
+  config::CheckParams(*this);
+  if (scenario.empty()) config::FailValue("scenario", "\"\"", "a path to a scenario YAML");
+  for (size_t i = 0; i < sets.size(); ++i) {
+    if (sets[i].find('=') == std::string::npos || sets[i].find('=') == 0) {
+      config::FailValue("sets[" + std::to_string(i) + "]", "\"" + sets[i] + "\"",
+                        "key.path=value");
+    }
+  }
+  ValidateAxis(variants, "variants");
+  ValidateAxis(levels, "levels");
+}
+
+}  // namespace quadloop::sim

@@ -1,0 +1,52 @@
+#pragma once
+// A Monte Carlo sweep file (config/montecarlo_*.yaml): cells = variants x levels (sim/montecarlo.h runs it).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "config/param.h"
+
+namespace quadloop::sim {
+
+/// One value of a sweep axis (a planner variant or a disturbance level): a name and the scenario
+/// overrides it applies.
+struct SweepAxisEntry {
+  std::string name;
+  std::vector<std::string> sets;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("name", &name,
+             {"", "", "[A-Za-z0-9_.-]+, unique on its axis; names the cell in the outputs"});
+    a->Visit("sets", &sets, {"", "", "key.path=value scenario overrides (as --set), may be empty"});
+  }
+  void Validate() const;  // throws std::invalid_argument "name: ...: allowed ..."
+};
+
+/// A sweep file (config/montecarlo_*.yaml).
+struct SweepConfig {
+  std::string scenario = "config/default.yaml";
+  std::vector<std::string> sets;
+  int trials = 100;
+  std::uint64_t seed = 1;
+  double path_sample_s = 0.2;
+  std::vector<SweepAxisEntry> variants;
+  std::vector<SweepAxisEntry> levels;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("scenario", &scenario, {"", "", "base scenario YAML (cwd or source tree)"});
+    a->Visit("sets", &sets, {"", "", "key.path=value scenario overrides for every trial"});
+    a->Visit("trials", &trials, {"", "[1, 1000000]", "trials per cell"});
+    a->Visit("seed", &seed, {"", "", "base seed of the trial seeds"});
+    a->Visit("path_sample_s", &path_sample_s,
+             {"s", "(0, 10]", "the flown xy path is kept every path_sample_s"});
+    a->Visit("variants", &variants, {"", "", "planner variants, >= 1 entries {name, sets}"});
+    a->Visit("levels", &levels, {"", "", "disturbance levels, >= 1 entries {name, sets}"});
+  }
+  void Validate() const;  // throws std::invalid_argument "<key>: <value>: allowed ..."
+};
+
+}  // namespace quadloop::sim

@@ -1,0 +1,84 @@
+#pragma once
+// The `wind:` section of a scenario (sim/wind.h has the models and their references).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "config/param.h"
+
+namespace quadloop::sim {
+
+/// One discrete 1-cosine gust (see above).
+struct GustConfig {
+  double start_s = 0.0;
+  double duration_s = 1.0;
+  Eigen::Vector3d amplitude{Eigen::Vector3d::Zero()};
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("start_s", &start_s, {"s", ">= 0", "window start"});
+    a->Visit("duration_s", &duration_s, {"s", "> 0", "window length"});
+    a->Visit("amplitude", &amplitude,
+             {"m/s", "", "peak air velocity (at mid-window), world"});
+  }
+  /// Throws std::invalid_argument "<prefix>start_s: <value>: allowed ...".
+  void Validate(const std::string& key_prefix = "") const {
+    config::CheckParams(*this, key_prefix);
+  }
+};
+
+/// The `wind:` section (see above).
+struct WindConfig {
+  std::string model = "none";
+  Eigen::Vector3d mean{Eigen::Vector3d::Zero()};
+  std::vector<GustConfig> gusts;
+  std::string preset = "light";
+  double w20_mps = 0.0;
+  Eigen::Vector3d sigma_override{Eigen::Vector3d::Zero()};
+  double altitude_m = 0.0;
+  double airspeed_min_mps = 2.0;
+  Eigen::Vector3d force_constant_N{Eigen::Vector3d::Zero()};
+  double force_sigma_N = 0.0;
+  double force_tau_s = 1.0;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("model", &model,
+             {"", "none | constant | gusts | dryden",
+              "components used: none: no wind; constant: mean; gusts: mean + gusts; dryden: "
+              "mean + gusts + Dryden turbulence. The force disturbance applies whatever the "
+              "model"});
+    a->Visit("mean", &mean, {"m/s", "", "steady air velocity, world"});
+    a->Visit("gusts", &gusts, {"", "", "discrete 1-cosine gusts (models gusts and dryden)"});
+    a->Visit("preset", &preset,
+             {"", "light | moderate | severe",
+              "Dryden intensity: W20 = 15 | 30 | 45 kt (wind speed 20 ft above ground)"});
+    a->Visit("w20_mps", &w20_mps,
+             {"m/s", ">= 0 (0: use the preset)", "overrides the preset's W20 when > 0"});
+    a->Visit("sigma_override", &sigma_override,
+             {"m/s", "each >= 0 (all 0: use the formula)",
+              "turbulence sigmas [su, sv, sw]; all zero: the low-altitude formula; otherwise "
+              "used as given (a zero component switches that axis off)"});
+    a->Visit("altitude_m", &altitude_m,
+             {"m", ">= 0 (0: the vehicle's altitude)",
+              "altitude for the scale lengths and sigmas (0: p_W.z at each sample); clamped to "
+              "[3.048, 304.8] m"});
+    a->Visit("airspeed_min_mps", &airspeed_min_mps,
+             {"m/s", "> 0",
+              "floor on the airspeed V of the spatial-to-temporal conversion of the Dryden "
+              "filters"});
+    a->Visit("force_constant_N", &force_constant_N,
+             {"N", "", "constant direct force on the body CoM, world"});
+    a->Visit("force_sigma_N", &force_sigma_N,
+             {"N", ">= 0",
+              "stationary std dev (per world axis) of a random force: first-order Gauss-Markov "
+              "process"});
+    a->Visit("force_tau_s", &force_tau_s, {"s", "> 0", "correlation time of that random force"});
+  }
+  /// Throws std::invalid_argument "<key>: <value>: <allowed>"; gusts as "gusts[i].duration_s".
+  void Validate() const { config::CheckParams(*this); }
+};
+
+}  // namespace quadloop::sim
