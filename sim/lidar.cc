@@ -180,7 +180,7 @@ Lidar::Lidar(const mjModel* m, const LidarConfig& config, int site_id, int vehic
 
   // mj_ray excludes one body: hide the child bodies' geoms from it in a private model copy.
   if (child_body_geoms) {
-    ray_model_ = mj_copyModel(nullptr, m);
+    ray_model_.reset(mj_copyModel(nullptr, m));
     if (ray_model_ == nullptr) throw std::runtime_error("Lidar: mj_copyModel failed");
     for (int g = 0; g < m->ngeom; ++g) {
       if (vehicle_geom_[g] && m->geom_bodyid[g] != vehicle_root_body) {
@@ -191,9 +191,7 @@ Lidar::Lidar(const mjModel* m, const LidarConfig& config, int site_id, int vehic
   }
 }
 
-Lidar::~Lidar() {
-  if (ray_model_ != nullptr) mj_deleteModel(ray_model_);
-}
+Lidar::~Lidar() = default;
 
 bool Lidar::IsVehicleGeom(int g) const {
   return g >= 0 && g < static_cast<int>(vehicle_geom_.size()) && vehicle_geom_[g];
@@ -334,7 +332,7 @@ void Lidar::Scan(const mjData* d, LidarScan* out) {
 
 void Lidar::ScanWithMjRay(const mjData* d, LidarScan* out) {
   BeginScan(d, out);
-  const mjModel* m = ray_model_ != nullptr ? ray_model_ : m_;
+  const mjModel* m = ray_model_ != nullptr ? ray_model_.get() : m_;
   for (int i = 0; i < config_.beams; ++i) {
     int geom = -1;
     best_t_[i] = mj_ray(m, d, origin_, &dir_[3 * i], nullptr, 1, vehicle_root_body_, &geom);

@@ -12,6 +12,8 @@
 #include <Eigen/Core>
 #include <mujoco/mujoco.h>
 
+#include "sim/mujoco_ptr.h"
+
 namespace quadloop::sim {
 
 /// `lidar:` section of the scenario YAML. Defaults: Hokuyo UTM-30LX.
@@ -138,7 +140,7 @@ class Lidar {
   int vehicle_root_body_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
-  mjModel* ray_model_ = nullptr;   // model copy for ScanWithMjRay (only for multi-body vehicles)
+  ModelPtr ray_model_;             // model copy for ScanWithMjRay (only for multi-body vehicles)
 
   std::vector<double> cos_, sin_;               // per beam, of the beam angle
   std::vector<int> visible_geoms_;              // geoms mj_ray would test, ascending id

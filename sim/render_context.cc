@@ -98,6 +98,12 @@ const OsmesaApi& Osmesa() {
   return api;
 }
 
+// Destroys an OSMesa context (the holder of OsmesaContext: a throw from its constructor after
+// creation frees it too).
+struct OsmesaDestroy {
+  void operator()(osmesa_context* context) const { Osmesa().destroy(context); }
+};
+
 class OsmesaContext final : public RenderContext {
  public:
   OsmesaContext() {
@@ -116,7 +122,7 @@ class OsmesaContext final : public RenderContext {
                            OSMESA_CONTEXT_MAJOR_VERSION,
                            1,
                            0};
-    context_ = api.create_attribs(attribs, nullptr);
+    context_.reset(api.create_attribs(attribs, nullptr));
     if (context_ == nullptr)
       throw UserError("render backend osmesa: OSMesaCreateContextAttribs failed");
     buffer_.assign(kBufferSide * kBufferSide * 4, 0);
@@ -125,25 +131,22 @@ class OsmesaContext final : public RenderContext {
     QueryGlStrings(reinterpret_cast<void*>(api.get_proc("glGetString")), &gl_renderer_,
                    &gl_version_);
   }
-  ~OsmesaContext() override {
-    if (context_ != nullptr) Osmesa().destroy(context_);
-  }
-
   void* GetProcAddress(const char* name) const override {
     return reinterpret_cast<void*>(Osmesa().get_proc(name));
   }
 
   void MakeCurrent() override {
     const OsmesaApi& api = Osmesa();
-    if (api.get_current() == context_) return;
-    if (!api.make_current(context_, buffer_.data(), GL_UNSIGNED_BYTE, kBufferSide, kBufferSide)) {
+    if (api.get_current() == context_.get()) return;
+    if (!api.make_current(context_.get(), buffer_.data(), GL_UNSIGNED_BYTE, kBufferSide,
+                          kBufferSide)) {
       throw UserError("render backend osmesa: OSMesaMakeCurrent failed");
     }
   }
 
  private:
   static constexpr int kBufferSide = 16;
-  OSMesaContext context_ = nullptr;
+  std::unique_ptr<osmesa_context, OsmesaDestroy> context_;
   std::vector<unsigned char> buffer_;
 };
 
@@ -204,19 +207,35 @@ std::string EglErrorText(const EglApi& api) {
   return std::string("EGL error ") + hex;
 }
 
+// The EGL context of an EglContext, made not current and destroyed when it goes, a throw from
+// the EglContext constructor included. The surfaceless display is shared by the process (one per
+// platform): eglTerminate would invalidate other contexts on it, so it is left initialised.
+struct EglHandle {
+  EglHandle() = default;
+  ~EglHandle() {
+    if (context == EGL_NO_CONTEXT) return;
+    const EglApi& api = Egl();
+    if (api.get_current() == context) {
+      api.make_current(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    }
+    api.destroy_context(display, context);
+  }
+  EglHandle(const EglHandle&) = delete;
+  EglHandle& operator=(const EglHandle&) = delete;
+  EGLDisplay display = EGL_NO_DISPLAY;
+  EGLContext context = EGL_NO_CONTEXT;
+};
+
 class EglContext final : public RenderContext {
  public:
   EglContext() {
     const EglApi& api = Egl();
     if (!api.error.empty()) throw UserError("render backend egl: " + api.error);
-    display_ =
+    egl_.display =
         api.get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-    if (display_ == EGL_NO_DISPLAY) Fail("no surfaceless display");
+    if (egl_.display == EGL_NO_DISPLAY) Fail("no surfaceless display");
     EGLint major = 0, minor = 0;
-    if (!api.initialize(display_, &major, &minor)) {
-      display_ = EGL_NO_DISPLAY;  // nothing to terminate
-      Fail("eglInitialize failed");
-    }
+    if (!api.initialize(egl_.display, &major, &minor)) Fail("eglInitialize failed");
     // MuJoCo renders into its own framebuffer object: no surface, only a desktop-GL context.
     // Surfaceless displays offer pbuffer configs only (no window configs, EGL's default).
     const EGLint config_attribs[] = {EGL_RED_SIZE,
@@ -238,18 +257,17 @@ class EglContext final : public RenderContext {
                                      EGL_NONE};
     EGLConfig config = nullptr;
     EGLint count = 0;
-    if (!api.choose_config(display_, config_attribs, &config, 1, &count) || count < 1) {
+    if (!api.choose_config(egl_.display, config_attribs, &config, 1, &count) || count < 1) {
       Fail("no RGBA8 + depth24/stencil8 desktop-GL config");
     }
     if (!api.bind_api(EGL_OPENGL_API)) Fail("eglBindAPI(EGL_OPENGL_API) failed");
-    context_ = api.create_context(display_, config, EGL_NO_CONTEXT, nullptr);
-    if (context_ == EGL_NO_CONTEXT) Fail("eglCreateContext failed");
+    egl_.context = api.create_context(egl_.display, config, EGL_NO_CONTEXT, nullptr);
+    if (egl_.context == EGL_NO_CONTEXT) Fail("eglCreateContext failed");
     MakeCurrent();
     backend_ = "egl";
     QueryGlStrings(reinterpret_cast<void*>(api.get_proc("glGetString")), &gl_renderer_,
                    &gl_version_);
   }
-  ~EglContext() override { Release(); }
 
   void* GetProcAddress(const char* name) const override {
     return reinterpret_cast<void*>(Egl().get_proc(name));
@@ -257,34 +275,18 @@ class EglContext final : public RenderContext {
 
   void MakeCurrent() override {
     const EglApi& api = Egl();
-    if (api.get_current() == context_) return;
-    if (!api.make_current(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, context_)) {
+    if (api.get_current() == egl_.context) return;
+    if (!api.make_current(egl_.display, EGL_NO_SURFACE, EGL_NO_SURFACE, egl_.context)) {
       throw UserError("render backend egl: eglMakeCurrent failed: " + EglErrorText(api));
     }
   }
 
  private:
   [[noreturn]] void Fail(const std::string& what) {
-    const std::string message = "render backend egl: " + what + ": " + EglErrorText(Egl());
-    Release();
-    throw UserError(message);
-  }
-  void Release() {
-    const EglApi& api = Egl();
-    if (context_ != EGL_NO_CONTEXT) {
-      if (api.get_current() == context_) {
-        api.make_current(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-      }
-      api.destroy_context(display_, context_);
-      context_ = EGL_NO_CONTEXT;
-    }
-    // The surfaceless display is shared by the process (one per platform): eglTerminate would
-    // invalidate other contexts on it, so it is left initialised.
-    display_ = EGL_NO_DISPLAY;
+    throw UserError("render backend egl: " + what + ": " + EglErrorText(Egl()));
   }
 
-  EGLDisplay display_ = EGL_NO_DISPLAY;
-  EGLContext context_ = EGL_NO_CONTEXT;
+  EglHandle egl_;
 };
 
 // The back end this process renders with: MuJoCo binds GL entry points on first use.

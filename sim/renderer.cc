@@ -11,6 +11,7 @@
 #include <string>
 
 #include "sim/errors.h"
+#include "sim/mujoco_ptr.h"
 #include "sim/render_context.h"
 #include "sim/simulator.h"
 
@@ -126,32 +127,53 @@ void CheapTextureFiltering(const RenderContext& context, const mjrContext& gl) {
   bind(kTexture2d, 0);
 }
 
+// An mjvScene from mjv_defaultScene, its buffers (mjv_makeScene) freed with mjv_freeScene.
+struct SceneOwner {
+  SceneOwner() { mjv_defaultScene(&scene); }
+  ~SceneOwner() { mjv_freeScene(&scene); }
+  SceneOwner(const SceneOwner&) = delete;
+  SceneOwner& operator=(const SceneOwner&) = delete;
+  mjvScene scene;
+};
+
+// An mjrContext from mjr_defaultContext, freed with mjr_freeContext once Make() made it. The GL
+// context it was made in must be current when it goes (Renderer keeps it so).
+struct GlOwner {
+  GlOwner() { mjr_defaultContext(&gl); }
+  ~GlOwner() {
+    if (made) mjr_freeContext(&gl);
+  }
+  GlOwner(const GlOwner&) = delete;
+  GlOwner& operator=(const GlOwner&) = delete;
+  void Make(const mjModel* m, int font) {
+    mjr_makeContext(m, &gl, font);
+    made = true;
+  }
+  mjrContext gl;
+  bool made = false;
+};
+
 }  // namespace
 
+// Every MuJoCo object here has an owner member, freed in reverse order (GL resources, scene,
+// data, model) however the Renderer ends, a throw from its constructor included. mjvCamera and
+// mjvOption hold no resources.
 struct Renderer::Impl {
   Impl() {
-    mjv_defaultScene(&scene);
     mjv_defaultCamera(&camera);
     mjv_defaultOption(&option);
-    mjr_defaultContext(&gl);
-  }
-  // Frees what was made; the GL context must be current (Renderer destroys Impl before it).
-  ~Impl() {
-    if (gl_made) mjr_freeContext(&gl);
-    mjv_freeScene(&scene);
-    if (data != nullptr) mj_deleteData(data);
-    if (model != nullptr) mj_deleteModel(model);
   }
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
 
-  mjModel* model = nullptr;  // render-only copy of the simulator's model
-  mjData* data = nullptr;    // copy of the simulator's state, refreshed every frame
-  mjvScene scene;
+  ModelPtr model;  // render-only copy of the simulator's model
+  DataPtr data;    // copy of the simulator's state, refreshed every frame
+  SceneOwner scene_owner;
+  GlOwner gl_owner;
+  mjvScene& scene = scene_owner.scene;
+  mjrContext& gl = gl_owner.gl;
   mjvCamera camera;
   mjvOption option;
-  mjrContext gl;
-  bool gl_made = false;
   mjvGLCamera drawn_camera{};  // the camera of the last Draw()
   mjrRect viewport{0, 0, 0, 0};
   std::vector<std::uint8_t> readback;            // bottom row first, as OpenGL returns it
@@ -219,11 +241,11 @@ Renderer::Renderer(const Simulator& sim, const RenderConfig& config)
   Impl& r = *impl_;
   // The render copy: same sizes as the simulator's model (mj_copyData needs that), with the
   // off-screen buffer sized for this renderer and the render-only quality settings.
-  r.model = mj_copyModel(nullptr, sim.model());
+  r.model.reset(mj_copyModel(nullptr, sim.model()));
   if (r.model == nullptr) throw std::runtime_error("Renderer: mj_copyModel failed");
-  r.data = mj_makeData(r.model);
+  r.data.reset(mj_makeData(r.model.get()));
   if (r.data == nullptr) throw std::runtime_error("Renderer: mj_makeData failed");
-  mjModel* m = r.model;
+  mjModel* m = r.model.get();
   m->vis.global.offwidth = config_.width;
   m->vis.global.offheight = config_.height;
   const bool fast = config_.quality == "fast";
@@ -256,8 +278,7 @@ Renderer::Renderer(const Simulator& sim, const RenderConfig& config)
   const int font = config_.height >= 1000  ? mjFONTSCALE_200
                    : config_.height >= 700 ? mjFONTSCALE_150
                                            : mjFONTSCALE_100;
-  mjr_makeContext(m, &r.gl, font);
-  r.gl_made = true;
+  r.gl_owner.Make(m, font);
   mjr_setBuffer(mjFB_OFFSCREEN, &r.gl);
   if (r.gl.currentBuffer != mjFB_OFFSCREEN || r.gl.offWidth < config_.width ||
       r.gl.offHeight < config_.height) {
@@ -286,7 +307,7 @@ int Renderer::scene_capacity() const { return impl_->scene.maxgeom; }
 
 void Renderer::UpdateCamera() {
   Impl& r = *impl_;
-  const mjData* d = r.data;
+  const mjData* d = r.data.get();
   mjvCamera& cam = r.camera;
   cam.type = mjCAMERA_FREE;
   cam.fixedcamid = -1;
@@ -449,12 +470,12 @@ void Renderer::Draw(const RenderOverlay& overlay) {
   auto t0 = Clock::now();
   // The simulator's state into the renderer's own mjData: mjv_updateScene never sees the
   // simulator's mjData, so rendering cannot change the simulation.
-  mj_copyData(r.data, r.model, sim_.data());
+  mj_copyData(r.data.get(), r.model.get(), sim_.data());
   timing_.copy_state_ms = MsSince(t0);
 
   t0 = Clock::now();
   UpdateCamera();
-  mjv_updateScene(r.model, r.data, &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
+  mjv_updateScene(r.model.get(), r.data.get(), &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
   if (config_.quality == "fast" && r.scene.nlight > 1) {
     r.scene.nlight = 1;  // the headlight (MuJoCo adds it first) or the model's first light
   }

@@ -1,8 +1,12 @@
 #include "sim/simulator.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include <mujoco/mujoco.h>
 
@@ -25,6 +29,163 @@ bool ReadNumeric(const mjModel* m, const char* name, int n, double* out, const s
   }
   for (int i = 0; i < n; ++i) out[i] = m->numeric_data[m->numeric_adr[id] + i];
   return true;
+}
+
+const char* kWorldNumerics[3] = {"quadloop_start", "quadloop_goal", "quadloop_bounds"};
+
+// 1-based line of offset `pos` in `text`.
+int LineAt(const std::string& text, std::size_t pos) {
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
+}
+
+// Blanks `<!--...-->` and `<![CDATA[...]]>` (newlines kept, so offsets and lines stay put).
+std::string WithoutComments(std::string text) {
+  const std::pair<const char*, const char*> spans[] = {{"<!--", "-->"}, {"<![CDATA[", "]]>"}};
+  for (const auto& [open, close] : spans) {
+    for (std::size_t p = text.find(open); p != std::string::npos; p = text.find(open, p)) {
+      const std::size_t e = text.find(close, p);
+      const std::size_t end = e == std::string::npos ? text.size() : e + std::strlen(close);
+      for (std::size_t i = p; i < end; ++i) text[i] = text[i] == '\n' ? '\n' : ' ';
+      p = end;
+    }
+  }
+  return text;
+}
+
+// What MuJoCo cannot say well about a world, checked on its text before it is composed: the root
+// element must be <mujoco>, and the world may not <include> files (it is itself included into
+// the scenario, so MuJoCo would look for them in the working directory, not beside the world).
+// Malformed XML is left to MuJoCo's parser.
+void CheckWorldText(const std::string& world_path) {
+  std::ifstream in(world_path, std::ios::binary);
+  if (!in) throw WorldError("world " + world_path + ": cannot be read");
+  std::ostringstream raw;
+  raw << in.rdbuf();
+  const std::string text = WithoutComments(raw.str());
+  const auto is_name_char = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == ':' ||
+           c == '.';
+  };
+  // Root element: past blanks, <?xml ...?> and <!DOCTYPE ...>.
+  std::size_t p = 0;
+  while (p < text.size()) {
+    if (std::isspace(static_cast<unsigned char>(text[p]))) {
+      ++p;
+    } else if (text.compare(p, 2, "<?") == 0 || text.compare(p, 2, "<!") == 0) {
+      const std::size_t e = text.find('>', p);
+      p = e == std::string::npos ? text.size() : e + 1;
+    } else {
+      break;
+    }
+  }
+  if (p < text.size() && text[p] == '<') {
+    std::size_t e = p + 1;
+    while (e < text.size() && is_name_char(text[e])) ++e;
+    const std::string root = text.substr(p + 1, e - p - 1);
+    if (!root.empty() && root != "mujoco") {
+      throw WorldError("world " + world_path + ": line " + std::to_string(LineAt(text, p)) +
+                       ": root element <" + root + ">: allowed <mujoco> (an MJCF file)");
+    }
+    const std::size_t close = text.find('>', e);
+    if (root == "mujoco" && close != std::string::npos && text[close - 1] == '/') {
+      throw WorldError("world " + world_path + ": line " + std::to_string(LineAt(text, p)) +
+                       ": empty <mujoco/>: allowed a world of at least one static geom");
+    }
+  }
+  for (std::size_t i = text.find("<include"); i != std::string::npos;
+       i = text.find("<include", i + 1)) {
+    const std::size_t after = i + std::strlen("<include");
+    if (after < text.size() && is_name_char(text[after])) continue;  // e.g. <includes>
+    const std::size_t close = text.find('>', after);
+    const std::string tag = text.substr(i, close == std::string::npos ? 60 : close + 1 - i);
+    throw WorldError("world " + world_path + ": line " + std::to_string(LineAt(text, i)) + ": " +
+                     tag + ": allowed a self-contained world without <include> (the world is " +
+                     "itself included, so MuJoCo would look for the file in the working " +
+                     "directory)");
+  }
+}
+
+// `value` as the text of a double-quoted XML attribute.
+std::string XmlAttribute(const std::string& value) {
+  std::string out;
+  for (const char c : value) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// The world and the vehicle composed by a wrapper MJCF in a private VFS that includes both.
+ModelPtr LoadComposed(const std::string& world_path, const std::string& model_path) {
+  const std::string xml = "<mujoco model=\"quadloop\"><include file=\"" +
+                          XmlAttribute(world_path) + "\"/><include file=\"" +
+                          XmlAttribute(model_path) + "\"/></mujoco>";
+  const VfsPtr vfs = MakeVfs();
+  const char* kWrapper = "quadloop_scenario.xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), kWrapper, static_cast<int>(xml.size())) != 0) {
+    throw std::runtime_error("Simulator: mj_makeEmptyFileVFS failed");
+  }
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), kWrapper)], xml.data(), xml.size());
+  char error[1024] = "";
+  ModelPtr model(mj_loadXML(kWrapper, vfs.get(), error, sizeof(error)));
+  if (!model) {
+    std::string reason = error;
+    while (!reason.empty() && std::isspace(static_cast<unsigned char>(reason.back()))) {
+      reason.pop_back();
+    }
+    throw WorldError("world " + world_path + " with model " + model_path +
+                     ": MuJoCo could not load them: " + reason);
+  }
+  return model;
+}
+
+// "<type> joint '<name>' of body '<name>'" (ids where unnamed).
+std::string JointText(const mjModel* m, int j) {
+  static const char* kTypes[] = {"free", "ball", "slide", "hinge"};
+  const int type = m->jnt_type[j];
+  const int body = m->jnt_bodyid[j];
+  const char* joint_name = mj_id2name(m, mjOBJ_JOINT, j);
+  const char* body_name = mj_id2name(m, mjOBJ_BODY, body);
+  const auto named = [](const char* name, int id) {
+    return name ? "'" + std::string(name) + "'" : "#" + std::to_string(id);
+  };
+  return std::string(type >= 0 && type < 4 ? kTypes[type] : "unknown") + " joint " +
+         named(joint_name, j) + " of body " + named(body_name, body);
+}
+
+// " (first not a rotor: '<name>')" for the first actuator not named rotor0..3, else "".
+std::string ExtraActuatorText(const mjModel* m) {
+  for (int a = 0; a < m->nu; ++a) {
+    const char* name = mj_id2name(m, mjOBJ_ACTUATOR, a);
+    const bool rotor = name && std::find_if(std::begin(kRotorNames), std::end(kRotorNames),
+                                            [&](const char* r) {
+                                              return std::strcmp(r, name) == 0;
+                                            }) != std::end(kRotorNames);
+    if (!rotor) {
+      return " (first not a rotor: " +
+             (name ? "'" + std::string(name) + "'" : "#" + std::to_string(a)) + ")";
+    }
+  }
+  return "";
+}
+
+// Custom numerics named quadloop_* must be ones quadloop reads (a misspelt one would be ignored).
+void CheckCustomNumericNames(const mjModel* m, const std::string& world_path) {
+  for (int i = 0; i < m->nnumeric; ++i) {
+    const char* name = mj_id2name(m, mjOBJ_NUMERIC, i);
+    if (name == nullptr || std::strncmp(name, "quadloop_", 9) != 0) continue;
+    const bool known = std::find_if(std::begin(kWorldNumerics), std::end(kWorldNumerics),
+                                    [&](const char* k) { return std::strcmp(k, name) == 0; }) !=
+                       std::end(kWorldNumerics);
+    if (!known) {
+      throw WorldError(world_path + ": custom numeric " + name +
+                       ": unknown: allowed quadloop_start, quadloop_goal, quadloop_bounds");
+    }
+  }
 }
 
 std::string Vec(const Eigen::Vector3d& v) {
@@ -51,40 +212,31 @@ const char* ToString(Outcome outcome) {
 Simulator::Simulator(const ScenarioConfig& config) : config_(config) {
   const std::string model_path = ResolveDataPath(config.model, "model");
   const std::string world_path = ResolveDataPath(config.world, "world");
-
-  // Compose: a wrapper MJCF in a private VFS that includes the world, then the vehicle.
-  const std::string xml = "<mujoco model=\"quadloop\"><include file=\"" + world_path +
-                          "\"/><include file=\"" + model_path + "\"/></mujoco>";
-  mjVFS vfs;
-  mj_defaultVFS(&vfs);
-  const char* kWrapper = "quadloop_scenario.xml";
-  mj_makeEmptyFileVFS(&vfs, kWrapper, static_cast<int>(xml.size()));
-  std::memcpy(vfs.filedata[mj_findFileVFS(&vfs, kWrapper)], xml.data(), xml.size());
-  char error[1024] = "";
-  model_ = mj_loadXML(kWrapper, &vfs, error, sizeof(error));
-  mj_deleteVFS(&vfs);
-  if (!model_) {
-    throw WorldError("world " + world_path + " with model " + model_path +
-                     ": MuJoCo could not load them: " + error);
-  }
-  data_ = mj_makeData(model_);
+  CheckWorldText(world_path);
+  model_ = LoadComposed(world_path, model_path);
+  data_.reset(mj_makeData(model_.get()));
+  if (!data_) throw std::runtime_error("Simulator: mj_makeData failed");
 
   // The vehicle: one free joint, the only one; the world must be static.
-  vehicle_body_ = mj_name2id(model_, mjOBJ_BODY, "pelican");
-  const int root_joint = mj_name2id(model_, mjOBJ_JOINT, "pelican_root");
-  lidar_site_ = mj_name2id(model_, mjOBJ_SITE, "lidar");
+  vehicle_body_ = mj_name2id(model_.get(), mjOBJ_BODY, "pelican");
+  const int root_joint = mj_name2id(model_.get(), mjOBJ_JOINT, "pelican_root");
+  lidar_site_ = mj_name2id(model_.get(), mjOBJ_SITE, "lidar");
   if (vehicle_body_ < 0 || root_joint < 0 || model_->jnt_type[root_joint] != mjJNT_FREE) {
     throw WorldError("model " + model_path +
                      ": needs a body 'pelican' with a free joint 'pelican_root'");
   }
   if (model_->njnt != 1) {
+    const int j = root_joint == 0 ? 1 : 0;  // the world's first joint
     throw WorldError("world " + world_path + ": has " + std::to_string(model_->njnt - 1) +
-                     " joint(s): allowed only static geoms (a world may not move)");
+                     " joint(s) (first: " + JointText(model_.get(), j) +
+                     "): allowed only static geoms (a world may not move)");
   }
   if (model_->nu != 4) {
     throw WorldError("world " + world_path + " with model " + model_path + ": " +
-                     std::to_string(model_->nu) + " actuators: allowed exactly the 4 rotors");
+                     std::to_string(model_->nu) + " actuators" +
+                     ExtraActuatorText(model_.get()) + ": allowed exactly the 4 rotors");
   }
+  CheckCustomNumericNames(model_.get(), world_path);
   qpos_adr_ = model_->jnt_qposadr[root_joint];
   qvel_adr_ = model_->jnt_dofadr[root_joint];
   if (lidar_site_ < 0) throw WorldError("model " + model_path + ": needs a site 'lidar'");
@@ -94,9 +246,11 @@ Simulator::Simulator(const ScenarioConfig& config) : config_(config) {
 
   // World description (custom numerics) and the mission defaults it gives.
   double v[6];
-  if (ReadNumeric(model_, "quadloop_start", 3, v, world_path)) world_.start = {v[0], v[1], v[2]};
-  if (ReadNumeric(model_, "quadloop_goal", 3, v, world_path)) world_.goal = {v[0], v[1], v[2]};
-  if (ReadNumeric(model_, "quadloop_bounds", 6, v, world_path)) {
+  const bool world_start = ReadNumeric(model_.get(), "quadloop_start", 3, v, world_path);
+  if (world_start) world_.start = {v[0], v[1], v[2]};
+  const bool world_goal = ReadNumeric(model_.get(), "quadloop_goal", 3, v, world_path);
+  if (world_goal) world_.goal = {v[0], v[1], v[2]};
+  if (ReadNumeric(model_.get(), "quadloop_bounds", 6, v, world_path)) {
     world_.bounds_min = {v[0], v[1], v[2]};
     world_.bounds_max = {v[3], v[4], v[5]};
     if ((world_.bounds_max - world_.bounds_min).minCoeff() <= 0.0) {
@@ -106,24 +260,35 @@ Simulator::Simulator(const ScenarioConfig& config) : config_(config) {
   }
   start_ = config.IsGiven("mission.start") ? config.mission.start : world_.start;
   goal_ = config.IsGiven("mission.goal") ? config.mission.goal : world_.goal;
-  auto inside = [&](const Eigen::Vector3d& p) {
-    return (p.array() > world_.bounds_min.array()).all() &&
-           (p.array() < world_.bounds_max.array()).all();
+  // A start or goal outside the box is the config's fault if it gave them, else the world's.
+  const auto check_inside = [&](const Eigen::Vector3d& p, const std::string& key,
+                                const std::string& numeric, bool in_world) {
+    if ((p.array() > world_.bounds_min.array()).all() &&
+        (p.array() < world_.bounds_max.array()).all()) {
+      return;
+    }
+    const std::string box = Vec(world_.bounds_min) + " .. " + Vec(world_.bounds_max);
+    if (config.IsGiven(key)) {
+      throw ConfigError(config.source + ": " + key + ": " + Vec(p) +
+                        ": allowed inside the world's bounds " + box + " (" + world_path + ")");
+    }
+    throw WorldError(world_path + ": " +
+                     (in_world ? "custom numeric " + numeric
+                               : "no custom numeric " + numeric + " (nor " + key + "), default") +
+                     ": " + Vec(p) + ": allowed inside the world's bounds " + box);
   };
-  if (!inside(start_)) {
-    throw ConfigError(config.source + ": mission.start: " + Vec(start_) +
-                      ": allowed inside the world's bounds " + Vec(world_.bounds_min) + " .. " +
-                      Vec(world_.bounds_max) + " (" + world_path + ")");
-  }
-  if (!inside(goal_)) {
-    throw ConfigError(config.source + ": mission.goal: " + Vec(goal_) +
-                      ": allowed inside the world's bounds " + Vec(world_.bounds_min) + " .. " +
-                      Vec(world_.bounds_max) + " (" + world_path + ")");
+  check_inside(start_, "mission.start", "quadloop_start", world_start);
+  check_inside(goal_, "mission.goal", "quadloop_goal", world_goal);
+  int world_geoms = 0;
+  for (int g = 0; g < model_->ngeom; ++g) world_geoms += IsVehicleGeom(g) ? 0 : 1;
+  if (world_geoms == 0) {
+    throw WorldError("world " + world_path +
+                     ": no geoms: allowed a world of at least one static geom");
   }
 
   // Rotors: thrust actuators on sites rotor0..3, gear (0 0 1 0 0 km).
   for (int i = 0; i < 4; ++i) {
-    const int act = mj_name2id(model_, mjOBJ_ACTUATOR, kRotorNames[i]);
+    const int act = mj_name2id(model_.get(), mjOBJ_ACTUATOR, kRotorNames[i]);
     if (act < 0 || model_->actuator_trntype[act] != mjTRN_SITE) {
       throw WorldError("model " + model_path + ": needs a site actuator '" + kRotorNames[i] + "'");
     }
@@ -132,8 +297,8 @@ Simulator::Simulator(const ScenarioConfig& config) : config_(config) {
 
   // Vehicle parameters from the model at identity attitude: mass, CoM, inertia about the CoM,
   // rotor positions relative to the CoM, thrust range and yaw moment per thrust.
-  mj_resetData(model_, data_);
-  mj_forward(model_, data_);
+  mj_resetData(model_.get(), data_.get());
+  mj_forward(model_.get(), data_.get());
   const mjtNum* body_origin = data_->xpos + 3 * vehicle_body_;
   Eigen::Vector3d com_W(data_->subtree_com + 3 * vehicle_body_);
   com_B_ = com_W - Eigen::Vector3d(body_origin);
@@ -181,14 +346,11 @@ Simulator::Simulator(const ScenarioConfig& config) : config_(config) {
         config.mission.start_yaw, true);
 }
 
-Simulator::~Simulator() {
-  if (data_) mj_deleteData(data_);
-  if (model_) mj_deleteModel(model_);
-}
+Simulator::~Simulator() = default;
 
 void Simulator::Reset(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W, double yaw,
                       bool rotors_at_hover) {
-  mj_resetData(model_, data_);
+  mj_resetData(model_.get(), data_.get());
   const Eigen::Quaterniond q(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
   const Eigen::Vector3d origin = p_W - q * com_B_;
   mjtNum* qpos = data_->qpos + qpos_adr_;
@@ -212,7 +374,7 @@ void Simulator::Reset(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W, do
   outcome_time_ = 0.0;
   outcome_detail_.clear();
   warnings_seen_ = 0;
-  mj_forward(model_, data_);
+  mj_forward(model_.get(), data_.get());
 }
 
 void Simulator::SetRotorThrustCommand(const Eigen::Vector4d& thrust_N) {
@@ -267,7 +429,7 @@ void Simulator::Step() {
   }
 
   // 4. Physics.
-  mj_step(model_, data_);
+  mj_step(model_.get(), data_.get());
 
   // 5. Outcomes.
   CheckOutcome();
@@ -292,7 +454,7 @@ void Simulator::CheckOutcome() {
     const bool v1 = IsVehicleGeom(c.geom1), v2 = IsVehicleGeom(c.geom2);
     if (v1 != v2) {
       const int other = v1 ? c.geom2 : c.geom1;
-      const char* name = mj_id2name(model_, mjOBJ_GEOM, other);
+      const char* name = mj_id2name(model_.get(), mjOBJ_GEOM, other);
       Latch(Outcome::kCrash, std::string("contact with geom ") +
                                  (name ? name : std::to_string(other).c_str()));
       return;

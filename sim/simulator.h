@@ -18,10 +18,8 @@
 #include <Eigen/Geometry>
 
 #include "controller/types.h"
+#include "sim/mujoco_ptr.h"
 #include "sim/scenario.h"
-
-struct mjModel_;
-struct mjData_;
 
 namespace quadloop::sim {
 
@@ -90,8 +88,8 @@ class Simulator {
   const Eigen::Vector3d& mission_goal() const { return goal_; }
 
   // For sim/ components (lidar, renderer, rasteriser): the MuJoCo model and data.
-  const mjModel_* model() const { return model_; }
-  const mjData_* data() const { return data_; }
+  const mjModel_* model() const { return model_.get(); }
+  const mjData_* data() const { return data_.get(); }
   int vehicle_body() const { return vehicle_body_; }
   int lidar_site() const { return lidar_site_; }
   /// True if geom `g` belongs to the vehicle.
@@ -102,8 +100,8 @@ class Simulator {
   void Latch(Outcome outcome, const std::string& detail);
 
   ScenarioConfig config_;
-  mjModel_* model_ = nullptr;
-  mjData_* data_ = nullptr;
+  ModelPtr model_;
+  DataPtr data_;
   controller::VehicleParams vehicle_;
   WorldInfo world_;
   Eigen::Vector3d start_, goal_;

@@ -71,6 +71,86 @@ std::vector<BadInput> Cases() {
       {"world_bad_bounds", "w.xml",
        "<mujoco><custom><numeric name=\"quadloop_bounds\" data=\"1 2 3\"/></custom></mujoco>",
        "check --world {dir}/w.xml", {"w.xml", "quadloop_bounds", "exactly 6"}},
+      {"world_with_free_joint", "w.xml",
+       "<mujoco><worldbody><body name=\"crate\"><freejoint/><geom size=\".1\"/></body>"
+       "</worldbody></mujoco>",
+       "check --world {dir}/w.xml", {"w.xml", "free joint", "'crate'", "static"}},
+      {"world_with_slide_body", "w.xml",
+       "<mujoco><worldbody><body name=\"door\"><joint name=\"rail\" type=\"slide\"/>"
+       "<geom size=\".1\"/></body><body><joint type=\"ball\"/><geom size=\".1\"/></body>"
+       "</worldbody></mujoco>",
+       "check --world {dir}/w.xml",
+       {"w.xml", "2 joint(s)", "slide joint 'rail'", "'door'", "static"}},
+      {"world_with_actuator", "w.xml",
+       "<mujoco><worldbody><geom type=\"plane\" size=\"9 9 .1\"/><site name=\"s\"/></worldbody>"
+       "<actuator><general name=\"fan\" site=\"s\"/></actuator></mujoco>",
+       "check --world {dir}/w.xml", {"w.xml", "5 actuators", "'fan'", "exactly the 4 rotors"}},
+      {"world_without_geoms", "w.xml",
+       "<mujoco><worldbody><light pos=\"0 0 3\"/><body><site name=\"x\"/></body></worldbody>"
+       "</mujoco>",
+       "check --world {dir}/w.xml", {"w.xml", "no geoms", "at least one static geom"}},
+      {"world_empty_mujoco", "w.xml", "<!-- nothing -->\n<mujoco/>\n", "check --world {dir}/w.xml",
+       {"w.xml", "line 2", "empty <mujoco/>", "at least one static geom"}},
+      {"world_not_mjcf", "w.xml", "<?xml version=\"1.0\"?>\n<robot name=\"r\"/>\n",
+       "check --world {dir}/w.xml", {"w.xml", "line 2", "root element <robot>", "<mujoco>"}},
+      {"world_empty_file", "w.xml", "", "check --world {dir}/w.xml",
+       {"w.xml", "MuJoCo could not load", "EMPTY_DOCUMENT"}},
+      {"world_includes_file", "w.xml",
+       "<mujoco>\n<!-- <include file=\"commented.xml\"/> -->\n<include file=\"part.xml\"/>"
+       "\n</mujoco>",
+       "check --world {dir}/w.xml",
+       {"w.xml", "line 3", "<include file=\"part.xml\"/>", "self-contained", "without <include>"}},
+      {"world_missing_mesh_file", "w.xml",
+       "<mujoco><asset><mesh name=\"m\" file=\"absent.stl\"/></asset><worldbody>"
+       "<geom type=\"mesh\" mesh=\"m\"/></worldbody></mujoco>",
+       "check --world {dir}/w.xml", {"w.xml", "MuJoCo could not load", "absent.stl"}},
+      {"world_clashing_name", "w.xml",
+       "<mujoco><worldbody><body name=\"pelican\"><geom size=\".1\"/></body></worldbody>"
+       "</mujoco>",
+       "check --world {dir}/w.xml", {"w.xml", "MuJoCo could not load", "repeated name", "pelican"}},
+      {"world_start_wrong_size", "w.xml",
+       "<mujoco><custom><numeric name=\"quadloop_start\" data=\"1 2\"/></custom><worldbody>"
+       "<geom type=\"plane\" size=\"9 9 .1\"/></worldbody></mujoco>",
+       "check --world {dir}/w.xml", {"w.xml", "quadloop_start", "2 values", "exactly 3"}},
+      {"world_goal_wrong_size", "w.xml",
+       "<mujoco><custom><numeric name=\"quadloop_goal\" data=\"1 2 3 4\"/></custom><worldbody>"
+       "<geom type=\"plane\" size=\"9 9 .1\"/></worldbody></mujoco>",
+       "check --world {dir}/w.xml", {"w.xml", "quadloop_goal", "4 values", "exactly 3"}},
+      {"world_numeric_without_data", "w.xml",
+       "<mujoco><custom><numeric name=\"quadloop_goal\"/></custom><worldbody>"
+       "<geom type=\"plane\" size=\"9 9 .1\"/></worldbody></mujoco>",
+       "check --world {dir}/w.xml", {"w.xml", "MuJoCo could not load", "size must be"}},
+      {"world_numeric_not_numbers", "w.xml",
+       "<mujoco><custom><numeric name=\"quadloop_start\" data=\"a b c\"/></custom><worldbody>"
+       "<geom type=\"plane\" size=\"9 9 .1\"/></worldbody></mujoco>",
+       "check --world {dir}/w.xml", {"w.xml", "MuJoCo could not load", "'data'"}},
+      {"world_misspelt_numeric", "w.xml",
+       "<mujoco><custom><numeric name=\"quadloop_strat\" data=\"1 2 3\"/></custom><worldbody>"
+       "<geom type=\"plane\" size=\"9 9 .1\"/></worldbody></mujoco>",
+       "check --world {dir}/w.xml",
+       {"w.xml", "quadloop_strat", "unknown", "quadloop_start, quadloop_goal, quadloop_bounds"}},
+      {"world_inverted_bounds", "w.xml",
+       "<mujoco><custom><numeric name=\"quadloop_bounds\" data=\"9 9 9 -9 -9 -9\"/></custom>"
+       "<worldbody><geom type=\"plane\" size=\"9 9 .1\"/></worldbody></mujoco>",
+       "check --world {dir}/w.xml", {"w.xml", "quadloop_bounds", "[9, 9, 9]", "not below"}},
+      {"world_start_outside_own_bounds", "w.xml",
+       "<mujoco><custom><numeric name=\"quadloop_start\" data=\"50 0 1\"/>"
+       "<numeric name=\"quadloop_bounds\" data=\"-9 -9 -1 9 9 9\"/></custom><worldbody>"
+       "<geom type=\"plane\" size=\"9 9 .1\"/></worldbody></mujoco>",
+       "check --world {dir}/w.xml",
+       {"w.xml", "custom numeric quadloop_start", "[50, 0, 1]", "inside the world's bounds"}},
+      {"world_without_start_default_outside", "w.xml",
+       "<mujoco><custom><numeric name=\"quadloop_bounds\" data=\"5 5 0 9 9 9\"/></custom>"
+       "<worldbody><geom type=\"plane\" size=\"9 9 .1\"/></worldbody></mujoco>",
+       "check --world {dir}/w.xml",
+       {"w.xml", "no custom numeric quadloop_start", "[0, 0, 1.5]", "inside the world's bounds"}},
+      {"world_without_goal_default_outside", "w.xml",
+       "<mujoco><custom><numeric name=\"quadloop_start\" data=\"1 1 1\"/>"
+       "<numeric name=\"quadloop_bounds\" data=\"-9 -9 -1 9 9 9\"/></custom>"
+       "<worldbody><geom type=\"plane\" size=\"9 9 .1\"/></worldbody></mujoco>",
+       "check --world {dir}/w.xml",
+       {"w.xml", "no custom numeric quadloop_goal", "[10, 0, 1.5]", "inside the world's bounds"}},
+      {"world_is_a_directory", "", "", "check --world {dir}", {"world", "no such file"}},
       {"start_outside_world", "w.xml", kGoodWorld,
        "check --world {dir}/w.xml --set mission.start=[100,0,1]",
        {"mission.start", "100", "bounds"}},
@@ -79,6 +159,14 @@ std::vector<BadInput> Cases() {
       {"bad_seed_option", "", "", "check --seed abc", {"--seed", "abc"}},
       {"no_subcommand", "", "", "", {"subcommand"}},
   };
+}
+
+// In a sanitizer build (QUADLOOP_SANITIZE) a report in the child (leak, heap error, undefined
+// behaviour) fails the test even where it would leave the exit status alone.
+void ExpectNoSanitizerReport(const test::CommandResult& r) {
+  for (const char* report : {"Sanitizer", "runtime error:"}) {
+    EXPECT_EQ(r.output.find(report), std::string::npos) << r.output;
+  }
 }
 
 class BadInputTest : public ::testing::TestWithParam<BadInput> {};
@@ -93,6 +181,7 @@ TEST_P(BadInputTest, ClearErrorAndExitStatus2) {
     EXPECT_NE(r.output.find(s), std::string::npos) << "missing '" << s << "' in: " << r.output;
   }
   EXPECT_EQ(r.output.find("internal error"), std::string::npos) << r.output;
+  ExpectNoSanitizerReport(r);
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, BadInputTest, ::testing::ValuesIn(Cases()),
@@ -114,6 +203,7 @@ TEST(BadInputTest, GoodScenarioLoads) {
   const test::CommandResult r = test::RunQuadloop("check --set mission.goal=[30,0,1.5]");
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("\"goal\""), std::string::npos);
+  ExpectNoSanitizerReport(r);
 }
 
 }  // namespace
