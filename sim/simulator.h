@@ -41,9 +41,11 @@ constexpr double kRotorTauDown = 0.025;
 
 class Simulator {
  public:
-  /// Loads config.model and config.world and composes them. Throws WorldError (bad MJCF, world
-  /// not static, vehicle parts missing) or ConfigError. The vehicle starts at the mission start
-  /// (config, else the world's) at rest with rotors at hover thrust.
+  /// Loads config.model and config.world and composes them. Throws WorldError (bad MJCF, a world
+  /// that is not static, has actuators, no geoms, an <include>, a wrong or unknown quadloop_*
+  /// numeric, or a start/goal outside its bounds; vehicle parts missing) or ConfigError. The
+  /// vehicle starts at the mission start (config, else the world's) at rest with rotors at hover
+  /// thrust.
   explicit Simulator(const ScenarioConfig& config);
   ~Simulator();
   Simulator(const Simulator&) = delete;

@@ -34,6 +34,8 @@ cmake --build "$dir" -j"$(nproc)" --target quadloop "${targets[@]}"
 
 export ASAN_OPTIONS="detect_leaks=1"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
+# Library leaks only (see the file): our code is never suppressed.
+export LSAN_OPTIONS="suppressions=$PWD/tools/lsan.supp:print_suppressions=0"
 # Tests of targets not built here are listed by ctest as <target>_NOT_BUILT: leave those out,
 # and check that each target built here did list its tests.
 for t in "${targets[@]}"; do
