@@ -18,11 +18,9 @@
 #include <Eigen/Geometry>
 
 #include "controller/types.h"
+#include "sim/core/mujoco_ptr.h"
 #include "sim/core/wind.h"
 #include "sim/scenario/scenario.h"
-
-struct mjModel_;
-struct mjData_;
 
 namespace quadloop::sim {
 
@@ -44,9 +42,11 @@ constexpr double kRotorTauDown = 0.025;
 
 class Simulator {
  public:
-  /// Loads config.model and config.world and composes them. Throws WorldError (bad MJCF, world
-  /// not static, vehicle parts missing) or ConfigError. The vehicle starts at the mission start
-  /// (config, else the world's) at rest with rotors at hover thrust.
+  /// Loads config.model and config.world and composes them. Throws WorldError (bad MJCF, a world
+  /// that is not static, has actuators, no geoms, an <include>, a wrong or unknown quadloop_*
+  /// numeric, or a start/goal outside its bounds; vehicle parts missing) or ConfigError. The
+  /// vehicle starts at the mission start (config, else the world's) at rest with rotors at hover
+  /// thrust.
   explicit Simulator(const ScenarioConfig& config);
   ~Simulator();
   Simulator(const Simulator&) = delete;
@@ -91,8 +91,8 @@ class Simulator {
   const Eigen::Vector3d& mission_goal() const { return goal_; }
 
   // For sim/ components (lidar, renderer, rasteriser): the MuJoCo model and data.
-  const mjModel_* model() const { return model_; }
-  const mjData_* data() const { return data_; }
+  const mjModel_* model() const { return model_.get(); }
+  const mjData_* data() const { return data_.get(); }
   int vehicle_body() const { return vehicle_body_; }
   int lidar_site() const { return lidar_site_; }
   /// True if geom `g` belongs to the vehicle.
@@ -103,8 +103,8 @@ class Simulator {
   void Latch(Outcome outcome, const std::string& detail);
 
   ScenarioConfig config_;
-  mjModel_* model_ = nullptr;
-  mjData_* data_ = nullptr;
+  ModelPtr model_;
+  DataPtr data_;
   controller::VehicleParams vehicle_;
   WorldInfo world_;
   Eigen::Vector3d start_, goal_;

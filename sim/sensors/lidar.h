@@ -13,6 +13,7 @@
 #include <mujoco/mujoco.h>
 
 #include "config/param.h"
+#include "sim/core/mujoco_ptr.h"
 #include "sim/scenario/lidar_config.h"
 
 namespace quadloop::sim {
@@ -112,7 +113,7 @@ class Lidar {
   int vehicle_root_body_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
-  mjModel* ray_model_ = nullptr;   // model copy for ScanWithMjRay (only for multi-body vehicles)
+  ModelPtr ray_model_;             // model copy for ScanWithMjRay (only for multi-body vehicles)
 
   std::vector<double> cos_, sin_;               // per beam, of the beam angle
   std::vector<int> visible_geoms_;              // geoms mj_ray would test, ascending id
