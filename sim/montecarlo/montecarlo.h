@@ -26,78 +26,22 @@
 // A trial line holds what the flight is, plus one `timing` object (wall time, planning wall
 // time, real-time factor, deadline overruns: what the machine measured). Two runs of one trial
 // give the same line apart from `timing` (WithoutTiming), whatever the jobs, shards or load.
-#include <array>
 #include <atomic>
 #include <cstdint>
-#include <functional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "sim/loop/closed_loop.h"
+#include "sim/montecarlo/aggregates.h"
+#include "sim/montecarlo/batch_files.h"
+#include "sim/montecarlo/cells.h"
+#include "sim/montecarlo/trial.h"
 #include "sim/scenario/sweep_config.h"
-#include "sim/scenario/scenario.h"
+
+// The parts, by role: cells.h (sweep cells, trial enumeration, shards), trial.h (one flight and
+// its record), batch_files.h (the files of a batch directory, resume and merge checks),
+// runner.h (the worker pool), aggregates.h (rates, intervals, quantiles, summary and funnels).
 
 namespace quadloop::sim {
-
-
-
-/// Number of progress bins of the funnel data (s in [0, 1] along start -> goal).
-constexpr int kFunnelBins = 50;
-
-/// Loads a sweep file strictly (unknown keys, wrong types, bad ranges: ConfigError naming the
-/// file, key, value and what is allowed). `sets` override sweep keys (not scenario keys).
-SweepConfig LoadSweep(const std::string& path, const std::vector<std::string>& sets = {});
-
-/// A sweep as JSON (the `sweep` member of sweep.json).
-nlohmann::ordered_json SweepToJson(const SweepConfig& sweep);
-
-/// "K/N" -> (K, N), 1 <= K <= N. Throws UserError naming the value and what is allowed.
-std::pair<int, int> ParseShard(const std::string& text);
-
-/// One cell of the sweep: a variant x level, with its resolved scenario (seed not yet set).
-struct SweepCell {
-  int variant = 0;
-  int level = 0;
-  std::string variant_name;
-  std::string level_name;
-  ScenarioConfig config;     // effective scenario (ResolveScenario), or as composed if that failed
-  std::string config_hash;   // 16 hex digits, FNV-1a of the composed config JSON without seed
-                             // (before ResolveScenario, so batches of earlier versions resume)
-  std::string resolve_error;  // why ResolveScenario failed (its trials record outcome "error")
-};
-
-/// Resolves every cell: base scenario + sweep sets + variant sets + level sets + `cli_sets`
-/// (last wins), then ResolveScenario (loads each cell's world). Throws ConfigError (the message
-/// names the cell) on any bad override; a world that does not load is left to the trials.
-std::vector<SweepCell> ResolveCells(const SweepConfig& sweep,
-                                    const std::vector<std::string>& cli_sets);
-
-/// Trial i of the fixed enumeration.
-struct TrialId {
-  std::int64_t index = 0;
-  int variant = 0;
-  int level = 0;
-  int trial = 0;             // k, 0..trials-1
-  std::uint64_t seed = 0;    // DeriveSeed(sweep.seed, k)
-};
-TrialId TrialOf(const SweepConfig& sweep, std::int64_t index);
-std::int64_t TotalTrials(const SweepConfig& sweep);
-
-/// Per-trial funnel data and the decimated path, collected from the log rows of one flight.
-struct TrialTrace {
-  std::vector<double> tracking_max_m;     // kFunnelBins, NaN: bin not visited
-  std::vector<double> ref_clearance_min_m;  // kFunnelBins, NaN: bin not visited
-  std::vector<std::array<double, 2>> path_xy;  // every path_sample_s, plus the last point
-};
-
-/// Flies trial `id` of `cell` and returns its jsonl record (never throws for a failing flight:
-/// a std::exception becomes outcome "error" with its message).
-nlohmann::ordered_json RunTrial(const SweepConfig& sweep, const SweepCell& cell, const TrialId& id);
-
-/// Path of cell `cell`'s scenario record in batch directory `dir`.
-std::string CellScenarioPath(const std::string& dir, const SweepCell& cell);
 
 struct MonteCarloOptions {
   std::string out_dir = "out/montecarlo";
@@ -131,25 +75,5 @@ MonteCarloStats RunMonteCarlo(const SweepConfig& sweep, const std::string& sweep
 /// number of trials merged; `missing` (optional) gets how many of the sweep are absent.
 std::int64_t MergeMonteCarlo(const std::vector<std::string>& dirs, const std::string& out_dir,
                              std::int64_t* missing = nullptr);
-
-/// Reads DIR/trials.jsonl (complete lines only) into records.
-std::vector<nlohmann::json> ReadTrials(const std::string& dir);
-
-/// Recomputes summary.json, summary.csv and funnels.csv of DIR from its sweep.json and
-/// trials.jsonl.
-void WriteAggregates(const std::string& dir);
-
-/// Wilson score interval of `successes` out of `n` at normal quantile z (95 %: 1.959964).
-/// n == 0 gives [0, 1].
-std::pair<double, double> WilsonInterval(std::int64_t successes, std::int64_t n,
-                                         double z = 1.959963984540054);
-
-/// Quantile q in [0, 1] of `values` by linear interpolation between order statistics
-/// (Hyndman-Fan type 7, numpy's default). Empty: NaN.
-double Quantile(std::vector<double> values, double q);
-
-/// Runs tools/plot_montecarlo.py on DIR with /usr/bin/python3. Returns false (and prints a
-/// warning on stderr) on failure.
-bool PlotMonteCarlo(const std::string& dir);
 
 }  // namespace quadloop::sim

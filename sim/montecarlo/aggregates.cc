@@ -1,0 +1,284 @@
+#include "sim/montecarlo/aggregates.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "sim/loop/flight_io.h"
+#include "sim/montecarlo/batch_files.h"
+#include "sim/montecarlo/trial.h"
+
+namespace quadloop::sim {
+namespace {
+
+using ojson = nlohmann::ordered_json;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double ToDouble(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : kNaN; }
+
+// A CSV number: %.6g, empty if not finite.
+std::string Fmt(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.6g", v);
+  return buf;
+}
+
+ojson NumberOrNull(double v) { return std::isfinite(v) ? ojson(v) : ojson(nullptr); }
+
+// Mean of the finite values; NaN if there are none.
+double Mean(const std::vector<double>& v) {
+  double s = 0.0;
+  int n = 0;
+  for (double x : v) {
+    if (std::isfinite(x)) {
+      s += x;
+      ++n;
+    }
+  }
+  return n ? s / n : kNaN;
+}
+
+// Minimum of `v` (numbers read from JSON, so finite); NaN if empty.
+double MinOf(const std::vector<double>& v) {
+  double m = kNaN;
+  for (double x : v) m = std::isfinite(m) ? std::min(m, x) : x;
+  return m;
+}
+
+// The per-trial values of one cell's trials, gathered from trials.jsonl.
+struct CellTrials {
+  std::string variant, level;
+  std::int64_t n = 0, errors = 0, crashes = 0, goals = 0;  // n: trials with a flight outcome
+  std::map<std::string, std::int64_t> outcomes;
+  std::vector<double> time_to_goal, rms, max_err, min_clear, funnel_bound;
+  std::vector<std::vector<double>> bin_te, bin_rc;  // per funnel bin, over trials
+};
+
+// What summary.json and summary.csv say of one cell.
+struct CellRates {
+  double crash_rate = kNaN, goal_rate = kNaN;
+  std::pair<double, double> crash_ci, goal_ci;
+  double time_to_goal_mean = kNaN, rms_mean = kNaN, max_p95 = kNaN;
+  double clear_min = kNaN, clear_p5 = kNaN, clear_p50 = kNaN, clear_p95 = kNaN;
+  double funnel_bound = kNaN;  // the largest over trials
+};
+
+// One CellTrials per cell of sweep.json, in its order; trials of other cells are ignored.
+std::vector<CellTrials> GroupByCell(const nlohmann::json& sweep,
+                                    const std::vector<nlohmann::json>& trials) {
+  std::vector<CellTrials> cells;
+  std::map<std::pair<std::string, std::string>, size_t> at;
+  for (const auto& c : sweep["cells"]) {
+    CellTrials cell;
+    cell.variant = c["variant"].get<std::string>();
+    cell.level = c["level"].get<std::string>();
+    cell.bin_te.resize(kFunnelBins);
+    cell.bin_rc.resize(kFunnelBins);
+    at[{cell.variant, cell.level}] = cells.size();
+    cells.push_back(std::move(cell));
+  }
+  for (const nlohmann::json& t : trials) {
+    const auto it = at.find({t.value("variant", ""), t.value("level", "")});
+    if (it == at.end()) continue;
+    CellTrials& c = cells[it->second];
+    const std::string outcome = t.value("outcome", "");
+    c.outcomes[outcome]++;
+    if (outcome == "error") {
+      ++c.errors;
+      continue;
+    }
+    ++c.n;
+    c.crashes += outcome == "crash";
+    if (outcome == "goal") {
+      ++c.goals;
+      c.time_to_goal.push_back(ToDouble(t["sim_time_s"]));
+    }
+    c.rms.push_back(ToDouble(t["tracking_error_rms_m"]));
+    c.max_err.push_back(ToDouble(t["tracking_error_max_m"]));
+    c.min_clear.push_back(ToDouble(t["min_clearance_m"]));
+    c.funnel_bound.push_back(ToDouble(t["funnel_bound_m"]));
+    const auto& te = t["funnel_tracking_max_m"];
+    const auto& rc = t["funnel_ref_clearance_min_m"];
+    for (int b = 0; b < kFunnelBins && b < static_cast<int>(te.size()); ++b) {
+      if (te[b].is_number()) c.bin_te[b].push_back(te[b].get<double>());
+      if (b < static_cast<int>(rc.size()) && rc[b].is_number()) {
+        c.bin_rc[b].push_back(rc[b].get<double>());
+      }
+    }
+  }
+  return cells;
+}
+
+CellRates Rates(const CellTrials& c) {
+  CellRates r;
+  const double n = static_cast<double>(c.n);
+  r.crash_ci = WilsonInterval(c.crashes, c.n);
+  r.goal_ci = WilsonInterval(c.goals, c.n);
+  r.crash_rate = c.n ? c.crashes / n : kNaN;
+  r.goal_rate = c.n ? c.goals / n : kNaN;
+  r.time_to_goal_mean = Mean(c.time_to_goal);
+  r.rms_mean = Mean(c.rms);
+  r.max_p95 = Quantile(c.max_err, 0.95);
+  r.clear_min = Quantile(c.min_clear, 0.0);
+  r.clear_p5 = Quantile(c.min_clear, 0.05);
+  r.clear_p50 = Quantile(c.min_clear, 0.5);
+  r.clear_p95 = Quantile(c.min_clear, 0.95);
+  for (double b : c.funnel_bound) {
+    if (!std::isfinite(b)) continue;
+    r.funnel_bound = std::isfinite(r.funnel_bound) ? std::max(r.funnel_bound, b) : b;
+  }
+  return r;
+}
+
+ojson CellJson(const CellTrials& c, const CellRates& r) {
+  ojson j;
+  j["variant"] = c.variant;
+  j["level"] = c.level;
+  j["trials"] = c.n;
+  j["errors"] = c.errors;
+  j["crashes"] = c.crashes;
+  j["crash_rate"] = NumberOrNull(r.crash_rate);
+  j["crash_rate_ci95"] = {r.crash_ci.first, r.crash_ci.second};
+  j["goals"] = c.goals;
+  j["goal_rate"] = NumberOrNull(r.goal_rate);
+  j["goal_rate_ci95"] = {r.goal_ci.first, r.goal_ci.second};
+  j["time_to_goal_mean_s"] = NumberOrNull(r.time_to_goal_mean);
+  j["tracking_rms_mean_m"] = NumberOrNull(r.rms_mean);
+  j["tracking_max_p95_m"] = NumberOrNull(r.max_p95);
+  j["min_clearance_m"] = {{"min", NumberOrNull(r.clear_min)},
+                          {"p5", NumberOrNull(r.clear_p5)},
+                          {"p50", NumberOrNull(r.clear_p50)},
+                          {"p95", NumberOrNull(r.clear_p95)}};
+  j["funnel_bound_m"] = NumberOrNull(r.funnel_bound);
+  j["outcomes"] = c.outcomes;
+  return j;
+}
+
+ojson SummaryJson(const nlohmann::json& sweep, size_t trials_recorded,
+                  const std::vector<CellTrials>& cells, const std::vector<CellRates>& rates) {
+  ojson summary;
+  summary["sweep_hash"] = sweep["sweep_hash"];
+  summary["trials_recorded"] = trials_recorded;
+  summary["total_trials"] = sweep["total_trials"];
+  summary["definitions"] = {
+      {"crash_rate", "crashes / trials with a flight outcome (errors excluded); Wilson 95 % "
+                     "score interval, no continuity correction"},
+      {"time_to_goal_mean_s", "mean sim time of the trials that reached the goal"},
+      {"tracking_rms_mean_m", "mean over trials of each trial's tracking-error RMS"},
+      {"tracking_max_p95_m", "95th percentile over trials of each trial's maximum tracking error"},
+      {"min_clearance", "distribution over trials of each trial's minimum clearance (vehicle "
+                        "centre to obstacle surface); quantiles by linear interpolation (type 7)"}};
+  ojson jcells = ojson::array();
+  for (size_t i = 0; i < cells.size(); ++i) jcells.push_back(CellJson(cells[i], rates[i]));
+  summary["cells"] = std::move(jcells);
+  return summary;
+}
+
+std::string SummaryCsv(const std::vector<CellTrials>& cells, const std::vector<CellRates>& rates) {
+  std::string csv =
+      "variant,level,trials,errors,crashes,crash_rate,crash_rate_lo95,crash_rate_hi95,goals,"
+      "goal_rate,goal_rate_lo95,goal_rate_hi95,time_to_goal_mean_s,tracking_rms_mean_m,"
+      "tracking_max_p95_m,min_clearance_min_m,min_clearance_p5_m,min_clearance_p50_m,"
+      "min_clearance_p95_m,funnel_bound_m,outcomes\n";
+  for (size_t i = 0; i < cells.size(); ++i) {
+    const CellTrials& c = cells[i];
+    const CellRates& r = rates[i];
+    std::string outcomes;
+    for (const auto& [k, v] : c.outcomes) {
+      outcomes += (outcomes.empty() ? "" : " ") + k + "=" + std::to_string(v);
+    }
+    csv += c.variant + "," + c.level + "," + std::to_string(c.n) + "," +
+           std::to_string(c.errors) + "," + std::to_string(c.crashes) + "," + Fmt(r.crash_rate) +
+           "," + Fmt(r.crash_ci.first) + "," + Fmt(r.crash_ci.second) + "," +
+           std::to_string(c.goals) + "," + Fmt(r.goal_rate) + "," + Fmt(r.goal_ci.first) + "," +
+           Fmt(r.goal_ci.second) + "," + Fmt(r.time_to_goal_mean) + "," + Fmt(r.rms_mean) + "," +
+           Fmt(r.max_p95) + "," + Fmt(r.clear_min) + "," + Fmt(r.clear_p5) + "," +
+           Fmt(r.clear_p50) + "," + Fmt(r.clear_p95) + "," + Fmt(r.funnel_bound) + "," +
+           outcomes + "\n";
+  }
+  return csv;
+}
+
+std::string FunnelsCsv(const std::vector<CellTrials>& cells, const std::vector<CellRates>& rates) {
+  std::string csv =
+      "variant,level,bin,s_lo,s_hi,trials,tracking_p50_m,tracking_p90_m,tracking_p95_m,"
+      "tracking_p99_m,ref_clearance_mean_m,ref_clearance_min_m,funnel_bound_m\n";
+  for (size_t i = 0; i < cells.size(); ++i) {
+    const CellTrials& c = cells[i];
+    for (int b = 0; b < kFunnelBins; ++b) {
+      csv += c.variant + "," + c.level + "," + std::to_string(b) + "," +
+             Fmt(static_cast<double>(b) / kFunnelBins) + "," +
+             Fmt(static_cast<double>(b + 1) / kFunnelBins) + "," +
+             std::to_string(c.bin_te[b].size()) + "," + Fmt(Quantile(c.bin_te[b], 0.5)) + "," +
+             Fmt(Quantile(c.bin_te[b], 0.9)) + "," + Fmt(Quantile(c.bin_te[b], 0.95)) + "," +
+             Fmt(Quantile(c.bin_te[b], 0.99)) + "," + Fmt(Mean(c.bin_rc[b])) + "," +
+             Fmt(MinOf(c.bin_rc[b])) + "," + Fmt(rates[i].funnel_bound) + "\n";
+    }
+  }
+  return csv;
+}
+
+}  // namespace
+
+void WriteAggregates(const std::string& dir) {
+  const nlohmann::json sweep = ReadSweepJson(dir);
+  const std::vector<nlohmann::json> trials = ReadTrials(dir);
+  const std::vector<CellTrials> cells = GroupByCell(sweep, trials);
+  std::vector<CellRates> rates;
+  for (const CellTrials& c : cells) rates.push_back(Rates(c));
+  WriteFileAtomic(dir + "/summary.json",
+                  SummaryJson(sweep, trials.size(), cells, rates).dump(2) + "\n");
+  WriteFileAtomic(dir + "/summary.csv", SummaryCsv(cells, rates));
+  WriteFileAtomic(dir + "/funnels.csv", FunnelsCsv(cells, rates));
+}
+
+std::pair<double, double> WilsonInterval(std::int64_t successes, std::int64_t n, double z) {
+  if (n <= 0) return {0.0, 1.0};
+  const double nn = static_cast<double>(n);
+  const double p = static_cast<double>(successes) / nn;
+  const double z2 = z * z;
+  const double denom = 1.0 + z2 / nn;
+  const double centre = (p + z2 / (2.0 * nn)) / denom;
+  const double half = z * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn)) / denom;
+  // Exact ends at k = 0 and k = n (the formula gives them up to rounding).
+  return {successes <= 0 ? 0.0 : std::max(0.0, centre - half),
+          successes >= n ? 1.0 : std::min(1.0, centre + half)};
+}
+
+double Quantile(std::vector<double> values, double q) {
+  values.erase(std::remove_if(values.begin(), values.end(),
+                              [](double v) { return !std::isfinite(v); }),
+               values.end());
+  if (values.empty()) return kNaN;
+  std::sort(values.begin(), values.end());
+  const double h = (static_cast<double>(values.size()) - 1.0) * std::clamp(q, 0.0, 1.0);
+  const size_t lo = static_cast<size_t>(std::floor(h));
+  const size_t hi = std::min(values.size() - 1, lo + 1);
+  return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]);
+}
+
+bool PlotMonteCarlo(const std::string& dir) {
+  const std::string script = std::string(QUADLOOP_SOURCE_DIR) + "/tools/plot_montecarlo.py";
+  const auto quote = [](const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+  };
+  const std::string cmd = "/usr/bin/python3 " + quote(script) + " " + quote(dir);
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    std::fprintf(stderr, "quadloop: warning: plotting failed (%s, status %d); the results in %s "
+                 "are complete\n", cmd.c_str(), rc, dir.c_str());
+    return false;
+  }
+  return true;
+}
+
+}  // namespace quadloop::sim
