@@ -171,7 +171,8 @@ std::vector<nlohmann::json> ReadTrialsFile(const std::string& path, bool repair)
     const size_t nl = text.find('\n', pos);
     ++line_no;
     const bool last = nl == std::string::npos || nl + 1 >= text.size();
-    const std::string line = text.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
+    const std::string line =
+        text.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos);
     nlohmann::json j;
     const bool ok = nl != std::string::npos && (line.empty() || ParseTrialLine(line, &j));
     if (!ok) {

@@ -131,7 +131,8 @@ class Pool {
 }  // namespace
 
 int WorkerCount(int jobs, std::int64_t to_run) {
-  const int n = jobs > 0 ? jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int n =
+      jobs > 0 ? jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   return static_cast<int>(std::max<std::int64_t>(1, std::min<std::int64_t>(n, to_run)));
 }
 
