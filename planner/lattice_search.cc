@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "config/check.h"
+
 namespace quadloop::planner {
 
 namespace {
@@ -761,6 +763,8 @@ void LatticeSearch::Reconstruct(const SearchSetup& s, std::int32_t goal_node,
   for (int n = goal_node; nodes_[static_cast<std::size_t>(n)].parent >= 0;
        n = nodes_[static_cast<std::size_t>(n)].parent) {
     const Node& child = nodes_[static_cast<std::size_t>(n)];
+    // A node is made after its parent, so the chain strictly descends and ends at the start.
+    QUADLOOP_CHECK(child.parent < n, "lattice search: a node's parent was made after it");
     const Node& par = nodes_[static_cast<std::size_t>(child.parent)];
     Primitive pr;
     pr.dt = s.opt->dt;

@@ -1,5 +1,7 @@
 #include "sim/core/wind.h"
 
+#include "config/check.h"
+
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -84,10 +86,8 @@ class StandardWindModel final : public WindModel {
 
   WindSample Step(double t_s, double dt_s, const Eigen::Vector3d& p_W,
                   const Eigen::Vector3d& v_W) override {
-    if (!(std::isfinite(dt_s) && dt_s >= 0.0) || !std::isfinite(t_s)) {
-      throw std::logic_error("WindModel::Step: t " + Format(t_s) + ", dt " + Format(dt_s) +
-                             ": need finite t and dt >= 0");
-    }
+    QUADLOOP_CHECK(std::isfinite(dt_s) && dt_s >= 0.0 && std::isfinite(t_s),
+                   "WindModel::Step needs a finite t and dt >= 0");
     WindSample out;
     Eigen::Vector3d deterministic_W = Eigen::Vector3d::Zero();
     if (use_mean_) deterministic_W += config_.mean;
@@ -235,15 +235,13 @@ double NormalSource::Next() {
 
 DrydenShapingFilter::DrydenShapingFilter(Form form, NormalSource* noise)
     : form_(form), noise_(noise), c_(OutputVector(form)) {
-  if (noise_ == nullptr) throw std::logic_error("DrydenShapingFilter: null noise source");
+  QUADLOOP_CHECK(noise_ != nullptr, "DrydenShapingFilter needs a noise source");
   const Eigen::Matrix2d l = StationaryCovariance().llt().matrixL();
   z_ = l * Eigen::Vector2d(noise_->Next(), noise_->Next());
 }
 
 double DrydenShapingFilter::Step(double h) {
-  if (!(std::isfinite(h) && h >= 0.0)) {
-    throw std::logic_error("DrydenShapingFilter::Step: h " + Format(h) + ": need >= 0");
-  }
+  QUADLOOP_CHECK(std::isfinite(h) && h >= 0.0, "DrydenShapingFilter::Step needs h >= 0");
   if (h == 0.0) return output();
   if (h != cached_h_) {
     a_d_ = Transition(h);

@@ -1,5 +1,7 @@
 #include "sim/render/video_writer.h"
 
+#include "config/check.h"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -53,7 +55,7 @@ class FrameQueue {
     std::unique_lock<std::mutex> lock(mu_);
     space_.wait(lock, [&] { return static_cast<int>(queue_.size()) < capacity_ || error_; });
     if (error_) std::rethrow_exception(error_);
-    if (finished_) throw std::logic_error("FrameQueue: Push after Finish");
+    QUADLOOP_CHECK(!finished_, "FrameQueue: Push after Finish");
     Frame slot;
     if (!free_.empty()) {
       slot = std::move(free_.back());
@@ -268,7 +270,7 @@ PngFrameWriter::~PngFrameWriter() {
 }
 
 void PngFrameWriter::Write(const Frame& frame) {
-  if (impl_->closed_) throw std::logic_error("PngFrameWriter: Write after Close");
+  QUADLOOP_CHECK(!impl_->closed_, "PngFrameWriter: Write after Close");
   if (impl_->width_ < 0) {
     impl_->width_ = frame.width;
     impl_->height_ = frame.height;
@@ -433,7 +435,7 @@ Mp4Writer::~Mp4Writer() {
 }
 
 void Mp4Writer::Write(const Frame& frame) {
-  if (impl_->closed_) throw std::logic_error("Mp4Writer: Write after Close");
+  QUADLOOP_CHECK(!impl_->closed_, "Mp4Writer: Write after Close");
   CheckFrameSize(frame, impl_->options_.width, impl_->options_.height, "Mp4Writer");
   impl_->queue_->Push(frame);
 }

@@ -403,8 +403,9 @@ TEST(ConstantWind, MeanOnlyAndNoneIsStill) {
   model = MakeWindModel(config, 3);
   EXPECT_EQ(model->Step(1.0, 0.01, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()).v_air_W,
             Eigen::Vector3d::Zero());
-  EXPECT_THROW(model->Step(1.0, -0.01, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()),
-               std::logic_error);
+  // A negative step is a programmer error: QUADLOOP_CHECK aborts with its place and condition.
+  EXPECT_DEATH(model->Step(1.0, -0.01, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()),
+               "internal error at .*wind.cc:[0-9]+: check .* failed: WindModel::Step needs");
 }
 
 TEST(ForceDisturbance, ConstantPlusGaussMarkov) {
