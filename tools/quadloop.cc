@@ -7,7 +7,7 @@
 
 #include "planner/map_file.h"
 #include "sim/app/commands.h"
-#include "sim/errors.h"
+#include "sim/scenario/errors.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"quadloop: closed-loop physics testbed for quadrotor motion planning"};
