@@ -54,6 +54,51 @@ TrajectorySample Trajectory::Sample(double t) const {
   return out;
 }
 
+namespace {
+// One quintic per axis from (p0, v0, a0) to (p1, v1 = 0, a1 = 0) over T.
+PolySegment QuinticToRest(const TrajectorySample& s, const Eigen::Vector3d& p1, double T) {
+  PolySegment seg;
+  seg.duration = T;
+  seg.coeffs.resize(3, 6);
+  for (int a = 0; a < 3; ++a) {
+    const double p0 = s.p[a], v0 = s.v[a], a0 = s.a[a], d = p1[a] - p0;
+    seg.coeffs(a, 0) = p0;
+    seg.coeffs(a, 1) = v0;
+    seg.coeffs(a, 2) = 0.5 * a0;
+    seg.coeffs(a, 3) = (20 * d - 12 * v0 * T - 3 * a0 * T * T) / (2 * std::pow(T, 3));
+    seg.coeffs(a, 4) = (-30 * d + 16 * v0 * T + 3 * a0 * T * T) / (2 * std::pow(T, 4));
+    seg.coeffs(a, 5) = (12 * d - 6 * v0 * T - a0 * T * T) / (2 * std::pow(T, 5));
+  }
+  return seg;
+}
+}  // namespace
+
+Trajectory MakeBrakingTrajectory(const TrajectorySample& s, double a_max) {
+  const double speed = s.v.cwiseAbs().maxCoeff();
+  const double T = std::max(0.3, 2.0 * speed / a_max + s.a.cwiseAbs().maxCoeff() / a_max);
+  const Eigen::Vector3d p1 = s.p + 0.5 * s.v * T + s.a * T * T / 12.0;
+  Trajectory t;
+  t.Append(QuinticToRest(s, p1, T));
+  t.yaw = s.yaw;
+  return t;
+}
+
+Trajectory MakeSettleTrajectory(const TrajectorySample& s, const Eigen::Vector3d& goal,
+                                double v_max, double a_max) {
+  const double dist = (goal - s.p).norm();
+  const double speed = s.v.norm();
+  const double T = std::max({0.5, 1.875 * dist / v_max, 2.0 * speed / a_max,
+                             std::sqrt(5.8 * dist / a_max)});
+  Trajectory t;
+  t.Append(QuinticToRest(s, goal, T));
+  t.yaw = s.yaw;
+  return t;
+}
+
+void AppendTrajectory(Trajectory* head, const Trajectory& tail) {
+  for (const PolySegment& s : tail.segments()) head->Append(s);
+}
+
 double IntegralSquaredDerivative(const Trajectory& traj, int order) {
   double total = 0.0;
   for (const PolySegment& s : traj.segments()) {

@@ -48,6 +48,18 @@ class Trajectory {
 // Evaluates derivative `order` (0..) of a segment at local time t (Horner).
 Eigen::Vector3d EvaluateSegment(const PolySegment& s, double t, int order);
 
+// A trajectory from `s` (position, velocity, acceleration) to rest within per-axis acceleration
+// a_max (m/s^2, > 0), stopping about where constant deceleration would; one quintic per axis,
+// duration max(0.3 s, (2 |v|_inf + |a|_inf) / a_max). Yaw: s.yaw.
+Trajectory MakeBrakingTrajectory(const TrajectorySample& s, double a_max);
+// A quintic from `s` to rest at `goal` (zero velocity and acceleration), duration from the
+// distance, speed, v_max (m/s) and a_max (m/s^2): from rest it stays within both. Yaw: s.yaw.
+Trajectory MakeSettleTrajectory(const TrajectorySample& s, const Eigen::Vector3d& goal,
+                                double v_max, double a_max);
+// Appends the segments of `tail` (which must start where `head` ends) to `head`; the yaw of
+// `head` is kept.
+void AppendTrajectory(Trajectory* head, const Trajectory& tail);
+
 // Exact integral over the whole trajectory of |d^order p / dt^order|^2 dt (e.g. order 2: the
 // "acc" control effort Jq, order 3: the "jrk" one).
 double IntegralSquaredDerivative(const Trajectory& traj, int order);

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -138,6 +139,100 @@ TEST(TrajectoryTest, CheckFindsCollisionsAndLimits) {
   EXPECT_NEAR(lim.max_speed, 1.0, 1e-12);
   // Leaving the map is a collision.
   EXPECT_FALSE(CheckTrajectory(Line({1, 8, 0}, {11, 8, 0}, 10.0), map, 2.0, 2.0, nullptr));
+}
+
+// Largest per-axis |a| over n + 1 evenly spaced samples of `t`, both ends included.
+double PeakAcceleration(const Trajectory& t, int n = 4000) {
+  double peak = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    peak = std::max(peak, t.Sample(t.duration() * i / n).a.cwiseAbs().maxCoeff());
+  }
+  return peak;
+}
+
+// A state with per-axis |v| <= v_max and |a| <= a_max.
+TrajectorySample RandomState(std::mt19937_64& rng, double v_max, double a_max) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  TrajectorySample s;
+  s.p = Eigen::Vector3d(u(rng), u(rng), u(rng)) * 10.0;
+  s.v = Eigen::Vector3d(u(rng), u(rng), u(rng)) * v_max;
+  s.a = Eigen::Vector3d(u(rng), u(rng), u(rng)) * a_max;
+  s.yaw = u(rng);
+  return s;
+}
+
+TEST(TrajectoryTest, BrakingStartsAtTheStateEndsAtRestWithinAMax) {
+  std::mt19937_64 rng(7);
+  const double v_max = 3.0, a_max = 2.0;
+  for (int k = 0; k < 200; ++k) {
+    TrajectorySample s = RandomState(rng, v_max, a_max);
+    if (k == 0) s.v = s.a = Eigen::Vector3d::Zero();  // already at rest: holds still
+    if (k == 1) s.v = Eigen::Vector3d(v_max, -v_max, v_max), s.a.setZero();  // fastest
+    const Trajectory brake = MakeBrakingTrajectory(s, a_max);
+    ASSERT_EQ(brake.segments().size(), 1u);
+    EXPECT_EQ(brake.yaw, s.yaw);
+    // p, v and a continuous with the state it starts from.
+    const TrajectorySample b = brake.Sample(0.0);
+    EXPECT_LT((b.p - s.p).norm(), 1e-12) << k;
+    EXPECT_LT((b.v - s.v).norm(), 1e-12) << k;
+    EXPECT_LT((b.a - s.a).norm(), 1e-12) << k;
+    // At rest at the end.
+    const TrajectorySample e = brake.Sample(brake.duration());
+    EXPECT_LT(e.v.norm(), 1e-9) << k;
+    EXPECT_LT(e.a.norm(), 1e-9) << k;
+    // Per-axis acceleration within a_max at every sample (it has no jerk limit to respect).
+    EXPECT_LE(PeakAcceleration(brake), a_max + 1e-9) << k;
+  }
+}
+
+TEST(TrajectoryTest, SettleEndsAtRestAtItsEndPoint) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double v_max = 3.0, a_max = 2.0;
+  for (int k = 0; k < 200; ++k) {
+    const TrajectorySample s = RandomState(rng, v_max, a_max);
+    const Eigen::Vector3d goal = s.p + Eigen::Vector3d(u(rng), u(rng), u(rng)) * 5.0;
+    const Trajectory settle = MakeSettleTrajectory(s, goal, v_max, a_max);
+    EXPECT_EQ(settle.yaw, s.yaw);
+    const TrajectorySample b = settle.Sample(0.0);
+    EXPECT_LT((b.p - s.p).norm(), 1e-12) << k;
+    EXPECT_LT((b.v - s.v).norm(), 1e-12) << k;
+    EXPECT_LT((b.a - s.a).norm(), 1e-12) << k;
+    const TrajectorySample e = settle.Sample(settle.duration());
+    EXPECT_LT((e.p - goal).norm(), 1e-9) << k;
+    EXPECT_LT(e.v.norm(), 1e-9) << k;
+    EXPECT_LT(e.a.norm(), 1e-9) << k;
+  }
+  // From rest, the duration keeps it within v_max and a_max (per axis, hence in norm too).
+  for (int k = 0; k < 100; ++k) {
+    TrajectorySample s = RandomState(rng, v_max, a_max);
+    s.v = s.a = Eigen::Vector3d::Zero();
+    const Eigen::Vector3d goal = s.p + Eigen::Vector3d(u(rng), u(rng), u(rng)) * 20.0;
+    const Trajectory settle = MakeSettleTrajectory(s, goal, v_max, a_max);
+    double speed = 0.0;
+    for (int i = 0; i <= 4000; ++i) {
+      speed = std::max(speed, settle.Sample(settle.duration() * i / 4000).v.norm());
+    }
+    EXPECT_LE(speed, v_max + 1e-9) << k;
+    EXPECT_LE(PeakAcceleration(settle), a_max + 1e-9) << k;
+  }
+}
+
+TEST(TrajectoryTest, AppendKeepsTheHeadAndContinuesWithTheTail) {
+  TrajectorySample s;
+  s.p = Eigen::Vector3d(1, 2, 3);
+  s.v = Eigen::Vector3d(1, -1, 0.5);
+  Trajectory head = MakeBrakingTrajectory(s, 2.0);
+  head.yaw = 0.7;
+  const double head_end = head.duration();
+  const TrajectorySample stop = head.Sample(head_end);
+  const Trajectory tail = MakeSettleTrajectory(stop, Eigen::Vector3d(4, 4, 3), 3.0, 2.0);
+  AppendTrajectory(&head, tail);
+  EXPECT_EQ(head.segments().size(), 2u);
+  EXPECT_NEAR(head.duration(), head_end + tail.duration(), 1e-12);
+  EXPECT_EQ(head.yaw, 0.7);
+  EXPECT_LT((head.Sample(head_end).p - stop.p).norm(), 1e-12);
+  EXPECT_LT((head.Sample(head.duration()).p - Eigen::Vector3d(4, 4, 3)).norm(), 1e-9);
 }
 
 }  // namespace
