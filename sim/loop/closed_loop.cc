@@ -23,23 +23,6 @@ using Clock = std::chrono::steady_clock;
 
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
-// One quintic per axis from (p0, v0, a0) to (p1, v1 = 0, a1 = 0) over T.
-planner::PolySegment Quintic(const planner::TrajectorySample& s, const Eigen::Vector3d& p1, double T) {
-  planner::PolySegment seg;
-  seg.duration = T;
-  seg.coeffs.resize(3, 6);
-  for (int a = 0; a < 3; ++a) {
-    const double p0 = s.p[a], v0 = s.v[a], a0 = s.a[a], d = p1[a] - p0;
-    seg.coeffs(a, 0) = p0;
-    seg.coeffs(a, 1) = v0;
-    seg.coeffs(a, 2) = 0.5 * a0;
-    seg.coeffs(a, 3) = (20 * d - 12 * v0 * T - 3 * a0 * T * T) / (2 * std::pow(T, 3));
-    seg.coeffs(a, 4) = (-30 * d + 16 * v0 * T + 3 * a0 * T * T) / (2 * std::pow(T, 4));
-    seg.coeffs(a, 5) = (12 * d - 6 * v0 * T - a0 * T * T) / (2 * std::pow(T, 5));
-  }
-  return seg;
-}
-
 planner::Trajectory Hold(const Eigen::Vector3d& p, double yaw) {
   planner::Trajectory t;
   planner::PolySegment seg;
@@ -64,6 +47,12 @@ void RecordResolved(const Simulator& sim, ScenarioConfig* config) {
                         "mission.start_velocity"});
 }
 
+// The controller of the `controller` config section (one kind so far: the tracking cascade).
+std::unique_ptr<controller::Controller> MakeController(const controller::ControllerConfig& config,
+                                                       const controller::VehicleParams& vehicle) {
+  return std::make_unique<controller::TrackingController>(config, vehicle);
+}
+
 }  // namespace
 
 ScenarioConfig ResolveScenario(const ScenarioConfig& config) {
@@ -71,32 +60,6 @@ ScenarioConfig ResolveScenario(const ScenarioConfig& config) {
   const Simulator sim(config);
   RecordResolved(sim, &resolved);
   return resolved;
-}
-
-planner::Trajectory MakeBrakingTrajectory(const planner::TrajectorySample& s, double a_max) {
-  const double speed = s.v.cwiseAbs().maxCoeff();
-  const double T = std::max(0.3, 2.0 * speed / a_max + s.a.cwiseAbs().maxCoeff() / a_max);
-  const Eigen::Vector3d p1 = s.p + 0.5 * s.v * T + s.a * T * T / 12.0;
-  planner::Trajectory t;
-  t.Append(Quintic(s, p1, T));
-  t.yaw = s.yaw;
-  return t;
-}
-
-planner::Trajectory MakeSettleTrajectory(const planner::TrajectorySample& s,
-                                         const Eigen::Vector3d& goal, double v_max, double a_max) {
-  const double dist = (goal - s.p).norm();
-  const double speed = s.v.norm();
-  const double T = std::max({0.5, 1.875 * dist / v_max, 2.0 * speed / a_max,
-                             std::sqrt(5.8 * dist / a_max)});
-  planner::Trajectory t;
-  t.Append(Quintic(s, goal, T));
-  t.yaw = s.yaw;
-  return t;
-}
-
-void AppendTrajectory(planner::Trajectory* head, const planner::Trajectory& tail) {
-  for (const planner::PolySegment& s : tail.segments()) head->Append(s);
 }
 
 ClosedLoop::ClosedLoop(const ScenarioConfig& config, LoopParts parts)
@@ -109,8 +72,7 @@ ClosedLoop::ClosedLoop(const ScenarioConfig& config, LoopParts parts)
     goal_.z() = config_.loop.altitude_m;
   }
   try {
-    controller_ = std::make_unique<controller::TrackingController>(config_.controller,
-                                                                    sim_->vehicle());
+    controller_ = MakeController(config_.controller, sim_->vehicle());
     noise_ = std::make_unique<controller::StateNoise>(config_.controller.estimate_noise,
                                                       DeriveSeed(config_.seed, kSeedEstimate));
     planner_ = planner::MakePlanner(config_.planner);
@@ -256,212 +218,336 @@ bool ClosedLoop::CollisionFree(const Scheduled& s, double from_t,
   return true;
 }
 
-void ClosedLoop::Replan(FlightSummary* summary,
-                        const std::function<void(const PlanRecord&)>& on_plan) {
-  const double t_c = sim_->time();
-  const double period = 1.0 / config_.loop.replan_hz;
-  const double t_s = t_c + config_.loop.horizon_periods * period;
-  const Scheduled& latest = Latest();
-  const planner::TrajectorySample start = latest.traj.Sample(t_s - latest.t0);
-  const controller::Reference start_ref = ReferenceAt(latest.traj, latest.t0, t_s);
+// Where one re-planning cycle starts and plans from: the reference delta ahead on the latest
+// trajectory, so the new plan continues it.
+struct ClosedLoop::Cycle {
+  double t_c = 0.0;                     // s, cycle start (now)
+  double t_s = 0.0;                     // s, t_c + horizon: where the new plan takes over
+  double period = 0.0;                  // s, re-planning period
+  const Scheduled* latest = nullptr;    // the trajectory flown at t_s (last queued, or active)
+  planner::TrajectorySample start;      // latest at t_s
+  controller::Reference start_ref;      // latest at t_s as flown (2-D: at altitude_m)
+};
 
-  planner::PlanningMap& map = planning_map_;
-  try {
-    planner::BuildPlanningMap(map_->grid(), config_.planner.robot_radius,
-                              config_.planner.unknown_is_occupied, &map);
-  } catch (const std::invalid_argument& e) {
-    throw ConfigError(config_.source + ": map: " + e.what());
-  }
-
+void ClosedLoop::Replan(FlightSummary* summary, const PlanFn& on_plan) {
+  const Cycle cycle = BeginCycle();
+  RebuildPlanningMap();
   PlanRecord rec;
-  rec.time = t_c;
+  rec.time = cycle.t_c;
   // Already on a trajectory that comes to rest at the goal and is free in the latest map.
-  if (latest.ends_at_goal && CollisionFree(latest, t_c, map)) {
+  if (cycle.latest->ends_at_goal && CollisionFree(*cycle.latest, cycle.t_c, planning_map_)) {
     rec.status = "at_goal";
     rec.action = "hold";
     rec.target = goal_;
-    if (on_plan) on_plan(rec);
-    return;
-  }
-
-  planner::PlanRequest req;
-  req.start_p = start_ref.p_W;
-  req.start_v = start_ref.v_W;
-  req.start_a = start_ref.a_W;
-  req.goal_p = PlannerTarget(map, start_ref.p_W);
-  rec.target = req.goal_p;
-
-  const auto t_begin = Clock::now();
-  planner::PlanResult result = planner_->Plan(req, map);
-  const double wall_ms = Ms(Clock::now() - t_begin);
-  summary->replans++;
-  summary->timing.planning_ms_mean += wall_ms;  // divided at the end
-  summary->timing.planning_ms_max = std::max(summary->timing.planning_ms_max, wall_ms);
-  rec.planning_ms = wall_ms;
-  rec.status = planner::ToString(result.status);
-  rec.expanded = result.expanded;
-  rec.cost = result.cost;
-  rec.collision_cost = result.collision_cost;
-  rec.min_clearance_m = result.min_clearance_m;
-  last_status_ = rec.status;
-
-  const double latency_s = config_.loop.latency_periods * period;
-  if (wall_ms / 1000.0 > latency_s) summary->timing.deadline_overruns++;
-  bool usable = static_cast<bool>(result) && !result.trajectory.empty();
-  if (usable && config_.loop.charge_measured_latency && t_c + wall_ms / 1000.0 > t_s) {
-    usable = false;
-    rec.status = "dropped_late";
-  }
-
-  if (usable) {
-    Scheduled next;
-    next.traj = result.trajectory;
-    next.traj.yaw = latest.traj.yaw;
-    next.t0 = t_s;
-    // A plan of zero duration (the start already in the goal box) ends where it starts.
-    planner::TrajectorySample end_state = start;
-    if (next.traj.duration() > 1e-9) {
-      end_state = next.traj.Sample(next.traj.duration());
-    } else {
-      next.traj = planner::Trajectory();
-      next.traj.yaw = latest.traj.yaw;
-    }
-    if (config_.loop.planning_dim == 2) {
-      end_state.p.z() = config_.loop.altitude_m;
-      end_state.v.z() = end_state.a.z() = 0.0;
-    }
-    const bool to_goal = (req.goal_p - goal_).norm() < 1e-9;
-    const planner::Trajectory tail =
-        to_goal ? MakeSettleTrajectory(end_state, goal_, config_.planner.v_max, a_brake_)
-                : MakeBrakingTrajectory(end_state, a_brake_);
-    // (In 2-D the z of the plan and of the tail are irrelevant: ReferenceAt flies altitude_m.)
-    AppendTrajectory(&next.traj, tail);
-    next.ends_at_goal = to_goal;
-    queue_.push_back(std::move(next));
-    rec.action = "replace";
   } else {
-    summary->plan_failures++;
-    if (CollisionFree(latest, t_c, map)) {
-      summary->keeps++;
-      rec.action = "keep";
-    } else {
-      summary->brakes++;
-      Scheduled brake;
-      brake.traj = MakeBrakingTrajectory(start, a_brake_);
-      brake.t0 = t_s;
-      queue_.push_back(std::move(brake));
-      rec.action = "brake";
-    }
+    double wall_ms = 0.0;
+    const planner::PlanResult result = PlanFromReference(cycle, &rec, &wall_ms);
+    RecordPlan(result, wall_ms, cycle, &rec, summary);
+    Decide(result, wall_ms, cycle, &rec, summary);
   }
   if (on_plan) on_plan(rec);
 }
 
-FlightSummary ClosedLoop::Run(const std::function<void(const LogRow&)>& on_row,
-                              const std::function<void(const PlanRecord&)>& on_plan) {
-  FlightSummary summary;
-  summary.seed = config_.seed;
-  const auto wall_begin = Clock::now();
-  const double dt = sim_->timestep();
-  const int steps_per_control =
-      std::max(1, static_cast<int>(std::lround(1.0 / (config_.controller.rate_hz * dt))));
-  const double scan_period = 1.0 / config_.lidar.rate_hz;
-  const double plan_period = 1.0 / config_.loop.replan_hz;
-  const double eps = 0.5 * dt;
-  long step = 0, next_scan = 0, next_plan = 0;
-  long control_steps = 0;
-  double err_sq = 0.0;
-  summary.min_clearance_m = std::numeric_limits<double>::infinity();
-  summary.min_ref_clearance_m = std::numeric_limits<double>::infinity();
-  double best_goal_dist = std::numeric_limits<double>::infinity();
-  double last_progress_t = 0.0;
-  Eigen::Vector3d last_p = sim_->TrueState().p_W;
-  flown_.clear();
-  flown_.push_back(last_p);
-  const double hover = sim_->vehicle().mass_kg * sim_->vehicle().gravity / 4.0;
+// Fixes the cycle's times and its start state before anything is queued in this cycle.
+ClosedLoop::Cycle ClosedLoop::BeginCycle() const {
+  Cycle cycle;
+  cycle.t_c = sim_->time();
+  cycle.period = 1.0 / config_.loop.replan_hz;
+  cycle.t_s = cycle.t_c + config_.loop.horizon_periods * cycle.period;
+  cycle.latest = &Latest();
+  cycle.start = cycle.latest->traj.Sample(cycle.t_s - cycle.latest->t0);
+  cycle.start_ref = ReferenceAt(cycle.latest->traj, cycle.latest->t0, cycle.t_s);
+  return cycle;
+}
 
+// The planner and the keep/brake check see the local map as of now, inflated (in place: no
+// allocation once the window has its size).
+void ClosedLoop::RebuildPlanningMap() {
+  try {
+    planner::BuildPlanningMap(map_->grid(), config_.planner.robot_radius,
+                              config_.planner.unknown_is_occupied, &planning_map_);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(config_.source + ": map: " + e.what());
+  }
+}
+
+// Plans from the reference at t_s toward the goal (or its stand-in on the map); measures the
+// planner's wall time, which only loop.charge_measured_latency lets into the flight.
+planner::PlanResult ClosedLoop::PlanFromReference(const Cycle& cycle, PlanRecord* rec,
+                                                  double* wall_ms) {
+  planner::PlanRequest req;
+  req.start_p = cycle.start_ref.p_W;
+  req.start_v = cycle.start_ref.v_W;
+  req.start_a = cycle.start_ref.a_W;
+  req.goal_p = PlannerTarget(planning_map_, cycle.start_ref.p_W);
+  rec->target = req.goal_p;
+
+  const auto t_begin = Clock::now();
+  planner::PlanResult result = planner_->Plan(req, planning_map_);
+  *wall_ms = Ms(Clock::now() - t_begin);
+  return result;
+}
+
+// What the planner returned and how long it took, into the plan row and the summary.
+void ClosedLoop::RecordPlan(const planner::PlanResult& result, double wall_ms, const Cycle& cycle,
+                            PlanRecord* rec, FlightSummary* summary) {
+  summary->replans++;
+  summary->timing.planning_ms_mean += wall_ms;  // divided at the end
+  summary->timing.planning_ms_max = std::max(summary->timing.planning_ms_max, wall_ms);
+  rec->planning_ms = wall_ms;
+  rec->status = planner::ToString(result.status);
+  rec->expanded = result.expanded;
+  rec->cost = result.cost;
+  rec->collision_cost = result.collision_cost;
+  rec->min_clearance_m = result.min_clearance_m;
+  last_status_ = rec->status;
+  const double latency_s = config_.loop.latency_periods * cycle.period;
+  if (wall_ms / 1000.0 > latency_s) summary->timing.deadline_overruns++;
+}
+
+// A usable plan replaces the future from t_s; without one, keep the current trajectory while it
+// is free in the latest map, else brake to rest from t_s.
+void ClosedLoop::Decide(const planner::PlanResult& result, double wall_ms, const Cycle& cycle,
+                        PlanRecord* rec, FlightSummary* summary) {
+  bool usable = static_cast<bool>(result) && !result.trajectory.empty();
+  if (usable && config_.loop.charge_measured_latency && cycle.t_c + wall_ms / 1000.0 > cycle.t_s) {
+    usable = false;
+    rec->status = "dropped_late";
+  }
+  if (usable) {
+    ScheduleReplacement(result.trajectory, cycle, rec->target);
+    rec->action = "replace";
+    return;
+  }
+  summary->plan_failures++;
+  if (CollisionFree(*cycle.latest, cycle.t_c, planning_map_)) {
+    summary->keeps++;
+    rec->action = "keep";
+  } else {
+    summary->brakes++;
+    ScheduleBrake(cycle);
+    rec->action = "brake";
+  }
+}
+
+// Queues `plan` from t_s with a tail to rest: settling at the goal when it was the target,
+// braking otherwise, so the vehicle stops if no later plan takes over.
+void ClosedLoop::ScheduleReplacement(const planner::Trajectory& plan, const Cycle& cycle,
+                                     const Eigen::Vector3d& target) {
+  Scheduled next;
+  next.traj = plan;
+  next.traj.yaw = cycle.latest->traj.yaw;
+  next.t0 = cycle.t_s;
+  // A plan of zero duration (the start already in the goal box) ends where it starts.
+  planner::TrajectorySample end_state = cycle.start;
+  if (next.traj.duration() > 1e-9) {
+    end_state = next.traj.Sample(next.traj.duration());
+  } else {
+    next.traj = planner::Trajectory();
+    next.traj.yaw = cycle.latest->traj.yaw;
+  }
+  if (config_.loop.planning_dim == 2) {
+    end_state.p.z() = config_.loop.altitude_m;
+    end_state.v.z() = end_state.a.z() = 0.0;
+  }
+  const bool to_goal = (target - goal_).norm() < 1e-9;
+  const planner::Trajectory tail =
+      to_goal ? planner::MakeSettleTrajectory(end_state, goal_, config_.planner.v_max, a_brake_)
+              : planner::MakeBrakingTrajectory(end_state, a_brake_);
+  // (In 2-D the z of the plan and of the tail are irrelevant: ReferenceAt flies altitude_m.)
+  planner::AppendTrajectory(&next.traj, tail);
+  next.ends_at_goal = to_goal;
+  queue_.push_back(std::move(next));
+}
+
+// Queues a stop from the state at t_s, continuous with the trajectory it cuts short.
+void ClosedLoop::ScheduleBrake(const Cycle& cycle) {
+  Scheduled brake;
+  brake.traj = planner::MakeBrakingTrajectory(cycle.start, a_brake_);
+  brake.t0 = cycle.t_s;
+  queue_.push_back(std::move(brake));
+}
+
+// The rates, schedules and running sums of one Run; the stages share it.
+struct ClosedLoop::RunState {
+  FlightSummary summary;
+  Clock::time_point wall_begin;
+  double dt = 0.0;                // s, physics step
+  int steps_per_control = 1;      // physics steps per controller update
+  double scan_period = 0.0;       // s
+  double plan_period = 0.0;       // s
+  double eps = 0.0;               // s, half a step: slack of the scan, plan and switch times
+  double hover_N = 0.0;           // rotor thrust at hover, N (LoopParts::control off)
+  long step = 0;                  // physics steps taken
+  long next_scan = 0;             // index of the next scan (due at next_scan * scan_period)
+  long next_plan = 0;             // index of the next re-plan
+  long control_steps = 0;         // controller updates taken
+  double err_sq = 0.0;            // m^2, sum of squared tracking errors
+  double best_goal_dist = 0.0;    // m, closest to the goal so far (minus the progress steps)
+  double last_progress_t = 0.0;   // s, when best_goal_dist last improved
+  Eigen::Vector3d last_p{Eigen::Vector3d::Zero()};  // m, world, vehicle at the previous step
+};
+
+FlightSummary ClosedLoop::Run(const RowFn& on_row, const PlanFn& on_plan) {
+  RunState run = BeginRun();
   while (sim_->outcome() == Outcome::kRunning) {
     const double t = sim_->time();
-    while (!queue_.empty() && t >= queue_.front().t0 - eps) {
-      // Continuity at the switch: old and new reference at the switch time.
-      const double ts = queue_.front().t0;
-      const controller::Reference before = ReferenceAt(active_.traj, active_.t0, ts);
-      const controller::Reference after = ReferenceAt(queue_.front().traj, ts, ts);
-      summary.switches++;
-      summary.switch_jump_p_max_m =
-          std::max(summary.switch_jump_p_max_m, (after.p_W - before.p_W).norm());
-      summary.switch_jump_v_max_mps =
-          std::max(summary.switch_jump_v_max_mps, (after.v_W - before.v_W).norm());
-      active_ = std::move(queue_.front());
-      queue_.erase(queue_.begin());
-    }
-    if (parts_.lidar && config_.lidar.enabled && t >= next_scan * scan_period - eps) {
-      Scan();
-      ++next_scan;
-    }
-    if (parts_.mapping && t >= next_plan * plan_period - eps) {
-      Replan(&summary, on_plan);
-      ++next_plan;
-    }
-    if (step % steps_per_control == 0) {
-      const controller::VehicleState truth = sim_->TrueState();
-      ref_ = ReferenceAt(active_.traj, active_.t0, t);
-      if (parts_.control) {
-        sim_->SetRotorThrustCommand(controller_->Update(noise_->Apply(truth), ref_));
-      } else {
-        sim_->SetRotorThrustCommand(Eigen::Vector4d::Constant(hover));
-      }
-      const double e = (truth.p_W - ref_.p_W).norm();
-      err_sq += e * e;
-      ++control_steps;
-      summary.tracking_error_max_m = std::max(summary.tracking_error_max_m, e);
-      LogRow row;
-      if (parts_.clearance) {
-        row.clearance_m = geometry_->Distance(truth.p_W);
-        row.ref_clearance_m = geometry_->Distance(ref_.p_W);
-        summary.min_clearance_m = std::min(summary.min_clearance_m, row.clearance_m);
-        summary.min_ref_clearance_m = std::min(summary.min_ref_clearance_m, row.ref_clearance_m);
-      }
-      if (on_row && control_steps % config_.loop.log_every == 0) {
-        row.t = t;
-        row.state = truth;
-        row.ref = ref_;
-        row.tracking_error_m = e;
-        row.air_W = sim_->AirVelocity();
-        row.thrust_N = sim_->RotorThrust();
-        on_row(row);
-      }
-    }
-    sim_->Step();
-    ++step;
-
-    const controller::VehicleState s = sim_->TrueState();
-    summary.path_length_m += (s.p_W - last_p).norm();
-    last_p = s.p_W;
-    if (step % 20 == 0) flown_.push_back(s.p_W);
-    const double goal_dist = (s.p_W - goal_).norm();
-    if (goal_dist < config_.mission.goal_radius && s.v_W.norm() < config_.mission.goal_speed) {
-      sim_->DeclareOutcome(Outcome::kGoal, "within mission.goal_radius at low speed");
-    }
-    if (goal_dist < best_goal_dist - config_.loop.stuck_progress_m) {
-      best_goal_dist = goal_dist;
-      last_progress_t = sim_->time();
-    } else if (sim_->time() - last_progress_t > config_.loop.stuck_time_s && parts_.mapping) {
-      sim_->DeclareOutcome(Outcome::kStuck, "no progress toward the goal for loop.stuck_time_s");
-    }
+    SwitchIfReady(t, &run);
+    ScanIfDue(t, &run);
+    ReplanIfDue(t, &run, on_plan);
+    ControlIfDue(t, &run, on_row);
+    const controller::VehicleState s = StepPhysics(&run);
+    TrackPath(s, &run);
+    CheckEnd(s, &run);
     if (on_step) on_step(*this);
   }
+  return Finish(&run);
+}
 
+// Rates from the config, empty sums, and the flown path from the start.
+ClosedLoop::RunState ClosedLoop::BeginRun() {
+  RunState run;
+  run.summary.seed = config_.seed;
+  run.wall_begin = Clock::now();
+  run.dt = sim_->timestep();
+  run.steps_per_control =
+      std::max(1, static_cast<int>(std::lround(1.0 / (config_.controller.rate_hz * run.dt))));
+  run.scan_period = 1.0 / config_.lidar.rate_hz;
+  run.plan_period = 1.0 / config_.loop.replan_hz;
+  run.eps = 0.5 * run.dt;
+  run.summary.min_clearance_m = std::numeric_limits<double>::infinity();
+  run.summary.min_ref_clearance_m = std::numeric_limits<double>::infinity();
+  run.best_goal_dist = std::numeric_limits<double>::infinity();
+  run.last_p = sim_->TrueState().p_W;
+  flown_.clear();
+  flown_.push_back(run.last_p);
+  run.hover_N = sim_->vehicle().mass_kg * sim_->vehicle().gravity / 4.0;
+  return run;
+}
+
+// Queued trajectories whose start time has come take over, in order; the reference jump at each
+// switch is measured (it should be zero: plans start on the trajectory they replace).
+void ClosedLoop::SwitchIfReady(double t, RunState* run) {
+  FlightSummary& summary = run->summary;
+  while (!queue_.empty() && t >= queue_.front().t0 - run->eps) {
+    const double ts = queue_.front().t0;
+    const controller::Reference before = ReferenceAt(active_.traj, active_.t0, ts);
+    const controller::Reference after = ReferenceAt(queue_.front().traj, ts, ts);
+    summary.switches++;
+    summary.switch_jump_p_max_m =
+        std::max(summary.switch_jump_p_max_m, (after.p_W - before.p_W).norm());
+    summary.switch_jump_v_max_mps =
+        std::max(summary.switch_jump_v_max_mps, (after.v_W - before.v_W).norm());
+    active_ = std::move(queue_.front());
+    queue_.erase(queue_.begin());
+  }
+}
+
+// At the lidar rate: a scan, into the map when mapping is on.
+void ClosedLoop::ScanIfDue(double t, RunState* run) {
+  if (parts_.lidar && config_.lidar.enabled && t >= run->next_scan * run->scan_period - run->eps) {
+    Scan();
+    ++run->next_scan;
+  }
+}
+
+// At the re-planning rate: one re-planning cycle (after this step's scan, so it sees it).
+void ClosedLoop::ReplanIfDue(double t, RunState* run, const PlanFn& on_plan) {
+  if (parts_.mapping && t >= run->next_plan * run->plan_period - run->eps) {
+    Replan(&run->summary, on_plan);
+    ++run->next_plan;
+  }
+}
+
+// At the controller rate: a new reference and thrust command, and the row of this update; the
+// command is held between updates.
+void ClosedLoop::ControlIfDue(double t, RunState* run, const RowFn& on_row) {
+  if (run->step % run->steps_per_control != 0) return;
+  const controller::VehicleState truth = sim_->TrueState();
+  Command(t, truth, *run);
+  RecordRow(t, truth, run, on_row);
+}
+
+// The controller sees the noisy estimate of the true state and the active trajectory at t.
+void ClosedLoop::Command(double t, const controller::VehicleState& truth, const RunState& run) {
+  ref_ = ReferenceAt(active_.traj, active_.t0, t);
+  if (parts_.control) {
+    sim_->SetRotorThrustCommand(controller_->Update(noise_->Apply(truth), ref_));
+  } else {
+    sim_->SetRotorThrustCommand(Eigen::Vector4d::Constant(run.hover_N));
+  }
+}
+
+// Tracking error and clearances of this update into the summary; every loop.log_every-th
+// update also as a log row. Stack only: no allocation per update.
+void ClosedLoop::RecordRow(double t, const controller::VehicleState& truth, RunState* run,
+                           const RowFn& on_row) {
+  FlightSummary& summary = run->summary;
+  const double e = (truth.p_W - ref_.p_W).norm();
+  run->err_sq += e * e;
+  ++run->control_steps;
+  summary.tracking_error_max_m = std::max(summary.tracking_error_max_m, e);
+  LogRow row;
+  if (parts_.clearance) {
+    row.clearance_m = geometry_->Distance(truth.p_W);
+    row.ref_clearance_m = geometry_->Distance(ref_.p_W);
+    summary.min_clearance_m = std::min(summary.min_clearance_m, row.clearance_m);
+    summary.min_ref_clearance_m = std::min(summary.min_ref_clearance_m, row.ref_clearance_m);
+  }
+  if (on_row && run->control_steps % config_.loop.log_every == 0) {
+    row.t = t;
+    row.state = truth;
+    row.ref = ref_;
+    row.tracking_error_m = e;
+    row.air_W = sim_->AirVelocity();
+    row.thrust_N = sim_->RotorThrust();
+    on_row(row);
+  }
+}
+
+// One physics step (the simulator checks crashes, bounds and time); the true state after it.
+controller::VehicleState ClosedLoop::StepPhysics(RunState* run) {
+  sim_->Step();
+  ++run->step;
+  return sim_->TrueState();
+}
+
+// Path length every step; the flown path (for renderers and plots) every 20 steps.
+void ClosedLoop::TrackPath(const controller::VehicleState& s, RunState* run) {
+  run->summary.path_length_m += (s.p_W - run->last_p).norm();
+  run->last_p = s.p_W;
+  if (run->step % 20 == 0) flown_.push_back(s.p_W);
+}
+
+// The outcomes the loop declares itself: at the goal slowly enough, or no progress for too long.
+void ClosedLoop::CheckEnd(const controller::VehicleState& s, RunState* run) {
+  const double goal_dist = (s.p_W - goal_).norm();
+  if (goal_dist < config_.mission.goal_radius && s.v_W.norm() < config_.mission.goal_speed) {
+    sim_->DeclareOutcome(Outcome::kGoal, "within mission.goal_radius at low speed");
+  }
+  if (goal_dist < run->best_goal_dist - config_.loop.stuck_progress_m) {
+    run->best_goal_dist = goal_dist;
+    run->last_progress_t = sim_->time();
+  } else if (sim_->time() - run->last_progress_t > config_.loop.stuck_time_s && parts_.mapping) {
+    sim_->DeclareOutcome(Outcome::kStuck, "no progress toward the goal for loop.stuck_time_s");
+  }
+}
+
+// The summary: outcome, times, means of the running sums.
+FlightSummary ClosedLoop::Finish(RunState* run) const {
+  FlightSummary& summary = run->summary;
   summary.outcome = sim_->outcome();
   summary.outcome_detail = sim_->outcome_detail();
   summary.sim_time_s = sim_->time();
-  summary.timing.wall_time_s = std::chrono::duration<double>(Clock::now() - wall_begin).count();
+  summary.timing.wall_time_s =
+      std::chrono::duration<double>(Clock::now() - run->wall_begin).count();
   summary.timing.real_time_factor =
       summary.sim_time_s / std::max(1e-9, summary.timing.wall_time_s);
-  summary.tracking_error_rms_m = std::sqrt(err_sq / std::max(1L, control_steps));
+  summary.tracking_error_rms_m = std::sqrt(run->err_sq / std::max(1L, run->control_steps));
   summary.funnel_bound_m = funnel_bound_.norm();
   if (summary.replans > 0) summary.timing.planning_ms_mean /= summary.replans;
   if (!parts_.clearance) summary.min_clearance_m = summary.min_ref_clearance_m = 0.0;
-  return summary;
+  return std::move(summary);
 }
 
 }  // namespace quadloop::sim

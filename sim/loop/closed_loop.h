@@ -5,8 +5,11 @@
 // Data path, per physics step (sim.timestep, 1 kHz by default):
 //   lidar scan (40 Hz)  -> LocalMap (sliding window, scans inserted)       [sim -> planner]
 //   re-plan (3 Hz)      -> PlanningMap (inflated, distance fields) -> Planner -> Trajectory
-//   controller (500 Hz) -> reference = active trajectory at t -> TrackingController -> thrusts
+//   controller (500 Hz) -> reference = active trajectory at t -> controller::Controller -> thrusts
 //   physics             -> Simulator::Step (wind, drag, rotor lag, MuJoCo, outcome checks)
+// Run is that list of stages (SwitchIfReady, ScanIfDue, ReplanIfDue, ControlIfDue, StepPhysics,
+// TrackPath, CheckEnd) in a loop, then Finish; Replan is BeginCycle, RebuildPlanningMap, then
+// hold at the goal, or PlanFromReference, RecordPlan and Decide (replace | keep | brake).
 //
 // Re-planning cycle at t_c: plan from the reference state at t_s = t_c + delta on the current
 // trajectory toward the goal (or toward its projection on the known map's edge). The new
@@ -135,14 +138,45 @@ class ClosedLoop {
   controller::Reference ReferenceAt(const planner::Trajectory& traj, double t0, double t) const;
 
  private:
+  using RowFn = std::function<void(const LogRow&)>;
+  using PlanFn = std::function<void(const PlanRecord&)>;
+  struct RunState;  // rates, counters and summary of one Run (closed_loop.cc)
+  struct Cycle;     // when one re-planning cycle runs and where it plans from (closed_loop.cc)
+
+  // The stages of Run, in the order of one physics step.
+  RunState BeginRun();
+  void SwitchIfReady(double t, RunState* run);
+  void ScanIfDue(double t, RunState* run);
+  void ReplanIfDue(double t, RunState* run, const PlanFn& on_plan);
+  void ControlIfDue(double t, RunState* run, const RowFn& on_row);
+  void Command(double t, const controller::VehicleState& truth, const RunState& run);
+  void RecordRow(double t, const controller::VehicleState& truth, RunState* run,
+                 const RowFn& on_row);
+  controller::VehicleState StepPhysics(RunState* run);
+  void TrackPath(const controller::VehicleState& s, RunState* run);
+  void CheckEnd(const controller::VehicleState& s, RunState* run);
+  FlightSummary Finish(RunState* run) const;
+
   void Scan();
-  void Replan(FlightSummary* summary, const std::function<void(const PlanRecord&)>& on_plan);
+
+  // The stages of one re-planning cycle.
+  void Replan(FlightSummary* summary, const PlanFn& on_plan);
+  Cycle BeginCycle() const;
+  void RebuildPlanningMap();
+  planner::PlanResult PlanFromReference(const Cycle& cycle, PlanRecord* rec, double* wall_ms);
+  void RecordPlan(const planner::PlanResult& result, double wall_ms, const Cycle& cycle,
+                  PlanRecord* rec, FlightSummary* summary);
+  void Decide(const planner::PlanResult& result, double wall_ms, const Cycle& cycle,
+              PlanRecord* rec, FlightSummary* summary);
+  void ScheduleReplacement(const planner::Trajectory& plan, const Cycle& cycle,
+                           const Eigen::Vector3d& target);
+  void ScheduleBrake(const Cycle& cycle);
   Eigen::Vector3d PlannerTarget(const planner::PlanningMap& map, const Eigen::Vector3d& from) const;
 
   ScenarioConfig config_;
   LoopParts parts_;
   std::unique_ptr<Simulator> sim_;
-  std::unique_ptr<controller::TrackingController> controller_;
+  std::unique_ptr<controller::Controller> controller_;  // the `controller` section's kind
   std::unique_ptr<controller::StateNoise> noise_;
   std::unique_ptr<Lidar> lidar_;
   std::unique_ptr<LidarScan> scan_;
@@ -177,15 +211,5 @@ class ClosedLoop {
 /// flying it again from its YAML record (ScenarioToYaml). Loads the model and the world: throws
 /// WorldError or ConfigError as Simulator does.
 ScenarioConfig ResolveScenario(const ScenarioConfig& config);
-
-/// A trajectory from `s` (position, velocity, acceleration) to rest within acceleration a_max,
-/// stopping about where constant deceleration would; one quintic per axis.
-planner::Trajectory MakeBrakingTrajectory(const planner::TrajectorySample& s, double a_max);
-/// A quintic from `s` to rest at `goal` (zero velocity and acceleration), duration from the
-/// distance, speed and a_max.
-planner::Trajectory MakeSettleTrajectory(const planner::TrajectorySample& s,
-                                         const Eigen::Vector3d& goal, double v_max, double a_max);
-/// Appends `tail` (which must start where `head` ends) to `head`.
-void AppendTrajectory(planner::Trajectory* head, const planner::Trajectory& tail);
 
 }  // namespace quadloop::sim
