@@ -221,12 +221,12 @@ bool ClosedLoop::CollisionFree(const Scheduled& s, double from_t,
 // Where one re-planning cycle starts and plans from: the reference delta ahead on the latest
 // trajectory, so the new plan continues it.
 struct ClosedLoop::Cycle {
-  double t_c = 0.0;                     // s, cycle start (now)
-  double t_s = 0.0;                     // s, t_c + horizon: where the new plan takes over
-  double period = 0.0;                  // s, re-planning period
-  const Scheduled* latest = nullptr;    // the trajectory flown at t_s (last queued, or active)
-  planner::TrajectorySample start;      // latest at t_s
-  controller::Reference start_ref;      // latest at t_s as flown (2-D: at altitude_m)
+  double t_c = 0.0;                   // s, cycle start (now)
+  double t_s = 0.0;                   // s, t_c + horizon: where the new plan takes over
+  double period = 0.0;                // s, re-planning period
+  const Scheduled* latest = nullptr;  // the trajectory flown at t_s (last queued, or active)
+  planner::TrajectorySample start;    // latest at t_s
+  controller::Reference start_ref;    // latest at t_s as flown (2-D: at altitude_m)
 };
 
 void ClosedLoop::Replan(FlightSummary* summary, const PlanFn& on_plan) {
@@ -372,19 +372,19 @@ void ClosedLoop::ScheduleBrake(const Cycle& cycle) {
 struct ClosedLoop::RunState {
   FlightSummary summary;
   Clock::time_point wall_begin;
-  double dt = 0.0;                // s, physics step
-  int steps_per_control = 1;      // physics steps per controller update
-  double scan_period = 0.0;       // s
-  double plan_period = 0.0;       // s
-  double eps = 0.0;               // s, half a step: slack of the scan, plan and switch times
-  double hover_N = 0.0;           // rotor thrust at hover, N (LoopParts::control off)
-  long step = 0;                  // physics steps taken
-  long next_scan = 0;             // index of the next scan (due at next_scan * scan_period)
-  long next_plan = 0;             // index of the next re-plan
-  long control_steps = 0;         // controller updates taken
-  double err_sq = 0.0;            // m^2, sum of squared tracking errors
-  double best_goal_dist = 0.0;    // m, closest to the goal so far (minus the progress steps)
-  double last_progress_t = 0.0;   // s, when best_goal_dist last improved
+  double dt = 0.0;               // s, physics step
+  int steps_per_control = 1;     // physics steps per controller update
+  double scan_period = 0.0;      // s
+  double plan_period = 0.0;      // s
+  double eps = 0.0;              // s, half a step: slack of the scan, plan and switch times
+  double hover_N = 0.0;          // rotor thrust at hover, N (LoopParts::control off)
+  long step = 0;                 // physics steps taken
+  long next_scan = 0;            // index of the next scan (due at next_scan * scan_period)
+  long next_plan = 0;            // index of the next re-plan
+  long control_steps = 0;        // controller updates taken
+  double err_sq = 0.0;           // m^2, sum of squared tracking errors
+  double best_goal_dist = 0.0;   // m, goal distance at the last progress (> stuck_progress_m)
+  double last_progress_t = 0.0;  // s, when best_goal_dist last improved
   Eigen::Vector3d last_p{Eigen::Vector3d::Zero()};  // m, world, vehicle at the previous step
 };
 
