@@ -1,7 +1,7 @@
 # quadloop Monte Carlo sweep: the three planner variants x four wind levels x 100 seeded trials
 # in the obstacle corridor (worlds/corridor.xml). `quadloop montecarlo --config THIS`.
 #
-# Keys (sim/montecarlo.h, SweepConfig):
+# Keys (sim/scenario/sweep_config.h, SweepConfig):
 #   scenario       base scenario YAML (working directory or source tree)
 #   sets           key.path=value overrides for every trial (as `quadloop run --set`)
 #   trials         trials per (variant, level) cell, [1, 1000000]; --trials overrides

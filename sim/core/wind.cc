@@ -18,8 +18,6 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kLowAltitudeMinFt = 10.0;
 constexpr double kLowAltitudeMaxFt = 1000.0;
 
-std::string Format(double v) { return config::FormatValue(v); }
-
 bool ModelUsesGusts(const std::string& model) { return model == "gusts" || model == "dryden"; }
 
 // splitmix64: decorrelated seeds for the independent random streams of one model.

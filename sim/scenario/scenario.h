@@ -101,12 +101,12 @@ struct ScenarioConfig {
     a->Visit("seed", &seed, {"", "", "base seed of every random part, an integer >= 0"});
     a->Visit("sim", &sim);
     a->Visit("mission", &mission);
-    a->Visit("vehicle", &vehicle, {"", "", "drag on the air-relative velocity (sim/drag.h)"});
+    a->Visit("vehicle", &vehicle, {"", "", "drag on the air-relative velocity (sim/core/drag.h)"});
     a->Visit("wind", &wind,
              {"", "",
-              "air velocity = mean + gusts + turbulence, plus a direct force (sim/wind.h)"});
+              "air velocity = mean + gusts + turbulence, plus a direct force (sim/core/wind.h)"});
     a->Visit("lidar", &lidar,
-             {"", "", "Hokuyo UTM-30LX-class planar scanner on top (sim/lidar.h)"});
+             {"", "", "Hokuyo UTM-30LX-class planar scanner on top (sim/sensors/lidar.h)"});
     a->Visit("controller", &controller,
              {"", "",
               "PD position loop + SO(3) attitude loop (controller/controller_config.h)"});
@@ -115,10 +115,10 @@ struct ScenarioConfig {
     a->Visit("map", &map,
              {"", "", "occupancy grid built from the lidar (planner/map_config.h)"});
     a->Visit("loop", &loop,
-             {"", "", "receding-horizon navigation loop (sim/loop_config.h)"});
+             {"", "", "receding-horizon navigation loop (sim/scenario/loop_config.h)"});
     a->Visit("render", &render,
              {"", "",
-              "off-screen videos (sim/render_config.h); used by run --video/--frames"});
+              "off-screen videos (sim/scenario/render_config.h); used by run --video/--frames"});
   }
   /// Validates every section; throws std::invalid_argument "<section>.<key>: <value>: <allowed>".
   void Validate() const;
