@@ -212,11 +212,32 @@ const char* ToString(Outcome outcome) {
 Simulator::Simulator(const ScenarioConfig& config) : config_(config) {
   const std::string model_path = ResolveDataPath(config.model, "model");
   const std::string world_path = ResolveDataPath(config.world, "world");
+  // The world's text is checked before MuJoCo sees it (MuJoCo's errors there are poor).
+  ComposeModel(model_path, world_path);
+  // Ids of the vehicle's parts; the world must be static and add no actuators.
+  FindVehicle(model_path, world_path);
+  ApplyNumerics();
+  // The world's start, goal and box, and the mission's start and goal they default.
+  const WorldNumericsGiven given = ReadWorldNumerics(world_path);
+  ResolveMission(given, world_path);
+  CheckWorldHasGeoms(world_path);
+  FindRotors(model_path);
+  // Mass, inertia and rotor layout come from the model, not the config (one source of truth).
+  ExtractVehicleParams(model_path);
+  // Start at the mission start at rest, rotors at hover; Reset also makes the wind.
+  Reset(start_, config.IsGiven("mission.start_velocity") ? config.mission.start_velocity
+                                                         : Eigen::Vector3d::Zero(),
+        config.mission.start_yaw, true);
+}
+
+void Simulator::ComposeModel(const std::string& model_path, const std::string& world_path) {
   CheckWorldText(world_path);
   model_ = LoadComposed(world_path, model_path);
   data_.reset(mj_makeData(model_.get()));
   if (!data_) throw std::runtime_error("Simulator: mj_makeData failed");
+}
 
+void Simulator::FindVehicle(const std::string& model_path, const std::string& world_path) {
   // The vehicle: one free joint, the only one; the world must be static.
   vehicle_body_ = mj_name2id(model_.get(), mjOBJ_BODY, "pelican");
   const int root_joint = mj_name2id(model_.get(), mjOBJ_JOINT, "pelican_root");
@@ -240,16 +261,21 @@ Simulator::Simulator(const ScenarioConfig& config) : config_(config) {
   qpos_adr_ = model_->jnt_qposadr[root_joint];
   qvel_adr_ = model_->jnt_dofadr[root_joint];
   if (lidar_site_ < 0) throw WorldError("model " + model_path + ": needs a site 'lidar'");
+}
 
-  model_->opt.timestep = config.sim.timestep;
-  model_->opt.integrator = config.sim.integrator == "rk4" ? mjINT_RK4 : mjINT_EULER;
+void Simulator::ApplyNumerics() {
+  model_->opt.timestep = config_.sim.timestep;
+  model_->opt.integrator = config_.sim.integrator == "rk4" ? mjINT_RK4 : mjINT_EULER;
+}
 
+Simulator::WorldNumericsGiven Simulator::ReadWorldNumerics(const std::string& world_path) {
   // World description (custom numerics) and the mission defaults it gives.
+  WorldNumericsGiven given;
   double v[6];
-  const bool world_start = ReadNumeric(model_.get(), "quadloop_start", 3, v, world_path);
-  if (world_start) world_.start = {v[0], v[1], v[2]};
-  const bool world_goal = ReadNumeric(model_.get(), "quadloop_goal", 3, v, world_path);
-  if (world_goal) world_.goal = {v[0], v[1], v[2]};
+  given.start = ReadNumeric(model_.get(), "quadloop_start", 3, v, world_path);
+  if (given.start) world_.start = {v[0], v[1], v[2]};
+  given.goal = ReadNumeric(model_.get(), "quadloop_goal", 3, v, world_path);
+  if (given.goal) world_.goal = {v[0], v[1], v[2]};
   if (ReadNumeric(model_.get(), "quadloop_bounds", 6, v, world_path)) {
     world_.bounds_min = {v[0], v[1], v[2]};
     world_.bounds_max = {v[3], v[4], v[5]};
@@ -258,34 +284,45 @@ Simulator::Simulator(const ScenarioConfig& config) : config_(config) {
                        Vec(world_.bounds_min) + " not below max corner " + Vec(world_.bounds_max));
     }
   }
-  start_ = config.IsGiven("mission.start") ? config.mission.start : world_.start;
-  goal_ = config.IsGiven("mission.goal") ? config.mission.goal : world_.goal;
+  return given;
+}
+
+void Simulator::ResolveMission(const WorldNumericsGiven& given, const std::string& world_path) {
+  start_ = config_.IsGiven("mission.start") ? config_.mission.start : world_.start;
+  goal_ = config_.IsGiven("mission.goal") ? config_.mission.goal : world_.goal;
+  CheckInsideBounds(start_, "mission.start", "quadloop_start", given.start, world_path);
+  CheckInsideBounds(goal_, "mission.goal", "quadloop_goal", given.goal, world_path);
+}
+
+void Simulator::CheckInsideBounds(const Eigen::Vector3d& p, const std::string& key,
+                                  const std::string& numeric, bool in_world,
+                                  const std::string& world_path) const {
+  if ((p.array() > world_.bounds_min.array()).all() &&
+      (p.array() < world_.bounds_max.array()).all()) {
+    return;
+  }
   // A start or goal outside the box is the config's fault if it gave them, else the world's.
-  const auto check_inside = [&](const Eigen::Vector3d& p, const std::string& key,
-                                const std::string& numeric, bool in_world) {
-    if ((p.array() > world_.bounds_min.array()).all() &&
-        (p.array() < world_.bounds_max.array()).all()) {
-      return;
-    }
-    const std::string box = Vec(world_.bounds_min) + " .. " + Vec(world_.bounds_max);
-    if (config.IsGiven(key)) {
-      throw ConfigError(config.source + ": " + key + ": " + Vec(p) +
-                        ": allowed inside the world's bounds " + box + " (" + world_path + ")");
-    }
-    throw WorldError(world_path + ": " +
-                     (in_world ? "custom numeric " + numeric
-                               : "no custom numeric " + numeric + " (nor " + key + "), default") +
-                     ": " + Vec(p) + ": allowed inside the world's bounds " + box);
-  };
-  check_inside(start_, "mission.start", "quadloop_start", world_start);
-  check_inside(goal_, "mission.goal", "quadloop_goal", world_goal);
+  const std::string box = Vec(world_.bounds_min) + " .. " + Vec(world_.bounds_max);
+  if (config_.IsGiven(key)) {
+    throw ConfigError(config_.source + ": " + key + ": " + Vec(p) +
+                      ": allowed inside the world's bounds " + box + " (" + world_path + ")");
+  }
+  throw WorldError(world_path + ": " +
+                   (in_world ? "custom numeric " + numeric
+                             : "no custom numeric " + numeric + " (nor " + key + "), default") +
+                   ": " + Vec(p) + ": allowed inside the world's bounds " + box);
+}
+
+void Simulator::CheckWorldHasGeoms(const std::string& world_path) const {
   int world_geoms = 0;
   for (int g = 0; g < model_->ngeom; ++g) world_geoms += IsVehicleGeom(g) ? 0 : 1;
   if (world_geoms == 0) {
     throw WorldError("world " + world_path +
                      ": no geoms: allowed a world of at least one static geom");
   }
+}
 
+void Simulator::FindRotors(const std::string& model_path) {
   // Rotors: thrust actuators on sites rotor0..3, gear (0 0 1 0 0 km).
   for (int i = 0; i < 4; ++i) {
     const int act = mj_name2id(model_.get(), mjOBJ_ACTUATOR, kRotorNames[i]);
@@ -294,7 +331,9 @@ Simulator::Simulator(const ScenarioConfig& config) : config_(config) {
     }
     rotor_actuator_[i] = act;
   }
+}
 
+void Simulator::ExtractVehicleParams(const std::string& model_path) {
   // Vehicle parameters from the model at identity attitude: mass, CoM, inertia about the CoM,
   // rotor positions relative to the CoM, thrust range and yaw moment per thrust.
   mj_resetData(model_.get(), data_.get());
@@ -304,6 +343,12 @@ Simulator::Simulator(const ScenarioConfig& config) : config_(config) {
   com_B_ = com_W - Eigen::Vector3d(body_origin);
   vehicle_.mass_kg = model_->body_subtreemass[vehicle_body_];
   vehicle_.gravity = -model_->opt.gravity[2];
+  vehicle_.inertia_B = InertiaAbout(com_W);
+  ReadRotors(com_W, model_path);
+}
+
+Eigen::Matrix3d Simulator::InertiaAbout(const Eigen::Vector3d& com_W) const {
+  // Sum over the vehicle's bodies: each one's rotated principal inertia plus parallel axis.
   Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
   for (int b = 0; b < model_->nbody; ++b) {
     int a = b;
@@ -316,7 +361,11 @@ Simulator::Simulator(const ScenarioConfig& config) : config_(config) {
     inertia += R * diag.asDiagonal() * R.transpose() +
                m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
   }
-  vehicle_.inertia_B = inertia;
+  return inertia;
+}
+
+void Simulator::ReadRotors(const Eigen::Vector3d& com_W, const std::string& model_path) {
+  // Per rotor: position from the CoM, yaw moment per thrust (gear), and one shared thrust range.
   for (int i = 0; i < 4; ++i) {
     const int act = rotor_actuator_[i];
     const int site = model_->actuator_trnid[2 * act];
@@ -341,9 +390,6 @@ Simulator::Simulator(const ScenarioConfig& config) : config_(config) {
       throw WorldError("model " + model_path + ": rotors must share one thrust range");
     }
   }
-  Reset(start_, config.IsGiven("mission.start_velocity") ? config.mission.start_velocity
-                                                         : Eigen::Vector3d::Zero(),
-        config.mission.start_yaw, true);
 }
 
 Simulator::~Simulator() = default;

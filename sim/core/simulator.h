@@ -99,6 +99,26 @@ class Simulator {
   bool IsVehicleGeom(int g) const;
 
  private:
+  // Which of quadloop_start / quadloop_goal the world gave (for whose fault a bad one is).
+  struct WorldNumericsGiven {
+    bool start = false;
+    bool goal = false;
+  };
+  // Construction stages, in order.
+  void ComposeModel(const std::string& model_path, const std::string& world_path);
+  void FindVehicle(const std::string& model_path, const std::string& world_path);
+  void ApplyNumerics();
+  WorldNumericsGiven ReadWorldNumerics(const std::string& world_path);
+  void ResolveMission(const WorldNumericsGiven& given, const std::string& world_path);
+  void CheckInsideBounds(const Eigen::Vector3d& p, const std::string& key,
+                         const std::string& numeric, bool in_world,
+                         const std::string& world_path) const;
+  void CheckWorldHasGeoms(const std::string& world_path) const;
+  void FindRotors(const std::string& model_path);
+  void ExtractVehicleParams(const std::string& model_path);
+  Eigen::Matrix3d InertiaAbout(const Eigen::Vector3d& com_W) const;
+  void ReadRotors(const Eigen::Vector3d& com_W, const std::string& model_path);
+
   void CheckOutcome();
   void Latch(Outcome outcome, const std::string& detail);
 
