@@ -201,6 +201,125 @@ Eigen::Matrix3d Mat(const mjtNum* xmat) {
   return R;
 }
 
+// Geoms the options leave out: excluded (the vehicle), planes, visual-only geoms.
+bool Skipped(const mjModel* m, int g, const std::function<bool(int)>& exclude,
+             const WorldGeometryOptions& options) {
+  if (exclude && exclude(g)) return true;
+  if (m->geom_type[g] == mjGEOM_PLANE && !options.include_planes) return true;
+  return !options.include_non_colliding && m->geom_contype[g] == 0 &&
+         m->geom_conaffinity[g] == 0;
+}
+
+// Geom `g` with its id and name; throws WorldError if its body moves (the cache would go stale).
+WorldGeometry::Geom NamedStaticGeom(const mjModel* m, int g) {
+  WorldGeometry::Geom geom;
+  geom.id = g;
+  const char* name = mj_id2name(m, mjOBJ_GEOM, g);
+  geom.name = name && *name ? name : "geom" + std::to_string(g);
+  const int body = m->geom_bodyid[g];
+  if (m->body_weldid[body] != 0 || m->body_mocapid[body] >= 0) {
+    const char* body_name = mj_id2name(m, mjOBJ_BODY, body);
+    throw WorldError("geom '" + geom.name + "' on body '" + (body_name ? body_name : "?") +
+                     "': moves (joint or mocap): allowed only static world geoms");
+  }
+  return geom;
+}
+
+// Eberly's algorithm wants e0 >= e1 >= e2: permute the local axes (a reflection is fine for a
+// distance).
+void SortEllipsoidAxes(const mjtNum* size, WorldGeometry::Geom& geom) {
+  geom.shape = WorldGeometry::Shape::kEllipsoid;
+  std::array<int, 3> order{0, 1, 2};
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return size[a] > size[b]; });
+  const Eigen::Matrix3d R = geom.R_WG;
+  for (int k = 0; k < 3; ++k) {
+    geom.size[k] = size[order[k]];
+    geom.R_WG.col(k) = R.col(order[k]);
+  }
+}
+
+// Conservative: the oriented bounding box of the vertices (geom frame) contains the mesh.
+void MeshAsBox(const mjModel* m, int g, WorldGeometry::Geom& geom) {
+  const int mesh = m->geom_dataid[g];
+  if (mesh < 0 || m->mesh_vertnum[mesh] <= 0) {
+    throw WorldError("geom '" + geom.name + "': mesh without vertices: not supported for " +
+                     "clearance");
+  }
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = -lo;
+  const float* v = m->mesh_vert + 3 * m->mesh_vertadr[mesh];
+  for (int i = 0; i < m->mesh_vertnum[mesh]; ++i) {
+    const Eigen::Vector3d p(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  geom.shape = WorldGeometry::Shape::kBox;
+  geom.bounding_box_only = true;
+  geom.size = 0.5 * (hi - lo);
+  geom.p_W += geom.R_WG * (0.5 * (hi + lo));
+}
+
+// Conservative: the box x in [-sx, sx], y in [-sy, sy], z in [-z_bottom, z_top].
+void HfieldAsBox(const mjModel* m, int g, WorldGeometry::Geom& geom) {
+  const int hf = m->geom_dataid[g];
+  const mjtNum* s = m->hfield_size + 4 * hf;
+  geom.shape = WorldGeometry::Shape::kBox;
+  geom.bounding_box_only = true;
+  geom.size = {s[0], s[1], 0.5 * (s[2] + s[3])};
+  geom.p_W += geom.R_WG * Eigen::Vector3d(0.0, 0.0, 0.5 * (s[2] - s[3]));
+}
+
+// Pose, shape and size of geom `g` (mesh and hfield as their boxes); throws for other types.
+void PlaceShape(const mjModel* m, const mjData* d, int g, WorldGeometry::Geom& geom) {
+  using Shape = WorldGeometry::Shape;
+  geom.p_W = Eigen::Vector3d(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1],
+                             d->geom_xpos[3 * g + 2]);
+  geom.R_WG = Mat(d->geom_xmat + 9 * g);
+  const mjtNum* size = m->geom_size + 3 * g;
+  const int type = m->geom_type[g];
+  switch (type) {
+    case mjGEOM_SPHERE:
+      geom.shape = Shape::kSphere;
+      geom.size = {size[0], 0.0, 0.0};
+      return;
+    case mjGEOM_CAPSULE:
+      geom.shape = Shape::kCapsule;
+      geom.size = {size[0], size[1], 0.0};
+      return;
+    case mjGEOM_CYLINDER:
+      geom.shape = Shape::kCylinder;
+      geom.size = {size[0], size[1], 0.0};
+      return;
+    case mjGEOM_BOX:
+      geom.shape = Shape::kBox;
+      geom.size = {size[0], size[1], size[2]};
+      return;
+    case mjGEOM_ELLIPSOID:
+      return SortEllipsoidAxes(size, geom);
+    case mjGEOM_PLANE:
+      geom.shape = Shape::kPlane;
+      geom.size.setZero();
+      return;
+    case mjGEOM_MESH:
+      return MeshAsBox(m, g, geom);
+    case mjGEOM_HFIELD:
+      return HfieldAsBox(m, g, geom);
+    default:
+      throw WorldError("geom '" + geom.name + "': type " + std::to_string(type) +
+                       ": not supported for clearance");
+  }
+}
+
+// World axis-aligned bounds of the cached shape (all space for a plane).
+void SetAabb(WorldGeometry::Geom& geom) {
+  const Eigen::Vector3d half = AabbHalfExtents(geom);
+  geom.aabb_min_W = geom.p_W - half;
+  geom.aabb_max_W = geom.p_W + half;
+  if (geom.shape == WorldGeometry::Shape::kPlane) {
+    geom.aabb_min_W.setConstant(-kInf);
+    geom.aabb_max_W.setConstant(kInf);
+  }
+}
+
 void CheckRasterArgs(double resolution_m, double altitude_m, const Eigen::Vector3d& min_W,
                      const Eigen::Vector3d& max_W, int dim) {
   if (!(resolution_m > 0.0) || !std::isfinite(resolution_m)) {
@@ -218,6 +337,87 @@ void CheckRasterArgs(double resolution_m, double altitude_m, const Eigen::Vector
   }
 }
 
+// Cells per axis of a grid of `resolution_m` over [min_W, max_W] (1 along unused axes).
+Eigen::Vector3i RasterSize(int dim, double resolution_m, const Eigen::Vector3d& min_W,
+                           const Eigen::Vector3d& max_W) {
+  Eigen::Vector3i size = Eigen::Vector3i::Ones();
+  for (int i = 0; i < dim; ++i) {
+    // The small tolerance keeps e.g. 43 m / 0.1 m at 430 cells, not 431.
+    const double n = std::ceil((max_W[i] - min_W[i]) / resolution_m - 1e-9);
+    if (n > 1e9) {
+      throw std::invalid_argument("resolution_m: " + Num(resolution_m) +
+                                  ": allowed coarse enough for at most 1e9 cells per axis");
+    }
+    size[i] = std::max(1, static_cast<int>(n));
+  }
+  return size;
+}
+
+// One rasterisation: fills `grid` from the geometry's distance (see WorldGeometry::Rasterize).
+struct Rasterizer {
+  const WorldGeometry& geometry;
+  planner::OccupancyGrid& grid;
+  const Eigen::Vector3d& origin;
+  double resolution_m;
+  double altitude_m;
+  bool planar;
+
+  // Box of world points with the given centre and half extents (z half extent 0 in 2-D):
+  // occupied iff some point is in a geom. Distance is 1-Lipschitz, so d(centre) > |half| means
+  // free everywhere; d(centre) <= 0 means the centre itself is in a geom.
+  bool Overlaps(const Eigen::Vector3d& centre, const Eigen::Vector3d& half, double d,
+                int levels) const {
+    if (d <= 0.0) return true;
+    if (d > half.norm()) return false;
+    if (levels == 0) return true;  // unresolved within the finest sub-cell: conservative
+    const Eigen::Vector3d quarter = 0.5 * half;
+    const int children = planar ? 4 : 8;
+    for (int k = 0; k < children; ++k) {
+      const Eigen::Vector3d sign((k & 1) ? 1.0 : -1.0, (k & 2) ? 1.0 : -1.0,
+                                 planar ? 0.0 : ((k & 4) ? 1.0 : -1.0));
+      const Eigen::Vector3d child = centre + sign.cwiseProduct(quarter);
+      if (Overlaps(child, quarter, geometry.Distance(child), levels - 1)) return true;
+    }
+    return false;
+  }
+
+  // Blocks of cells [lo, hi): all free, all occupied, or split along the longest axis.
+  void Fill(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi) {
+    Eigen::Vector3d centre = origin + 0.5 * (lo + hi).cast<double>() * resolution_m;
+    Eigen::Vector3d half = 0.5 * (hi - lo).cast<double>() * resolution_m;
+    if (planar) {
+      centre.z() = altitude_m;
+      half.z() = 0.0;
+    }
+    const double d = geometry.Distance(centre);
+    const double half_diagonal = half.norm();
+    if (d > half_diagonal) return;
+    const Eigen::Vector3i span = hi - lo;
+    if (d <= -half_diagonal) return SetAll(lo, hi);
+    if (span.maxCoeff() == 1) {
+      if (Overlaps(centre, half, d, WorldGeometry::kRefineLevels)) {
+        grid.Set(lo, planner::kOccupied);
+      }
+      return;
+    }
+    int axis = 0;
+    span.maxCoeff(&axis);
+    Eigen::Vector3i mid_hi = hi, mid_lo = lo;
+    mid_hi[axis] = lo[axis] + span[axis] / 2;
+    mid_lo[axis] = mid_hi[axis];
+    Fill(lo, mid_hi);
+    Fill(mid_lo, hi);
+  }
+
+  void SetAll(const Eigen::Vector3i& lo, const Eigen::Vector3i& hi) {
+    for (int z = lo.z(); z < hi.z(); ++z) {
+      for (int y = lo.y(); y < hi.y(); ++y) {
+        for (int x = lo.x(); x < hi.x(); ++x) grid.Set({x, y, z}, planner::kOccupied);
+      }
+    }
+  }
+};
+
 }  // namespace
 
 WorldGeometry::WorldGeometry(const mjModel* m, const mjData* d,
@@ -228,102 +428,11 @@ WorldGeometry::WorldGeometry(const mjModel* m, const mjData* d,
     : options_(options), bounds_min_W_(bounds_min_W), bounds_max_W_(bounds_max_W) {
   if (!m || !d) throw std::invalid_argument("WorldGeometry: null mjModel or mjData");
   for (int g = 0; g < m->ngeom; ++g) {
-    if (exclude && exclude(g)) continue;
-    const int type = m->geom_type[g];
-    if (type == mjGEOM_PLANE && !options_.include_planes) continue;
-    if (!options_.include_non_colliding && m->geom_contype[g] == 0 &&
-        m->geom_conaffinity[g] == 0) {
-      continue;
-    }
-    Geom geom;
-    geom.id = g;
-    const char* name = mj_id2name(m, mjOBJ_GEOM, g);
-    geom.name = name && *name ? name : "geom" + std::to_string(g);
-    const int body = m->geom_bodyid[g];
-    if (m->body_weldid[body] != 0 || m->body_mocapid[body] >= 0) {
-      const char* body_name = mj_id2name(m, mjOBJ_BODY, body);
-      throw WorldError("geom '" + geom.name + "' on body '" + (body_name ? body_name : "?") +
-                       "': moves (joint or mocap): allowed only static world geoms");
-    }
-    geom.p_W = Eigen::Vector3d(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1],
-                               d->geom_xpos[3 * g + 2]);
-    geom.R_WG = Mat(d->geom_xmat + 9 * g);
-    const mjtNum* size = m->geom_size + 3 * g;
-    switch (type) {
-      case mjGEOM_SPHERE:
-        geom.shape = Shape::kSphere;
-        geom.size = {size[0], 0.0, 0.0};
-        break;
-      case mjGEOM_CAPSULE:
-        geom.shape = Shape::kCapsule;
-        geom.size = {size[0], size[1], 0.0};
-        break;
-      case mjGEOM_CYLINDER:
-        geom.shape = Shape::kCylinder;
-        geom.size = {size[0], size[1], 0.0};
-        break;
-      case mjGEOM_BOX:
-        geom.shape = Shape::kBox;
-        geom.size = {size[0], size[1], size[2]};
-        break;
-      case mjGEOM_ELLIPSOID: {
-        geom.shape = Shape::kEllipsoid;
-        // Eberly's algorithm wants e0 >= e1 >= e2: permute the local axes (a reflection is fine
-        // for a distance).
-        std::array<int, 3> order{0, 1, 2};
-        std::sort(order.begin(), order.end(), [&](int a, int b) { return size[a] > size[b]; });
-        const Eigen::Matrix3d R = geom.R_WG;
-        for (int k = 0; k < 3; ++k) {
-          geom.size[k] = size[order[k]];
-          geom.R_WG.col(k) = R.col(order[k]);
-        }
-        break;
-      }
-      case mjGEOM_PLANE:
-        geom.shape = Shape::kPlane;
-        geom.size.setZero();
-        break;
-      case mjGEOM_MESH: {
-        // Conservative: the oriented bounding box of the vertices (geom frame) contains the mesh.
-        const int mesh = m->geom_dataid[g];
-        if (mesh < 0 || m->mesh_vertnum[mesh] <= 0) {
-          throw WorldError("geom '" + geom.name + "': mesh without vertices: not supported for " +
-                           "clearance");
-        }
-        Eigen::Vector3d lo = Eigen::Vector3d::Constant(kInf), hi = -lo;
-        const float* v = m->mesh_vert + 3 * m->mesh_vertadr[mesh];
-        for (int i = 0; i < m->mesh_vertnum[mesh]; ++i) {
-          const Eigen::Vector3d p(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
-          lo = lo.cwiseMin(p);
-          hi = hi.cwiseMax(p);
-        }
-        geom.shape = Shape::kBox;
-        geom.bounding_box_only = true;
-        geom.size = 0.5 * (hi - lo);
-        geom.p_W += geom.R_WG * (0.5 * (hi + lo));
-        break;
-      }
-      case mjGEOM_HFIELD: {
-        // Conservative: the box x in [-sx, sx], y in [-sy, sy], z in [-z_bottom, z_top].
-        const int hf = m->geom_dataid[g];
-        const mjtNum* s = m->hfield_size + 4 * hf;
-        geom.shape = Shape::kBox;
-        geom.bounding_box_only = true;
-        geom.size = {s[0], s[1], 0.5 * (s[2] + s[3])};
-        geom.p_W += geom.R_WG * Eigen::Vector3d(0.0, 0.0, 0.5 * (s[2] - s[3]));
-        break;
-      }
-      default:
-        throw WorldError("geom '" + geom.name + "': type " + std::to_string(type) +
-                         ": not supported for clearance");
-    }
-    const Eigen::Vector3d half = AabbHalfExtents(geom);
-    geom.aabb_min_W = geom.p_W - half;
-    geom.aabb_max_W = geom.p_W + half;
-    if (geom.shape == Shape::kPlane) {
-      geom.aabb_min_W.setConstant(-kInf);
-      geom.aabb_max_W.setConstant(kInf);
-    }
+    if (Skipped(m, g, exclude, options_)) continue;
+    // Each kept geom becomes one cached shape with its world bounds (for pruning).
+    Geom geom = NamedStaticGeom(m, g);
+    PlaceShape(m, d, g, geom);
+    SetAabb(geom);
     geoms_.push_back(std::move(geom));
   }
   BuildPruningGrid();
@@ -478,73 +587,13 @@ planner::OccupancyGrid WorldGeometry::Rasterize(int dim, double altitude_m, doub
                                                 const Eigen::Vector3d& min_W,
                                                 const Eigen::Vector3d& max_W) const {
   CheckRasterArgs(resolution_m, altitude_m, min_W, max_W, dim);
-  Eigen::Vector3i size = Eigen::Vector3i::Ones();
-  for (int i = 0; i < dim; ++i) {
-    // The small tolerance keeps e.g. 43 m / 0.1 m at 430 cells, not 431.
-    const double n = std::ceil((max_W[i] - min_W[i]) / resolution_m - 1e-9);
-    if (n > 1e9) {
-      throw std::invalid_argument("resolution_m: " + Num(resolution_m) +
-                                  ": allowed coarse enough for at most 1e9 cells per axis");
-    }
-    size[i] = std::max(1, static_cast<int>(n));
-  }
+  const Eigen::Vector3i size = RasterSize(dim, resolution_m, min_W, max_W);
   Eigen::Vector3d origin = min_W;
   if (dim == 2) origin.z() = altitude_m;
   planner::OccupancyGrid grid(dim, origin, size, resolution_m, planner::kFree);
-  const bool planar = dim == 2;
-
-  // Box of world points with the given centre and half extents (z half extent 0 in 2-D):
-  // occupied iff some point is in a geom. Distance is 1-Lipschitz, so d(centre) > |half| means
-  // free everywhere; d(centre) <= 0 means the centre itself is in a geom.
-  auto overlaps = [&](auto&& self, const Eigen::Vector3d& centre, const Eigen::Vector3d& half,
-                      double d, int levels) -> bool {
-    if (d <= 0.0) return true;
-    if (d > half.norm()) return false;
-    if (levels == 0) return true;  // unresolved within the finest sub-cell: conservative
-    const Eigen::Vector3d quarter = 0.5 * half;
-    const int children = planar ? 4 : 8;
-    for (int k = 0; k < children; ++k) {
-      const Eigen::Vector3d sign((k & 1) ? 1.0 : -1.0, (k & 2) ? 1.0 : -1.0,
-                                 planar ? 0.0 : ((k & 4) ? 1.0 : -1.0));
-      const Eigen::Vector3d child = centre + sign.cwiseProduct(quarter);
-      if (self(self, child, quarter, Distance(child), levels - 1)) return true;
-    }
-    return false;
-  };
-
-  // Blocks of cells [lo, hi): all free, all occupied, or split along the longest axis.
-  auto fill = [&](auto&& self, const Eigen::Vector3i& lo, const Eigen::Vector3i& hi) -> void {
-    Eigen::Vector3d centre = origin + 0.5 * (lo + hi).cast<double>() * resolution_m;
-    Eigen::Vector3d half = 0.5 * (hi - lo).cast<double>() * resolution_m;
-    if (planar) {
-      centre.z() = altitude_m;
-      half.z() = 0.0;
-    }
-    const double d = Distance(centre);
-    const double half_diagonal = half.norm();
-    if (d > half_diagonal) return;
-    const Eigen::Vector3i span = hi - lo;
-    if (d <= -half_diagonal) {
-      for (int z = lo.z(); z < hi.z(); ++z) {
-        for (int y = lo.y(); y < hi.y(); ++y) {
-          for (int x = lo.x(); x < hi.x(); ++x) grid.Set({x, y, z}, planner::kOccupied);
-        }
-      }
-      return;
-    }
-    if (span.maxCoeff() == 1) {
-      if (overlaps(overlaps, centre, half, d, kRefineLevels)) grid.Set(lo, planner::kOccupied);
-      return;
-    }
-    int axis = 0;
-    span.maxCoeff(&axis);
-    Eigen::Vector3i mid_hi = hi, mid_lo = lo;
-    mid_hi[axis] = lo[axis] + span[axis] / 2;
-    mid_lo[axis] = mid_hi[axis];
-    self(self, lo, mid_hi);
-    self(self, mid_lo, hi);
-  };
-  if (!geoms_.empty()) fill(fill, Eigen::Vector3i::Zero(), size);
+  // Blocks of cells are decided by distance at their centres, split only where undecided.
+  Rasterizer raster{*this, grid, origin, resolution_m, altitude_m, dim == 2};
+  if (!geoms_.empty()) raster.Fill(Eigen::Vector3i::Zero(), size);
   return grid;
 }
 
