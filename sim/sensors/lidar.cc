@@ -92,6 +92,34 @@ Cut BoxCut(const double v[3], const double a[3][3], double* from, double* width,
   return Cut::kArc;
 }
 
+// Vehicle subtree: a body is in it if its parent chain reaches the root (body 0 is its own
+// parent, so the walk ends there).
+std::vector<char> VehicleBodies(const mjModel* m, int vehicle_root_body) {
+  std::vector<char> in_vehicle(m->nbody, 0);
+  for (int b = 1; b < m->nbody; ++b) {
+    for (int a = b; a > 0; a = m->body_parentid[a]) {
+      if (a == vehicle_root_body) {
+        in_vehicle[b] = 1;
+        break;
+      }
+    }
+  }
+  return in_vehicle;
+}
+
+// Half extents of a box around geom g in its frame (before the margin); 0s: none.
+void CullingBox(const mjModel* m, int g, double box[3]) {
+  const int type = m->geom_type[g];
+  const double* size = m->geom_size + 3 * g;
+  box[0] = box[1] = box[2] = 0.0;
+  if (type == mjGEOM_BOX || type == mjGEOM_ELLIPSOID) {
+    std::copy(size, size + 3, box);
+  } else if (type == mjGEOM_CYLINDER || type == mjGEOM_CAPSULE) {
+    box[0] = box[1] = size[0];
+    box[2] = type == mjGEOM_CYLINDER ? size[1] : size[1] + size[0];
+  }
+}
+
 }  // namespace
 
 
@@ -99,17 +127,29 @@ Lidar::Lidar(const mjModel* m, const LidarConfig& config, int site_id, int vehic
              std::uint64_t seed)
     : m_(m), config_(config), site_id_(site_id), vehicle_root_body_(vehicle_root_body),
       rng_(seed) {
-  if (m == nullptr) throw std::invalid_argument("Lidar: model is null");
-  config_.Validate();
-  if (site_id < 0 || site_id >= m->nsite) {
-    throw std::invalid_argument("Lidar: site_id: " + Str(site_id) + ": allowed [0, " +
-                                Str(m->nsite) + ")");
-  }
-  if (vehicle_root_body <= 0 || vehicle_root_body >= m->nbody) {
-    throw std::invalid_argument("Lidar: vehicle_root_body: " + Str(vehicle_root_body) +
-                                ": allowed [1, " + Str(m->nbody) + ")");
-  }
+  CheckArguments();
+  // Beam angles are fixed: their sines and cosines once, not per scan.
+  PrecomputeBeams();
+  // Which geoms a scan can hit, and a box for culling each.
+  const bool child_body_geoms = ClassifyGeoms(VehicleBodies(m, vehicle_root_body));
+  // mj_ray excludes one body: hide the child bodies' geoms from it in a private model copy.
+  if (child_body_geoms) MakeRayModel();
+}
 
+void Lidar::CheckArguments() {
+  if (m_ == nullptr) throw std::invalid_argument("Lidar: model is null");
+  config_.Validate();
+  if (site_id_ < 0 || site_id_ >= m_->nsite) {
+    throw std::invalid_argument("Lidar: site_id: " + Str(site_id_) + ": allowed [0, " +
+                                Str(m_->nsite) + ")");
+  }
+  if (vehicle_root_body_ <= 0 || vehicle_root_body_ >= m_->nbody) {
+    throw std::invalid_argument("Lidar: vehicle_root_body: " + Str(vehicle_root_body_) +
+                                ": allowed [1, " + Str(m_->nbody) + ")");
+  }
+}
+
+void Lidar::PrecomputeBeams() {
   const int n = config_.beams;
   const double fov = config_.fov_deg * kPi / 180.0;
   cos_.resize(n);
@@ -122,53 +162,37 @@ Lidar::Lidar(const mjModel* m, const LidarConfig& config, int site_id, int vehic
   dir_.resize(3 * n);
   best_t_.resize(n);
   best_g_.resize(n);
+}
 
-  // Vehicle subtree: a body is in it if its parent chain reaches the root (body 0 is its own
-  // parent, so the walk ends there).
-  std::vector<char> in_vehicle(m->nbody, 0);
-  for (int b = 1; b < m->nbody; ++b) {
-    for (int a = b; a > 0; a = m->body_parentid[a]) {
-      if (a == vehicle_root_body) {
-        in_vehicle[b] = 1;
-        break;
-      }
-    }
-  }
-  vehicle_geom_.assign(m->ngeom, 0);
+bool Lidar::ClassifyGeoms(const std::vector<char>& in_vehicle) {
+  vehicle_geom_.assign(m_->ngeom, 0);
   bool child_body_geoms = false;
-  for (int g = 0; g < m->ngeom; ++g) {
-    const int body = m->geom_bodyid[g];
+  for (int g = 0; g < m_->ngeom; ++g) {
+    const int body = m_->geom_bodyid[g];
     vehicle_geom_[g] = in_vehicle[body];
-    if (in_vehicle[body] && body != vehicle_root_body) child_body_geoms = true;
-    if (vehicle_geom_[g] || !VisibleToMjRay(m, g)) continue;
+    if (in_vehicle[body] && body != vehicle_root_body_) child_body_geoms = true;
+    if (vehicle_geom_[g] || !VisibleToMjRay(m_, g)) continue;
     visible_geoms_.push_back(g);
     // Planes have no bounding sphere (rbound 0) and hfields are few: test them on every beam.
-    const int type = m->geom_type[g];
-    const bool always = type == mjGEOM_PLANE || type == mjGEOM_HFIELD || m->geom_rbound[g] <= 0.0;
+    const int type = m_->geom_type[g];
+    const bool always = type == mjGEOM_PLANE || type == mjGEOM_HFIELD || m_->geom_rbound[g] <= 0.0;
     is_always_.push_back(always);
-    // half extents of a box around the geom in its frame (grown by the margin); 0: none
-    const double* size = m->geom_size + 3 * g;
-    double box[3] = {0.0, 0.0, 0.0};
-    if (type == mjGEOM_BOX || type == mjGEOM_ELLIPSOID) {
-      std::copy(size, size + 3, box);
-    } else if (type == mjGEOM_CYLINDER || type == mjGEOM_CAPSULE) {
-      box[0] = box[1] = size[0];
-      box[2] = type == mjGEOM_CYLINDER ? size[1] : size[1] + size[0];
-    }
+    double box[3];
+    CullingBox(m_, g, box);
     for (int k = 0; k < 3; ++k) {
       box_half_.push_back(box[0] > 0.0 ? box[k] + kRadiusMargin : 0.0);
     }
   }
+  return child_body_geoms;
+}
 
-  // mj_ray excludes one body: hide the child bodies' geoms from it in a private model copy.
-  if (child_body_geoms) {
-    ray_model_.reset(mj_copyModel(nullptr, m));
-    if (ray_model_ == nullptr) throw std::runtime_error("Lidar: mj_copyModel failed");
-    for (int g = 0; g < m->ngeom; ++g) {
-      if (vehicle_geom_[g] && m->geom_bodyid[g] != vehicle_root_body) {
-        ray_model_->geom_matid[g] = -1;
-        ray_model_->geom_rgba[4 * g + 3] = 0.0f;
-      }
+void Lidar::MakeRayModel() {
+  ray_model_.reset(mj_copyModel(nullptr, m_));
+  if (ray_model_ == nullptr) throw std::runtime_error("Lidar: mj_copyModel failed");
+  for (int g = 0; g < m_->ngeom; ++g) {
+    if (vehicle_geom_[g] && m_->geom_bodyid[g] != vehicle_root_body_) {
+      ray_model_->geom_matid[g] = -1;
+      ray_model_->geom_rgba[4 * g + 3] = 0.0f;
     }
   }
 }
@@ -213,87 +237,98 @@ double Lidar::RayGeom(const mjData* d, int g, const double* pnt, const double* v
 
 void Lidar::Scan(const mjData* d, LidarScan* out) {
   BeginScan(d, out);
-  const int n = config_.beams;
+  // 1. Culling: which beams can each geom hit, and how near can the hit be (lower bound).
+  const BeamFan fan = Fan();
+  candidates_.clear();
+  for (int k = 0; k < static_cast<int>(visible_geoms_.size()); ++k) CullGeom(d, k, fan);
+  // 2. Nearest first, so that a beam already ending nearer than a geom's bound skips the geom.
+  TraceCandidates(d);
+  FinishScan(out);
+}
+
+Lidar::BeamFan Lidar::Fan() const {
+  BeamFan fan;
+  fan.n = config_.beams;
   const double fov = config_.fov_deg * kPi / 180.0;
-  const double angle0 = n == 1 ? 0.0 : -0.5 * fov;
-  const double step = n == 1 ? 0.0 : fov / (n - 1);
-  const double pad = std::max(step, 1e-9);  // one beam of slack on each side
+  fan.angle0 = fan.n == 1 ? 0.0 : -0.5 * fov;
+  fan.step = fan.n == 1 ? 0.0 : fov / (fan.n - 1);
+  fan.pad = std::max(fan.step, 1e-9);  // one beam of slack on each side
+  return fan;
+}
+
+void Lidar::AddCandidate(double near, int g, int lo, int hi) {
+  if (lo <= hi) candidates_.push_back({near, g, lo, hi});
+}
+
+// Beams whose angle lies in [a, b] (b - a < pi): a is shifted into [angle0, angle0 + 2 pi),
+// then the interval is also tried one turn lower (it may straddle the +-pi wrap).
+void Lidar::AddInterval(double near, int g, double a, double b, const BeamFan& fan) {
+  if (fan.step == 0.0) {
+    const double c = std::remainder(0.5 * (a + b), 2.0 * kPi);  // single beam at angle 0
+    if (std::abs(c) <= 0.5 * (b - a) + fan.pad) AddCandidate(near, g, 0, 0);
+    return;
+  }
+  double lo = a - fan.angle0;
+  lo -= 2.0 * kPi * std::floor(lo / (2.0 * kPi));
+  for (int turn = 0; turn < 2; ++turn) {
+    const double s = lo - turn * 2.0 * kPi;
+    AddCandidate(near, g, std::max(0, static_cast<int>(std::ceil((s - fan.pad) / fan.step))),
+                 std::min(fan.n - 1,
+                          static_cast<int>(std::floor((s + (b - a) + fan.pad) / fan.step))));
+  }
+}
+
+void Lidar::CullGeom(const mjData* d, int k, const BeamFan& fan) {
+  const int g = visible_geoms_[k];
+  const int n = fan.n;
+  if (is_always_[k]) return AddCandidate(0.0, g, 0, n - 1);
   const double* R = d->site_xmat + 9 * site_id_;
   const double range_max = config_.range_max;
+  // bounding sphere in sensor coordinates
+  const double* c = d->geom_xpos + 3 * g;
+  const double dx = c[0] - origin_[0], dy = c[1] - origin_[1], dz = c[2] - origin_[2];
+  const double v[3] = {R[0] * dx + R[3] * dy + R[6] * dz, R[1] * dx + R[4] * dy + R[7] * dz,
+                       R[2] * dx + R[5] * dy + R[8] * dz};
+  const double r = m_->geom_rbound[g] + kRadiusMargin;
+  if (std::abs(v[2]) > r) return;  // the scan plane misses the sphere
+  // the sphere cuts the plane in a disc of radius rp around (v[0], v[1])
+  const double rp2 = r * r - v[2] * v[2];
+  const double rho2 = v[0] * v[0] + v[1] * v[1];
+  const double rho = std::sqrt(rho2), rp = std::sqrt(rp2);
+  if (rho - rp > range_max) return;  // every hit would be beyond range
+  const bool inside = rho2 <= rp2;
+  const double half = inside ? kPi : std::asin(std::min(1.0, rp / rho));
+  // Elongated geoms (trunks, logs, walls) cut the plane in much less than their sphere does:
+  // use their bounding box when the sphere spans more than a few beams.
+  const double* box = box_half_.data() + 3 * k;
+  if (box[0] > 0.0 && (inside || half > 4.0 * fan.pad)) return CullBox(d, g, v, box, fan);
+  if (inside) return AddCandidate(0.0, g, 0, n - 1);  // every direction may hit
+  const double center = std::atan2(v[1], v[0]);
+  AddInterval(rho - rp - kRadiusMargin, g, center - half, center + half, fan);
+}
 
-  // 1. Culling: which beams can each geom hit, and how near can the hit be (lower bound).
-  candidates_.clear();
-  auto add = [&](double near, int g, int lo, int hi) {
-    if (lo <= hi) candidates_.push_back({near, g, lo, hi});
-  };
-  // Beams whose angle lies in [a, b] (b - a < pi): a is shifted into [angle0, angle0 + 2 pi),
-  // then the interval is also tried one turn lower (it may straddle the +-pi wrap).
-  auto add_interval = [&](double near, int g, double a, double b) {
-    if (step == 0.0) {
-      const double c = std::remainder(0.5 * (a + b), 2.0 * kPi);  // single beam at angle 0
-      if (std::abs(c) <= 0.5 * (b - a) + pad) add(near, g, 0, 0);
-      return;
+void Lidar::CullBox(const mjData* d, int g, const double v[3], const double* box,
+                    const BeamFan& fan) {
+  const double* R = d->site_xmat + 9 * site_id_;
+  const double* M = d->geom_xmat + 9 * g;  // columns: geom axes in world
+  double a[3][3];
+  for (int ax = 0; ax < 3; ++ax) {
+    const double wx = M[ax], wy = M[3 + ax], wz = M[6 + ax];
+    for (int row = 0; row < 3; ++row) {
+      a[ax][row] = (R[row] * wx + R[3 + row] * wy + R[6 + row] * wz) * box[ax];
     }
-    double lo = a - angle0;
-    lo -= 2.0 * kPi * std::floor(lo / (2.0 * kPi));
-    for (int turn = 0; turn < 2; ++turn) {
-      const double s = lo - turn * 2.0 * kPi;
-      add(near, g, std::max(0, static_cast<int>(std::ceil((s - pad) / step))),
-          std::min(n - 1, static_cast<int>(std::floor((s + (b - a) + pad) / step))));
-    }
-  };
-  const int nvis = static_cast<int>(visible_geoms_.size());
-  for (int k = 0; k < nvis; ++k) {
-    const int g = visible_geoms_[k];
-    if (is_always_[k]) {
-      add(0.0, g, 0, n - 1);
-      continue;
-    }
-    // bounding sphere in sensor coordinates
-    const double* c = d->geom_xpos + 3 * g;
-    const double dx = c[0] - origin_[0], dy = c[1] - origin_[1], dz = c[2] - origin_[2];
-    const double v[3] = {R[0] * dx + R[3] * dy + R[6] * dz, R[1] * dx + R[4] * dy + R[7] * dz,
-                         R[2] * dx + R[5] * dy + R[8] * dz};
-    const double r = m_->geom_rbound[g] + kRadiusMargin;
-    if (std::abs(v[2]) > r) continue;  // the scan plane misses the sphere
-    // the sphere cuts the plane in a disc of radius rp around (v[0], v[1])
-    const double rp2 = r * r - v[2] * v[2];
-    const double rho2 = v[0] * v[0] + v[1] * v[1];
-    const double rho = std::sqrt(rho2), rp = std::sqrt(rp2);
-    if (rho - rp > range_max) continue;  // every hit would be beyond range
-    const bool inside = rho2 <= rp2;
-    const double half = inside ? kPi : std::asin(std::min(1.0, rp / rho));
-    // Elongated geoms (trunks, logs, walls) cut the plane in much less than their sphere does:
-    // use their bounding box when the sphere spans more than a few beams.
-    const double* box = box_half_.data() + 3 * k;
-    if (box[0] > 0.0 && (inside || half > 4.0 * pad)) {
-      const double* M = d->geom_xmat + 9 * g;  // columns: geom axes in world
-      double a[3][3];
-      for (int ax = 0; ax < 3; ++ax) {
-        const double wx = M[ax], wy = M[3 + ax], wz = M[6 + ax];
-        for (int row = 0; row < 3; ++row) {
-          a[ax][row] = (R[row] * wx + R[3 + row] * wy + R[6 + row] * wz) * box[ax];
-        }
-      }
-      double from = 0.0, width = 0.0, near = 0.0;
-      const Cut cut = BoxCut(v, a, &from, &width, &near);
-      if (cut == Cut::kMiss) continue;
-      if (cut == Cut::kAround) {
-        add(0.0, g, 0, n - 1);
-      } else if (near - kRadiusMargin <= range_max) {
-        add_interval(near - kRadiusMargin, g, from, from + width);
-      }
-      continue;
-    }
-    if (inside) {
-      add(0.0, g, 0, n - 1);  // the sensor is inside the disc: every direction may hit
-      continue;
-    }
-    const double center = std::atan2(v[1], v[0]);
-    add_interval(rho - rp - kRadiusMargin, g, center - half, center + half);
   }
+  double from = 0.0, width = 0.0, near = 0.0;
+  const Cut cut = BoxCut(v, a, &from, &width, &near);
+  if (cut == Cut::kMiss) return;
+  if (cut == Cut::kAround) {
+    AddCandidate(0.0, g, 0, fan.n - 1);
+  } else if (near - kRadiusMargin <= config_.range_max) {
+    AddInterval(near - kRadiusMargin, g, from, from + width, fan);
+  }
+}
 
-  // 2. Nearest first, so that a beam already ending nearer than a geom's bound skips the geom.
+void Lidar::TraceCandidates(const mjData* d) {
   // Ties in distance go to the lower geom id, as in mj_ray (strict comparison in id order).
   std::sort(candidates_.begin(), candidates_.end(),
             [](const Candidate& a, const Candidate& b) { return a.near < b.near; });
@@ -309,7 +344,6 @@ void Lidar::Scan(const mjData* d, LidarScan* out) {
       }
     }
   }
-  FinishScan(out);
 }
 
 void Lidar::ScanWithMjRay(const mjData* d, LidarScan* out) {

@@ -100,6 +100,27 @@ class Lidar {
   int num_candidate_geoms() const { return static_cast<int>(visible_geoms_.size()); }
 
  private:
+  // Construction stages, in order.
+  void CheckArguments();
+  void PrecomputeBeams();
+  // Fills vehicle_geom_, visible_geoms_, is_always_, box_half_; true if a vehicle geom sits on
+  // a child body of the root (then mj_ray needs a model copy).
+  bool ClassifyGeoms(const std::vector<char>& in_vehicle);
+  void MakeRayModel();
+
+  // The beams' angular layout: n beams from angle0 every step (0 for one beam), pad of slack.
+  struct BeamFan {
+    int n = 0;
+    double angle0 = 0.0, step = 0.0, pad = 0.0;
+  };
+  BeamFan Fan() const;
+  // Scan stages: culling appends to candidates_ (no allocation once it has grown), then tracing.
+  void CullGeom(const mjData* d, int k, const BeamFan& fan);  // k: index into visible_geoms_
+  void CullBox(const mjData* d, int g, const double v[3], const double* box, const BeamFan& fan);
+  void AddInterval(double near, int g, double a, double b, const BeamFan& fan);
+  void AddCandidate(double near, int g, int lo, int hi);
+  void TraceCandidates(const mjData* d);
+
   // Sensor pose and beam directions in world, shared by both scans so inputs are identical.
   void BeginScan(const mjData* d, LidarScan* out);
   // Ray distance to geom g (as mj_ray dispatches it), -1 if none.
