@@ -154,6 +154,67 @@ struct GlOwner {
   bool made = false;
 };
 
+// Render-only quality for a software rasteriser ("fast").
+void CoarsenForSoftware(mjModel* m) {
+  m->vis.quality.offsamples = 0;
+  // Built-in meshes: a software rasteriser pays per vertex (fixed-function lighting), and the
+  // defaults (28 slices x 16 stacks, boxes as 4x4 quads per face) make a few thousand overlay
+  // geoms cost ten times the world. Coarser meshes look the same at video resolution.
+  m->vis.quality.numslices = std::min(m->vis.quality.numslices, 12);
+  m->vis.quality.numstacks = std::min(m->vis.quality.numstacks, 6);
+  m->vis.quality.numquads = 1;
+  // MuJoCo draws a plane as a grid with the spacing of its third size: a 0.1 m grid over a
+  // 60 m x 20 m floor is 120 000 quads, most of the frame time in a software rasteriser.
+  // About 8 cells along the longer side look the same under directional/head lights.
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (m->geom_type[g] != mjGEOM_PLANE) continue;
+    mjtNum* size = m->geom_size + 3 * g;
+    const double extent = std::max({size[0], size[1], mjtNum(5.0)});
+    size[2] = std::max(size[2], mjtNum(extent / 8.0));
+  }
+}
+
+// How many overlay geoms each layer asks for, and the common share of them the budget allows.
+struct OverlayPlan {
+  int n_planned = 0, n_flown = 0, n_lidar = 0, n_cells = 0, n_funnel = 0, n_tunnel = 0;
+  int n_goal = 0;
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> cell_boxes;
+  std::vector<int> funnel_kept, tunnel_kept;  // tube centres kept (SpacedIndices)
+  long requested = 0;
+  double share = 1.0;
+  int Allowed(int n) const { return static_cast<int>(std::floor(n * share)); }
+};
+
+OverlayPlan PlanOverlay(const RenderOverlay& o, const RenderConfig& c, int budget) {
+  const auto segments = [](std::size_t n) { return n > 1 ? static_cast<int>(n) - 1 : 0; };
+  OverlayPlan p;
+  p.n_planned = c.show_planned_path ? segments(o.planned_path.size()) : 0;
+  p.n_flown = c.show_flown_path ? segments(o.flown_path.size()) : 0;
+  p.n_lidar = c.show_lidar_hits ? static_cast<int>(o.lidar_hits.size()) : 0;
+  if (c.show_map && o.cell_size > 0.0) {
+    p.cell_boxes = CellRuns(o.occupied_cells, o.cell_size, 0.1 * o.cell_size);
+  }
+  p.n_cells = static_cast<int>(p.cell_boxes.size());
+  // Tubes: centres at least one diameter apart (SpacedIndices).
+  const bool funnel_ok = o.funnel_radii.size() == o.funnel_centres.size();
+  if (c.show_funnel && funnel_ok && !o.funnel_centres.empty()) {
+    double r_min = 0.0;
+    for (double rad : o.funnel_radii)
+      r_min = rad > 0.0 && (r_min == 0.0 || rad < r_min) ? rad : r_min;
+    p.funnel_kept = SpacedIndices(o.funnel_centres, 2.0 * r_min);
+  }
+  if (c.show_tunnel && o.tunnel_radius > 0.0) {
+    p.tunnel_kept = SpacedIndices(o.tunnel_centres, 2.0 * o.tunnel_radius);
+  }
+  p.n_funnel = segments(p.funnel_kept.size());
+  p.n_tunnel = segments(p.tunnel_kept.size());
+  p.n_goal = o.goal ? 1 : 0;
+  p.requested = static_cast<long>(p.n_planned) + p.n_flown + p.n_lidar + p.n_cells + p.n_funnel +
+                p.n_tunnel + p.n_goal;
+  p.share = p.requested > budget ? static_cast<double>(budget) / p.requested : 1.0;
+  return p;
+}
+
 }  // namespace
 
 // Every MuJoCo object here has an owner member, freed in reverse order (GL resources, scene,
@@ -232,69 +293,115 @@ struct Renderer::Impl {
     if (g != nullptr) g->emission = 0.2f;
     return g != nullptr;
   }
+
+  // Polylines: thin bars between at most k + 1 kept vertices (both ends always kept).
+  void Polyline(const std::vector<Eigen::Vector3d>& pts, int k, double width, const Rgba& colour) {
+    if (k < 1) return;
+    const std::vector<int> idx = SpreadIndices(static_cast<int>(pts.size()), k);
+    for (std::size_t i = 1; i < idx.size(); ++i) {
+      if (!Bar(width, pts[idx[i - 1]], pts[idx[i]], colour)) return;
+    }
+  }
+
+  // Point sets: k of the first n points, every (n / k)-th.
+  void Points(const std::vector<Eigen::Vector3d>& pts, int n, int k, const Eigen::Vector3d& half,
+              const Rgba& colour) {
+    if (k < 1) return;
+    const double stride = static_cast<double>(n) / k;
+    for (int i = 0; i < k; ++i) {
+      const auto j = static_cast<std::size_t>(i * stride);
+      if (!Box(pts[j], half, colour)) return;
+    }
+  }
+
+  // k of the map's cell boxes, evenly strided.
+  void CellBoxes(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& boxes, int k) {
+    const int n = static_cast<int>(boxes.size());
+    const double stride = k > 0 ? static_cast<double>(n) / k : 0.0;
+    for (int i = 0; i < k; ++i) {
+      const auto& box = boxes[static_cast<std::size_t>(i * stride)];
+      if (!Box(box.first, box.second, kCellColour)) break;
+    }
+  }
+
+  // A tube through the kept centres (indices into centres), at most k capsules; radius per
+  // centre from `radii` if given, else `radius`.
+  void Tube(const std::vector<Eigen::Vector3d>& centres, const std::vector<int>& kept, int k,
+            const std::vector<double>* radii, double radius, const Rgba& colour) {
+    if (k < 1) return;
+    const std::vector<int> pick = SpreadIndices(static_cast<int>(kept.size()), k);
+    for (std::size_t i = 1; i < pick.size(); ++i) {
+      const int a = kept[pick[i - 1]], b = kept[pick[i]];
+      const double rad = radii != nullptr ? 0.5 * ((*radii)[a] + (*radii)[b]) : radius;
+      if (rad <= 0.0) continue;
+      if (!Connector(mjGEOM_CAPSULE, rad, centres[a], centres[b], colour)) return;
+    }
+  }
+
+  // The render copy: same sizes as the simulator's model (mj_copyData needs that), with the
+  // off-screen buffer sized for this renderer.
+  void CopyModel(const mjModel* sim_model, const RenderConfig& config) {
+    model.reset(mj_copyModel(nullptr, sim_model));
+    if (model == nullptr) throw std::runtime_error("Renderer: mj_copyModel failed");
+    data.reset(mj_makeData(model.get()));
+    if (data == nullptr) throw std::runtime_error("Renderer: mj_makeData failed");
+    model->vis.global.offwidth = config.width;
+    model->vis.global.offheight = config.height;
+  }
+
+  // Room for the model's geoms, the overlay budget and MuJoCo's extras; no site clutter.
+  void MakeScene(const RenderConfig& config, bool fast) {
+    for (int i = 0; i < mjNGROUP; ++i) option.sitegroup[i] = 0;  // rotor/imu/lidar sites
+    mjv_makeScene(model.get(), &scene,
+                  model->ngeom + config.max_overlay_geoms + kSceneMargin);
+    if (fast) {
+      scene.flags[mjRND_SHADOW] = 0;
+      scene.flags[mjRND_REFLECTION] = 0;
+      scene.flags[mjRND_SKYBOX] = 0;
+    }
+  }
+
+  // The GL context with a font for the frame height; throws UserError if the backend's
+  // off-screen buffer is smaller than the frame.
+  void MakeGl(const RenderConfig& config, const RenderContext& context) {
+    const int font = config.height >= 1000  ? mjFONTSCALE_200
+                     : config.height >= 700 ? mjFONTSCALE_150
+                                            : mjFONTSCALE_100;
+    gl_owner.Make(model.get(), font);
+    mjr_setBuffer(mjFB_OFFSCREEN, &gl);
+    if (gl.currentBuffer != mjFB_OFFSCREEN || gl.offWidth < config.width ||
+        gl.offHeight < config.height) {
+      const std::string got = std::to_string(gl.offWidth) + "x" + std::to_string(gl.offHeight);
+      throw UserError("render backend " + context.backend() + ": off-screen buffer " + got +
+                      ": needed " + std::to_string(config.width) + "x" +
+                      std::to_string(config.height));
+    }
+  }
+
+  void FindPixelStore(const RenderConfig& config, const RenderContext& context) {
+    pixel_store =
+        reinterpret_cast<void (*)(unsigned, int)>(context.GetProcAddress("glPixelStorei"));
+    if (pixel_store == nullptr && (3 * config.width) % 4 != 0) {
+      throw UserError("render backend " + context.backend() + ": no glPixelStorei: width " +
+                      std::to_string(config.width) + ": allowed a multiple of 4");
+    }
+  }
 };
 
 Renderer::Renderer(const Simulator& sim, const RenderConfig& config)
     : sim_(sim), config_(config), impl_(std::make_unique<Impl>()) {
   config_.Validate();
   context_ = CreateRenderContext(config_.backend);
-
   Impl& r = *impl_;
-  // The render copy: same sizes as the simulator's model (mj_copyData needs that), with the
-  // off-screen buffer sized for this renderer and the render-only quality settings.
-  r.model.reset(mj_copyModel(nullptr, sim.model()));
-  if (r.model == nullptr) throw std::runtime_error("Renderer: mj_copyModel failed");
-  r.data.reset(mj_makeData(r.model.get()));
-  if (r.data == nullptr) throw std::runtime_error("Renderer: mj_makeData failed");
-  mjModel* m = r.model.get();
-  m->vis.global.offwidth = config_.width;
-  m->vis.global.offheight = config_.height;
   const bool fast = config_.quality == "fast";
-  if (fast) {
-    m->vis.quality.offsamples = 0;
-    // Built-in meshes: a software rasteriser pays per vertex (fixed-function lighting), and the
-    // defaults (28 slices x 16 stacks, boxes as 4x4 quads per face) make a few thousand overlay
-    // geoms cost ten times the world. Coarser meshes look the same at video resolution.
-    m->vis.quality.numslices = std::min(m->vis.quality.numslices, 12);
-    m->vis.quality.numstacks = std::min(m->vis.quality.numstacks, 6);
-    m->vis.quality.numquads = 1;
-    // MuJoCo draws a plane as a grid with the spacing of its third size: a 0.1 m grid over a
-    // 60 m x 20 m floor is 120 000 quads, most of the frame time in a software rasteriser.
-    // About 8 cells along the longer side look the same under directional/head lights.
-    for (int g = 0; g < m->ngeom; ++g) {
-      if (m->geom_type[g] != mjGEOM_PLANE) continue;
-      mjtNum* size = m->geom_size + 3 * g;
-      const double extent = std::max({size[0], size[1], mjtNum(5.0)});
-      size[2] = std::max(size[2], mjtNum(extent / 8.0));
-    }
-  }
-
-  for (int i = 0; i < mjNGROUP; ++i) r.option.sitegroup[i] = 0;  // rotor/imu/lidar sites: clutter
-  mjv_makeScene(m, &r.scene, m->ngeom + config_.max_overlay_geoms + kSceneMargin);
-  if (fast) {
-    r.scene.flags[mjRND_SHADOW] = 0;
-    r.scene.flags[mjRND_REFLECTION] = 0;
-    r.scene.flags[mjRND_SKYBOX] = 0;
-  }
-  const int font = config_.height >= 1000  ? mjFONTSCALE_200
-                   : config_.height >= 700 ? mjFONTSCALE_150
-                                           : mjFONTSCALE_100;
-  r.gl_owner.Make(m, font);
-  mjr_setBuffer(mjFB_OFFSCREEN, &r.gl);
-  if (r.gl.currentBuffer != mjFB_OFFSCREEN || r.gl.offWidth < config_.width ||
-      r.gl.offHeight < config_.height) {
-    const std::string got = std::to_string(r.gl.offWidth) + "x" + std::to_string(r.gl.offHeight);
-    throw UserError("render backend " + context_->backend() + ": off-screen buffer " + got +
-                    ": needed " + std::to_string(config_.width) + "x" +
-                    std::to_string(config_.height));
-  }
+  // A private model copy: the render-only settings must not reach the simulator's.
+  r.CopyModel(sim.model(), config_);
+  if (fast) CoarsenForSoftware(r.model.get());
+  r.MakeScene(config_, fast);
+  r.MakeGl(config_, *context_);
   if (fast) CheapTextureFiltering(*context_, r.gl);
-  r.pixel_store =
-      reinterpret_cast<void (*)(unsigned, int)>(context_->GetProcAddress("glPixelStorei"));
-  if (r.pixel_store == nullptr && (3 * config_.width) % 4 != 0) {
-    throw UserError("render backend " + context_->backend() + ": no glPixelStorei: width " +
-                    std::to_string(config_.width) + ": allowed a multiple of 4");
-  }
+  // Read-back of rows whose bytes are not a multiple of 4 needs glPixelStorei.
+  r.FindPixelStore(config_, *context_);
   r.viewport = {0, 0, config_.width, config_.height};
   if (config_.camera == "chase") {
     chase_ = std::make_unique<ChaseCamera>(sim, config_.chase_distance, config_.chase_height);
@@ -361,101 +468,36 @@ void Renderer::UpdateCamera() {
 
 void Renderer::AddOverlay(const RenderOverlay& o) {
   Impl& r = *impl_;
-  const RenderConfig& c = config_;
   const int start = r.scene.ngeom;
-
   // Requested geoms per layer; all layers shrink by the same factor beyond the budget.
-  const auto segments = [](std::size_t n) { return n > 1 ? static_cast<int>(n) - 1 : 0; };
-  const int n_planned = c.show_planned_path ? segments(o.planned_path.size()) : 0;
-  const int n_flown = c.show_flown_path ? segments(o.flown_path.size()) : 0;
-  const int n_lidar = c.show_lidar_hits ? static_cast<int>(o.lidar_hits.size()) : 0;
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> cell_boxes;
-  if (c.show_map && o.cell_size > 0.0) {
-    cell_boxes = CellRuns(o.occupied_cells, o.cell_size, 0.1 * o.cell_size);
+  const OverlayPlan plan =
+      PlanOverlay(o, config_, std::min(config_.max_overlay_geoms, r.scene.maxgeom - r.scene.ngeom));
+  // Opaque layers first.
+  if (plan.n_cells > 0) r.CellBoxes(plan.cell_boxes, plan.Allowed(plan.n_cells));
+  if (plan.n_lidar > 0) {
+    r.Points(o.lidar_hits, plan.n_lidar, plan.Allowed(plan.n_lidar),
+             Eigen::Vector3d::Constant(0.025), kLidarColour);
   }
-  const int n_cells = static_cast<int>(cell_boxes.size());
-  // Tubes: centres at least one diameter apart (SpacedIndices).
-  const bool funnel_ok = o.funnel_radii.size() == o.funnel_centres.size();
-  std::vector<int> funnel_kept, tunnel_kept;
-  if (c.show_funnel && funnel_ok && !o.funnel_centres.empty()) {
-    double r_min = 0.0;
-    for (double rad : o.funnel_radii)
-      r_min = rad > 0.0 && (r_min == 0.0 || rad < r_min) ? rad : r_min;
-    funnel_kept = SpacedIndices(o.funnel_centres, 2.0 * r_min);
+  if (plan.n_planned > 0) {
+    r.Polyline(o.planned_path, plan.Allowed(plan.n_planned), 0.025, kPlannedColour);
   }
-  if (c.show_tunnel && o.tunnel_radius > 0.0) {
-    tunnel_kept = SpacedIndices(o.tunnel_centres, 2.0 * o.tunnel_radius);
-  }
-  const int n_funnel = segments(funnel_kept.size());
-  const int n_tunnel = segments(tunnel_kept.size());
-  const int n_goal = o.goal ? 1 : 0;
-  const long requested =
-      static_cast<long>(n_planned) + n_flown + n_lidar + n_cells + n_funnel + n_tunnel + n_goal;
-  const int budget = std::min(c.max_overlay_geoms, r.scene.maxgeom - r.scene.ngeom);
-  const double share = requested > budget ? static_cast<double>(budget) / requested : 1.0;
-  const auto allowed = [&](int n) { return static_cast<int>(std::floor(n * share)); };
-
-  // Polylines: thin bars between kept vertices (both ends always kept).
-  const auto polyline = [&](const std::vector<Eigen::Vector3d>& pts, int n_segments, double width,
-                            const Rgba& colour) {
-    const int k = allowed(n_segments);
-    if (k < 1) return;
-    const std::vector<int> idx = SpreadIndices(static_cast<int>(pts.size()), k);
-    for (std::size_t i = 1; i < idx.size(); ++i) {
-      if (!r.Bar(width, pts[idx[i - 1]], pts[idx[i]], colour)) return;
-    }
-  };
-  // Point sets: every stride-th point.
-  const auto points = [&](const std::vector<Eigen::Vector3d>& pts, int n,
-                          const Eigen::Vector3d& half, const Rgba& colour) {
-    const int k = allowed(n);
-    if (k < 1) return;
-    const double stride = static_cast<double>(n) / k;
-    for (int i = 0; i < k; ++i) {
-      const auto j = static_cast<std::size_t>(i * stride);
-      if (!r.Box(pts[j], half, colour)) return;
-    }
-  };
-
-  if (n_cells > 0) {
-    const int k = allowed(n_cells);
-    const double stride = k > 0 ? static_cast<double>(n_cells) / k : 0.0;
-    for (int i = 0; i < k; ++i) {
-      const auto& box = cell_boxes[static_cast<std::size_t>(i * stride)];
-      if (!r.Box(box.first, box.second, kCellColour)) break;
-    }
-  }
-  if (n_lidar > 0) points(o.lidar_hits, n_lidar, Eigen::Vector3d::Constant(0.025), kLidarColour);
-  if (n_planned > 0) polyline(o.planned_path, n_planned, 0.025, kPlannedColour);
-  if (n_flown > 0) polyline(o.flown_path, n_flown, 0.02, kFlownColour);
-  if (n_goal > 0) {
+  if (plan.n_flown > 0) r.Polyline(o.flown_path, plan.Allowed(plan.n_flown), 0.02, kFlownColour);
+  if (plan.n_goal > 0) {
     const mjtNum size[3] = {0.2, 0.2, 0.2};
     const mjtNum pos[3] = {o.goal->x(), o.goal->y(), o.goal->z()};
     r.NewGeom(mjGEOM_SPHERE, size, pos, nullptr, kGoalColour);
   }
   // Translucent tubes last: MuJoCo blends transparent geoms over what is already drawn.
-  // A tube through the kept centres (indices into centres), at most allowed(n) capsules.
-  const auto tube = [&](const std::vector<Eigen::Vector3d>& centres, const std::vector<int>& kept,
-                        int n, const std::vector<double>* radii, double radius,
-                        const Rgba& colour) {
-    const int k = allowed(n);
-    if (k < 1) return;
-    const std::vector<int> pick = SpreadIndices(static_cast<int>(kept.size()), k);
-    for (std::size_t i = 1; i < pick.size(); ++i) {
-      const int a = kept[pick[i - 1]], b = kept[pick[i]];
-      const double rad = radii != nullptr ? 0.5 * ((*radii)[a] + (*radii)[b]) : radius;
-      if (rad <= 0.0) continue;
-      if (!r.Connector(mjGEOM_CAPSULE, rad, centres[a], centres[b], colour)) return;
-    }
-  };
-  if (n_funnel > 0) {
-    tube(o.funnel_centres, funnel_kept, n_funnel, &o.funnel_radii, 0.0, kFunnelColour);
+  if (plan.n_funnel > 0) {
+    r.Tube(o.funnel_centres, plan.funnel_kept, plan.Allowed(plan.n_funnel), &o.funnel_radii, 0.0,
+           kFunnelColour);
   }
-  if (n_tunnel > 0) {
-    tube(o.tunnel_centres, tunnel_kept, n_tunnel, nullptr, o.tunnel_radius, kTunnelColour);
+  if (plan.n_tunnel > 0) {
+    r.Tube(o.tunnel_centres, plan.tunnel_kept, plan.Allowed(plan.n_tunnel), nullptr,
+           o.tunnel_radius, kTunnelColour);
   }
   overlay_geoms_ = r.scene.ngeom - start;
-  overlay_dropped_ = static_cast<int>(std::max<long>(0, requested - overlay_geoms_));
+  overlay_dropped_ = static_cast<int>(std::max<long>(0, plan.requested - overlay_geoms_));
 }
 
 std::string Renderer::StatusText(const RenderOverlay& overlay, std::string* values) const {
