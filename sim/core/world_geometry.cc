@@ -206,8 +206,7 @@ bool Skipped(const mjModel* m, int g, const std::function<bool(int)>& exclude,
              const WorldGeometryOptions& options) {
   if (exclude && exclude(g)) return true;
   if (m->geom_type[g] == mjGEOM_PLANE && !options.include_planes) return true;
-  return !options.include_non_colliding && m->geom_contype[g] == 0 &&
-         m->geom_conaffinity[g] == 0;
+  return !options.include_non_colliding && m->geom_contype[g] == 0 && m->geom_conaffinity[g] == 0;
 }
 
 // Geom `g` with its id and name; throws WorldError if its body moves (the cache would go stale).
@@ -271,8 +270,7 @@ void HfieldAsBox(const mjModel* m, int g, WorldGeometry::Geom& geom) {
 // Pose, shape and size of geom `g` (mesh and hfield as their boxes); throws for other types.
 void PlaceShape(const mjModel* m, const mjData* d, int g, WorldGeometry::Geom& geom) {
   using Shape = WorldGeometry::Shape;
-  geom.p_W = Eigen::Vector3d(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1],
-                             d->geom_xpos[3 * g + 2]);
+  geom.p_W = Eigen::Vector3d(d->geom_xpos[3 * g], d->geom_xpos[3 * g + 1], d->geom_xpos[3 * g + 2]);
   geom.R_WG = Mat(d->geom_xmat + 9 * g);
   const mjtNum* size = m->geom_size + 3 * g;
   const int type = m->geom_type[g];

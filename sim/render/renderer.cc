@@ -352,8 +352,7 @@ struct Renderer::Impl {
   // Room for the model's geoms, the overlay budget and MuJoCo's extras; no site clutter.
   void MakeScene(const RenderConfig& config, bool fast) {
     for (int i = 0; i < mjNGROUP; ++i) option.sitegroup[i] = 0;  // rotor/imu/lidar sites
-    mjv_makeScene(model.get(), &scene,
-                  model->ngeom + config.max_overlay_geoms + kSceneMargin);
+    mjv_makeScene(model.get(), &scene, model->ngeom + config.max_overlay_geoms + kSceneMargin);
     if (fast) {
       scene.flags[mjRND_SHADOW] = 0;
       scene.flags[mjRND_REFLECTION] = 0;

@@ -272,9 +272,9 @@ void Lidar::AddInterval(double near, int g, double a, double b, const BeamFan& f
   lo -= 2.0 * kPi * std::floor(lo / (2.0 * kPi));
   for (int turn = 0; turn < 2; ++turn) {
     const double s = lo - turn * 2.0 * kPi;
-    AddCandidate(near, g, std::max(0, static_cast<int>(std::ceil((s - fan.pad) / fan.step))),
-                 std::min(fan.n - 1,
-                          static_cast<int>(std::floor((s + (b - a) + fan.pad) / fan.step))));
+    AddCandidate(
+        near, g, std::max(0, static_cast<int>(std::ceil((s - fan.pad) / fan.step))),
+        std::min(fan.n - 1, static_cast<int>(std::floor((s + (b - a) + fan.pad) / fan.step))));
   }
 }
 
