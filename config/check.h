@@ -21,9 +21,9 @@ namespace quadloop::detail {
 
 }  // namespace quadloop::detail
 
-#define QUADLOOP_CHECK(condition, message)                                           \
-  do {                                                                               \
-    if (!(condition)) {                                                              \
-      ::quadloop::detail::CheckFailed(#condition, (message), __FILE__, __LINE__);    \
-    }                                                                                \
+#define QUADLOOP_CHECK(condition, message)                                        \
+  do {                                                                            \
+    if (!(condition)) {                                                           \
+      ::quadloop::detail::CheckFailed(#condition, (message), __FILE__, __LINE__); \
+    }                                                                             \
   } while (false)

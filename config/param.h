@@ -15,6 +15,7 @@
 //   "each <range>"         every component of a vector ("each" alone: finite)
 //   "even <range>"         an even integer in the range
 //   any of them followed by "(note)" or "; note": text shown with the range, not checked.
+#include <Eigen/Core>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -24,8 +25,6 @@
 #include <string>
 #include <type_traits>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace quadloop::config {
 
@@ -42,8 +41,7 @@ struct Param {
 /// Loaders prefix it with the file ("<file>: <key.path>: <value>: allowed <...>").
 inline std::string BadValueMessage(const std::string& key, const std::string& value,
                                    const std::string& allowed, const std::string& problem = "") {
-  return key + ": " + value + ": " + (problem.empty() ? "" : problem + "; ") + "allowed " +
-         allowed;
+  return key + ": " + value + ": " + (problem.empty() ? "" : problem + "; ") + "allowed " + allowed;
 }
 
 /// Throws std::invalid_argument(BadValueMessage(...)): cross-field checks in Validate() use it.
@@ -198,16 +196,15 @@ class ParamChecker {
   }
 
  private:
-  static void Require(bool ok, const std::string& path, const std::string& value,
-                      const Range& r) {
+  static void Require(bool ok, const std::string& path, const std::string& value, const Range& r) {
     if (!ok) FailValue(path, value, r.Allowed());
   }
   static void Check(const std::string& path, double v, const char* spec) {
     const Range r = Range::Parse(spec);
     Require(r.AdmitsNumber(v), path, FormatValue(v), r);
   }
-  template <typename I, typename = std::enable_if_t<std::is_integral_v<I> &&
-                                                    !std::is_same_v<I, bool>>>
+  template <typename I,
+            typename = std::enable_if_t<std::is_integral_v<I> && !std::is_same_v<I, bool>>>
   static void Check(const std::string& path, I v, const char* spec) {
     const Range r = Range::Parse(spec);
     if (r.text.empty()) return;
@@ -227,8 +224,7 @@ class ParamChecker {
   static void Check(const std::string& path, const std::vector<double>& v, const char* spec) {
     for (size_t i = 0; i < v.size(); ++i) Check(Index(path, i), v[i], spec);
   }
-  static void Check(const std::string& path, const std::vector<std::string>& v,
-                    const char* spec) {
+  static void Check(const std::string& path, const std::vector<std::string>& v, const char* spec) {
     for (size_t i = 0; i < v.size(); ++i) Check(Index(path, i), v[i], spec);
   }
   template <typename T>

@@ -63,9 +63,9 @@ struct ControllerConfig {
              {"", "",
               "use body rates from the reference jerk and yaw rate (differential flatness) in "
               "the attitude loop"});
-    a->Visit("estimate_noise", &estimate_noise,
-             {"", "",
-              "Gaussian noise on the state the controller sees (controller/state_noise.h)"});
+    a->Visit(
+        "estimate_noise", &estimate_noise,
+        {"", "", "Gaussian noise on the state the controller sees (controller/state_noise.h)"});
   }
   // Throws std::invalid_argument "<key>: <value>: allowed <range>".
   void Validate() const { config::CheckParams(*this); }

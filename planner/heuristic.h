@@ -35,9 +35,8 @@
 //  Consistency (h(s) <= c(s,s') + h(s')): prepending a primitive to the relaxed optimum of s'
 //  is a relaxed plan from s with duration T + dt, and k_min drops by at most one per step.
 //  With rho = 0 both LQMT forms return 0 (the cheap bound is then 0 as well).
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 #include "planner/primitive.h"
 
@@ -56,14 +55,14 @@ const char* ToString(HeuristicKind kind);
 constexpr double kGoalSlack = 1e-9;  // m, added to goal_tolerance in the goal test
 
 struct HeuristicParams {
-  int dim = 2;                                   // 2 or 3 axes
+  int dim = 2;  // 2 or 3 axes
   ControlOrder order = ControlOrder::kAcc;
   HeuristicKind kind = HeuristicKind::kLqmtSteps;
-  double dt = 0.5;                               // s
-  double v_max = 3.0;                            // m/s, per axis
-  double rho = 10.0;                             // time weight
-  double goal_tolerance = 0.5;                   // m, half side of the goal box
-  Eigen::Vector3d goal{Eigen::Vector3d::Zero()}; // m
+  double dt = 0.5;                                // s
+  double v_max = 3.0;                             // m/s, per axis
+  double rho = 10.0;                              // time weight
+  double goal_tolerance = 0.5;                    // m, half side of the goal box
+  Eigen::Vector3d goal{Eigen::Vector3d::Zero()};  // m
 };
 
 /// True iff p is inside the goal box (first dim axes).
@@ -76,8 +75,7 @@ double CheapHeuristic(const HeuristicParams& hp, const double* p);
 double LqmtCostAt(const HeuristicParams& hp, const double* p, const double* v, const double* a,
                   double T);
 /// The lqmt bound (continuous T); a is ignored for acc control.
-double LqmtHeuristic(const HeuristicParams& hp, const double* p, const double* v,
-                     const double* a);
+double LqmtHeuristic(const HeuristicParams& hp, const double* p, const double* v, const double* a);
 /// The lqmt_steps bound (whole steps); a is ignored for acc control.
 double LqmtStepsHeuristic(const HeuristicParams& hp, const double* p, const double* v,
                           const double* a);

@@ -135,8 +135,7 @@ bool LatticeSearch::Key::operator==(const Key& o) const {
   return true;
 }
 
-LatticeSearch::Key LatticeSearch::MakeKey(const double* p, const double* v,
-                                          const double* a) const {
+LatticeSearch::Key LatticeSearch::MakeKey(const double* p, const double* v, const double* a) const {
   Key k;
   for (int i = 0; i < 3; ++i) {
     k.q[3 * i] = Round(p[i] * (1.0 / kStateQuantum));
@@ -198,7 +197,7 @@ void GrowSlotTable(std::vector<SlotT>& table, std::uint32_t gen, std::size_t min
 void LatticeSearch::GrowTable() { GrowSlotTable(table_, generation_, 0); }
 
 std::int32_t LatticeSearch::FindOrAddAxisBlock(const std::int64_t* q, std::uint64_t hash,
-                                              bool* added) {
+                                               bool* added) {
   if (2 * (axis_table_used_ + 1) > axis_table_.size()) {
     GrowSlotTable(axis_table_, generation_, 1024);  // grow (or create) the table
   }
@@ -264,8 +263,7 @@ struct LatticeSearch::Expansion {
   double clearance = 0.0;         // clearance of its cell minus a cell diagonal (or 0)
 };
 
-LatticeSearchResult LatticeSearch::Search(const PrimitiveState& start,
-                                          const Eigen::Vector3d& goal,
+LatticeSearchResult LatticeSearch::Search(const PrimitiveState& start, const Eigen::Vector3d& goal,
                                           const OccupancyGrid& grid,
                                           const LatticeSearchOptions& opt) {
   const Clock::time_point t_begin = Clock::now();  // the time budget includes the setup

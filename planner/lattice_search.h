@@ -17,14 +17,13 @@
 // Speed: the per-axis limit checks and sample cells of the (2 samples + 1) controls of an axis
 // are computed once per distinct axis state in a search (cached: many nodes share the state of
 // one axis) and combined for the (2s+1)^dim primitives (one add and one load per sample); the
-// end states are computed per expansion from the node itself; open-addressing hash with generation stamps
-// (no clearing between plans); binary heap with lazy deletion; closed successors are skipped
+// end states are computed per expansion from the node itself; open-addressing hash with generation
+// stamps (no clearing between plans); binary heap with lazy deletion; closed successors are skipped
 // before collision checking (the heuristics are consistent); all buffers are reused.
+#include <Eigen/Core>
 #include <chrono>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "planner/heuristic.h"
 #include "planner/occupancy_grid.h"
@@ -55,19 +54,19 @@ bool PrimitiveSweepFree(const Primitive& pr, int dim, const OccupancyGrid& grid,
                         bool sweep, const std::vector<std::uint8_t>* allowed = nullptr);
 
 struct LatticeSearchOptions {
-  int dim = 2;                               // 2 or 3 (from the map)
+  int dim = 2;  // 2 or 3 (from the map)
   ControlOrder order = ControlOrder::kAcc;
-  std::vector<double> axis_controls;         // per-axis control values (AxisControlValues)
-  double dt = 0.5;                           // s
-  double v_max = 3.0;                        // m/s per axis
-  double a_max = 3.0;                        // m/s^2 per axis
-  double rho = 10.0;                         // time weight
-  double goal_tolerance = 0.5;               // m
-  double epsilon = 1.0;                      // weighted A*, >= 1
+  std::vector<double> axis_controls;  // per-axis control values (AxisControlValues)
+  double dt = 0.5;                    // s
+  double v_max = 3.0;                 // m/s per axis
+  double a_max = 3.0;                 // m/s^2 per axis
+  double rho = 10.0;                  // time weight
+  double goal_tolerance = 0.5;        // m
+  double epsilon = 1.0;               // weighted A*, >= 1
   HeuristicKind heuristic = HeuristicKind::kLqmtSteps;
-  std::int64_t max_expansions = 500000;      // budget
-  double max_time_ms = 250.0;                // budget, ms (<= 0: none)
-  bool sweep = true;                         // exact swept-box collision test (else samples)
+  std::int64_t max_expansions = 500000;  // budget
+  double max_time_ms = 250.0;            // budget, ms (<= 0: none)
+  bool sweep = true;                     // exact swept-box collision test (else samples)
   // Collision cost: per cell of the grid, U(d) (0 where no cost); empty = no collision cost.
   const std::vector<float>* potential = nullptr;
   double rho_c = 0.0;
@@ -129,7 +128,7 @@ class LatticeSearch {
   std::uint32_t generation_ = 0;
   std::size_t table_used_ = 0;
   std::vector<HeapItem> heap_;
-  std::vector<std::uint8_t> blocked_;      // grid cell blocked (occupied or outside tunnel)
+  std::vector<std::uint8_t> blocked_;  // grid cell blocked (occupied or outside tunnel)
   // Per-axis cache: the primitives of one axis depend only on that axis' state (p, v, a) and
   // the control, so their limit checks, end states and sample tables are computed once per
   // distinct axis state (keyed like the search's states, rounded to kStateQuantum) and shared
@@ -145,20 +144,20 @@ class LatticeSearch {
   std::int32_t FindOrAddAxisBlock(const std::int64_t* q, std::uint64_t hash, bool* added);
   std::vector<AxisSlot> axis_table_;
   std::size_t axis_table_used_ = 0;
-  std::vector<std::int64_t> axis_block_key_;  // [block][axis, p, v, a] rounded
-  std::vector<std::uint8_t> axis_ok_;      // [ic] within the v/a limits
-  std::vector<std::int32_t> axis_cells_;   // [ic] sample table index, -1 none yet, -2 outside
-  std::vector<double> axis_extent_;        // [ic] max |x(t) - x(0)| on [0, dt]
+  std::vector<std::int64_t> axis_block_key_;   // [block][axis, p, v, a] rounded
+  std::vector<std::uint8_t> axis_ok_;          // [ic] within the v/a limits
+  std::vector<std::int32_t> axis_cells_;       // [ic] sample table index, -1 none yet, -2 outside
+  std::vector<double> axis_extent_;            // [ic] max |x(t) - x(0)| on [0, dt]
   std::vector<std::uint8_t> axis_box_inside_;  // [ic] x(0) +- extent inside the grid
   // Per expansion (from the node's own state, so successors do not depend on the cache):
-  std::vector<std::int64_t> exp_q_;        // [axis][c][p,v,a] rounded end state (key part)
-  std::vector<std::uint64_t> exp_hash_;    // [axis][c] hash of the key part
-  std::vector<double> exp_end_;            // [axis][c][p,v,a]
+  std::vector<std::int64_t> exp_q_;      // [axis][c][p,v,a] rounded end state (key part)
+  std::vector<std::uint64_t> exp_hash_;  // [axis][c] hash of the key part
+  std::vector<double> exp_end_;          // [axis][c][p,v,a]
   // Sample tables, n_samples entries per table.
-  std::vector<std::int64_t> axis_lo_;      // [table][j] stride-multiplied lowest cell
-  std::vector<std::int32_t> axis_span_;    // [table][j] number of cells - 1 in piece j
-  std::vector<std::int64_t> axis_endcell_; // [table][j] stride-multiplied cell of x(t_j+1)
-  std::vector<double> axis_vel_;           // [table][j] velocity at t_j+1
+  std::vector<std::int64_t> axis_lo_;       // [table][j] stride-multiplied lowest cell
+  std::vector<std::int32_t> axis_span_;     // [table][j] number of cells - 1 in piece j
+  std::vector<std::int64_t> axis_endcell_;  // [table][j] stride-multiplied cell of x(t_j+1)
+  std::vector<double> axis_vel_;            // [table][j] velocity at t_j+1
   std::vector<int> sweep_lo_, sweep_hi_, sweep_end_;  // scratch for AxisSweepCells
   struct Candidate {
     Key key;

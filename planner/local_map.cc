@@ -29,8 +29,9 @@ Eigen::Vector3d LocalMap::center() const {
 bool LocalMap::Follow(const Eigen::Vector3d& p_W) {
   const Eigen::Vector3d d = p_W - center();
   const double quarter = 0.25 * grid_.size().x() * grid_.resolution();
-  const bool far = std::abs(d.x()) > quarter || std::abs(d.y()) > quarter ||
-                   (grid_.dim() == 3 && std::abs(d.z()) > 0.25 * grid_.size().z() * grid_.resolution());
+  const bool far =
+      std::abs(d.x()) > quarter || std::abs(d.y()) > quarter ||
+      (grid_.dim() == 3 && std::abs(d.z()) > 0.25 * grid_.size().z() * grid_.resolution());
   if (far) Recenter(p_W);
   return far;
 }
@@ -60,8 +61,9 @@ void LocalMap::Recenter(const Eigen::Vector3d& p_W) {
       const int x0 = std::max(0, -shift.x()), x1 = std::min(size.x(), size.x() - shift.x());
       if (x0 >= x1) continue;
       const long dst = x0 + static_cast<long>(size.x()) * (y + static_cast<long>(size.y()) * z);
-      const long src = dst + shift.x() + static_cast<long>(size.x()) * (shift.y() +
-                                                                     static_cast<long>(size.y()) * shift.z());
+      const long src =
+          dst + shift.x() +
+          static_cast<long>(size.x()) * (shift.y() + static_cast<long>(size.y()) * shift.z());
       std::copy(old.begin() + src, old.begin() + src + (x1 - x0), out.begin() + dst);
     }
   }

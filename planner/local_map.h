@@ -5,9 +5,8 @@
 // the vehicle moves more than a quarter of the side away from the centre, the window is shifted
 // by whole cells (its origin stays on the resolution lattice), keeping every cell the two windows
 // share; cells that enter are kUnknown. Scans are inserted with planner/scan_insertion.h.
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "planner/occupancy_grid.h"
 #include "planner/scan_insertion.h"
@@ -21,7 +20,8 @@ class LocalMap {
   LocalMap(int dim, double resolution_m, double window_size_m, double height_m, double z_center_m,
            const Eigen::Vector3d& center_W);
 
-  /// Shifts the window if p_W is more than a quarter side from its centre. Returns true if it moved.
+  /// Shifts the window if p_W is more than a quarter side from its centre. Returns true if it
+  /// moved.
   bool Follow(const Eigen::Vector3d& p_W);
   /// Recentres the window on p_W (whole cells), keeping the overlap.
   void Recenter(const Eigen::Vector3d& p_W);

@@ -7,11 +7,16 @@ namespace quadloop::planner {
 
 const char* ToString(PlanStatus status) {
   switch (status) {
-    case PlanStatus::kSuccess: return "success";
-    case PlanStatus::kInvalidStart: return "invalid_start";
-    case PlanStatus::kInvalidGoal: return "invalid_goal";
-    case PlanStatus::kNoPath: return "no_path";
-    case PlanStatus::kBudgetExhausted: return "budget_exhausted";
+    case PlanStatus::kSuccess:
+      return "success";
+    case PlanStatus::kInvalidStart:
+      return "invalid_start";
+    case PlanStatus::kInvalidGoal:
+      return "invalid_goal";
+    case PlanStatus::kNoPath:
+      return "no_path";
+    case PlanStatus::kBudgetExhausted:
+      return "budget_exhausted";
   }
   return "unknown";
 }

@@ -2,10 +2,9 @@
 // Planner interface shared by all planner variants (search, search_collision_cost, path_based).
 // A planner returns a PlanResult whose status says whether a plan was found; failing to plan is
 // an outcome, never an exception.
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
-
-#include <Eigen/Core>
 
 #include "planner/plan_status.h"
 #include "planner/planner_config.h"
@@ -24,13 +23,13 @@ struct PlanRequest {
 
 struct PlanResult {
   PlanStatus status = PlanStatus::kNoPath;
-  Trajectory trajectory;             // valid iff success
-  double cost = 0.0;                 // Jq + rho T (+ rho_c Jc)
-  double collision_cost = 0.0;       // Jc of the returned trajectory (always evaluated)
-  double min_clearance_m = 0.0;      // min distance of the trajectory to an obstacle (distance
-                                     // field of the raw, un-inflated map), sampled
-  std::int64_t expanded = 0;         // nodes expanded by the search (all passes)
-  double planning_ms = 0.0;          // wall time of Plan()
+  Trajectory trajectory;         // valid iff success
+  double cost = 0.0;             // Jq + rho T (+ rho_c Jc)
+  double collision_cost = 0.0;   // Jc of the returned trajectory (always evaluated)
+  double min_clearance_m = 0.0;  // min distance of the trajectory to an obstacle (distance
+                                 // field of the raw, un-inflated map), sampled
+  std::int64_t expanded = 0;     // nodes expanded by the search (all passes)
+  double planning_ms = 0.0;      // wall time of Plan()
   explicit operator bool() const { return status == PlanStatus::kSuccess; }
 };
 

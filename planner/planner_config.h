@@ -55,9 +55,9 @@ struct PathBasedConfig {
     a->Visit("shortcut", &shortcut,
              {"", "", "line-of-sight shortcutting of the grid path (on the inflated map)"});
     a->Visit("order", &order, {"", "min_jerk | min_snap", "polynomial through the waypoints"});
-    a->Visit("max_refinements", &max_refinements,
-             {"", "[0, 50]",
-              "times a colliding segment is split at its midpoint before giving up"});
+    a->Visit(
+        "max_refinements", &max_refinements,
+        {"", "[0, 50]", "times a colliding segment is split at its midpoint before giving up"});
   }
   void Validate() const;  // keys reported as "path_based.<key>"
 };
@@ -89,9 +89,9 @@ struct PlannerConfig {
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("variant", &variant, {"", "search | search_collision_cost | path_based", ""});
-    a->Visit("control", &control,
-             {"", "acc | jrk",
-              "primitive input: acceleration (state p, v) or jerk (state p, v, a)"});
+    a->Visit(
+        "control", &control,
+        {"", "acc | jrk", "primitive input: acceleration (state p, v) or jerk (state p, v, a)"});
     a->Visit("u_max", &u_max,
              {"m/s^2 (acc) or m/s^3 (jrk)", "> 0", "per-axis bound of the primitive input"});
     a->Visit("samples", &samples,
@@ -117,8 +117,9 @@ struct PlannerConfig {
               "min-effort cost + rho T; lqmt_steps: the same over whole steps T = k dt, tighter "
               "(planner/heuristic.h)"});
     a->Visit("robot_radius", &robot_radius,
-             {"m", ">= 0", "obstacle inflation of the planning map (vehicle collision radius "
-                           "0.35 m)"});
+             {"m", ">= 0",
+              "obstacle inflation of the planning map (vehicle collision radius "
+              "0.35 m)"});
     a->Visit("max_expansions", &max_expansions, {"nodes", ">= 1", "A* budget in nodes"});
     a->Visit("max_time_ms", &max_time_ms,
              {"ms", "> 0",
@@ -137,8 +138,9 @@ struct PlannerConfig {
     a->Visit("collision_cost", &collision_cost,
              {"", "", "planning with motion uncertainty (variant search_collision_cost)"});
     a->Visit("path_based", &path_based,
-             {"", "", "traditional baseline: grid path -> shortcut -> polynomial (variant "
-                      "path_based)"});
+             {"", "",
+              "traditional baseline: grid path -> shortcut -> polynomial (variant "
+              "path_based)"});
   }
   void Validate() const;
 

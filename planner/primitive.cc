@@ -50,8 +50,8 @@ double AxisMaxAbsAcceleration(double a0, double u, double dt, ControlOrder order
   return std::max(std::abs(a0), std::abs(a0 + u * dt));
 }
 
-bool AxisWithinLimits(double v0, double a0, double u, double dt, ControlOrder order,
-                      double v_max, double a_max) {
+bool AxisWithinLimits(double v0, double a0, double u, double dt, ControlOrder order, double v_max,
+                      double a_max) {
   return AxisMaxAbsVelocity(v0, a0, u, dt, order) <= v_max + kLimitSlack &&
          AxisMaxAbsAcceleration(a0, u, dt, order) <= a_max + kLimitSlack;
 }

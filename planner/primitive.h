@@ -7,9 +7,8 @@
 //                a(t) = a0 + u t.
 // Limits are per axis (L-inf): |v_i(t)| <= v_max and |a_i(t)| <= a_max on [0, dt], checked
 // exactly through the closed-form extrema of the polynomials.
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "planner/trajectory.h"
 
@@ -42,8 +41,8 @@ double AxisMaxAbsVelocity(double v0, double a0, double u, double dt, ControlOrde
 /// Max of |a(t)| over [0, dt] for one axis (acc: |u|; jrk: end points of a linear function).
 double AxisMaxAbsAcceleration(double a0, double u, double dt, ControlOrder order);
 /// True iff one axis stays within |v| <= v_max and |a| <= a_max (+1e-9 slack) on [0, dt].
-bool AxisWithinLimits(double v0, double a0, double u, double dt, ControlOrder order,
-                      double v_max, double a_max);
+bool AxisWithinLimits(double v0, double a0, double u, double dt, ControlOrder order, double v_max,
+                      double a_max);
 
 /// Full state of the integrator chain, world frame (z unused in 2-D).
 struct PrimitiveState {

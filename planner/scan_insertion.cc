@@ -13,12 +13,12 @@ namespace {
 // Amanatides-Woo stepping state. Returns false if the segment misses the grid.
 struct RayTraversal {
   int nd = 0;
-  int c[3] = {0, 0, 0};        // entry cell
-  int end[3] = {0, 0, 0};      // exit cell: the end point's cell, or the last cell inside
-  int step[3] = {0, 0, 0};     // -1, 0, +1 per axis
+  int c[3] = {0, 0, 0};           // entry cell
+  int end[3] = {0, 0, 0};         // exit cell: the end point's cell, or the last cell inside
+  int step[3] = {0, 0, 0};        // -1, 0, +1 per axis
   double t_max[3] = {0, 0, 0};    // parameter of the next cell boundary per axis
   double t_delta[3] = {0, 0, 0};  // parameter per cell per axis
-  int max_steps = 0;           // |end - c|_1: the steps to the exit cell
+  int max_steps = 0;              // |end - c|_1: the steps to the exit cell
 };
 
 bool SetupTraversal(const OccupancyGrid& grid, const Eigen::Vector3d& from_W,

@@ -148,8 +148,7 @@ LatticeSearchOptions NominalOptions(const PlannerConfig& c, const PlanningMap& m
   LatticeSearchOptions opt;
   opt.dim = map.dim();
   opt.order = jrk ? ControlOrder::kJrk : ControlOrder::kAcc;
-  opt.axis_controls =
-      AxisControlValues(c.u_max, c.samples, jrk ? c.EffectiveJerkLimit() : c.a_max);
+  opt.axis_controls = AxisControlValues(c.u_max, c.samples, jrk ? c.EffectiveJerkLimit() : c.a_max);
   opt.dt = c.dt;
   opt.v_max = c.v_max;
   opt.a_max = c.a_max;
@@ -210,8 +209,7 @@ PlanResult SearchPlanner::Plan(const PlanRequest& request, const PlanningMap& ma
   out.cost = nominal.cost;
 
   // search_collision_cost: the nominal plan stays if the re-plan in its tunnel fails.
-  if (c.variant == "search_collision_cost" && c.collision_cost.rho_c > 0.0 &&
-      !primitives.empty()) {
+  if (c.variant == "search_collision_cost" && c.collision_cost.rho_c > 0.0 && !primitives.empty()) {
     RefineInTunnel(start, request.goal_p, map, opt, t_begin, &primitives, &out);
   }
 
@@ -221,8 +219,8 @@ PlanResult SearchPlanner::Plan(const PlanRequest& request, const PlanningMap& ma
   // Jc with the search's own sampling of primitives (one per half cell for a smoothed plan).
   const int samples = smoothed ? 0 : LatticeSamplesPerPrimitive(c.v_max, c.dt, map.resolution());
   out.collision_cost = TrajectoryCollisionCost(out.trajectory, map, c.collision_cost, samples);
-  out.min_clearance_m = CheckTrajectoryDetailed(out.trajectory, map, c.v_max, c.a_max)
-                            .min_clearance_m;
+  out.min_clearance_m =
+      CheckTrajectoryDetailed(out.trajectory, map, c.v_max, c.a_max).min_clearance_m;
   return finish(PlanStatus::kSuccess);
 }
 

@@ -87,8 +87,8 @@ Trajectory MakeSettleTrajectory(const TrajectorySample& s, const Eigen::Vector3d
                                 double v_max, double a_max) {
   const double dist = (goal - s.p).norm();
   const double speed = s.v.norm();
-  const double T = std::max({0.5, 1.875 * dist / v_max, 2.0 * speed / a_max,
-                             std::sqrt(5.8 * dist / a_max)});
+  const double T =
+      std::max({0.5, 1.875 * dist / v_max, 2.0 * speed / a_max, std::sqrt(5.8 * dist / a_max)});
   Trajectory t;
   t.Append(QuinticToRest(s, goal, T));
   t.yaw = s.yaw;

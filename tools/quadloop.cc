@@ -1,9 +1,8 @@
 // quadloop: closed-loop physics testbed for quadrotor motion planning. One program, subcommands.
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 #include "planner/map_file.h"
 #include "sim/app/commands.h"

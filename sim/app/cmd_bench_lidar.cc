@@ -1,8 +1,10 @@
 // quadloop bench lidar: the fast lidar scan against one mj_ray per beam, in one run over random
 // poses at 1.5 m altitude in a world; prints one JSON object with both costs, their ratio and the
 // largest range difference before noise.
+#include <mujoco/mujoco.h>
 #include <unistd.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -10,12 +12,9 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
-
-#include <Eigen/Geometry>
-#include <mujoco/mujoco.h>
-#include <nlohmann/json.hpp>
 
 #include "sim/app/commands.h"
 #include "sim/scenario/errors.h"
@@ -51,7 +50,7 @@ constexpr const char* kVehicleXml = R"(
   </worldbody>)";
 
 std::unique_ptr<mjModel, ModelDeleter> LoadOrThrow(const std::string& path,
-                                                  const std::string& what) {
+                                                   const std::string& what) {
   char error[1024] = "";
   std::unique_ptr<mjModel, ModelDeleter> m(mj_loadXML(path.c_str(), nullptr, error, sizeof(error)));
   if (m == nullptr) throw sim::WorldError(what + ": MuJoCo: " + error);
@@ -182,8 +181,9 @@ void RegisterBenchLidarCommand(CLI::App& bench) {
   };
   auto opts = std::make_shared<Options>();
   CLI::App* cmd = bench.add_subcommand(
-      "lidar", "Fast lidar scan vs one mj_ray per beam: cost per scan, speed-up, max range "
-               "difference before noise (JSON)");
+      "lidar",
+      "Fast lidar scan vs one mj_ray per beam: cost per scan, speed-up, max range "
+      "difference before noise (JSON)");
   cmd->add_option("--world", opts->world, "MJCF world file (the vehicle is a stand-in free body)")
       ->capture_default_str();
   cmd->add_option("--scans", opts->scans, "Number of scans (random poses at 1.5 m altitude)")

@@ -8,10 +8,9 @@
 #include <ctime>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "planner/map_file.h"
 #include "planner/planner.h"
@@ -32,9 +31,9 @@ struct BenchCase {
 };
 
 constexpr BenchCase kCases[] = {
-    {"corridor", "acc", 0.5, 615, 35, 351.5, 3.3},   {"corridor", "jrk", 0.5, 3598, 36, 363, 14.4},
-    {"corridor", "jrk", 1.0, 849, 35, 368, 3.8},     {"skir", "acc", 1.0, 1162, 5, 60, 27.1},
-    {"skir", "jrk", 1.0, 8977, 7, 78, 116},          {"skir", "jrk", 0.5, 11158, 6, 62.75, 221}};
+    {"corridor", "acc", 0.5, 615, 35, 351.5, 3.3}, {"corridor", "jrk", 0.5, 3598, 36, 363, 14.4},
+    {"corridor", "jrk", 1.0, 849, 35, 368, 3.8},   {"skir", "acc", 1.0, 1162, 5, 60, 27.1},
+    {"skir", "jrk", 1.0, 8977, 7, 78, 116},        {"skir", "jrk", 0.5, 11158, 6, 62.75, 221}};
 
 double ThreadCpuMs() {
   timespec ts;
@@ -60,8 +59,8 @@ void RunBench(const BenchOptions& o) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   if (o.table) {
     std::printf("%-8s %-3s %4s %-7s %-10s | %8s %6s %8s %9s %9s | %8s %5s %8s %8s | %6s %6s\n",
-                "map", "ctl", "u", "check", "heur", "expanded", "T[s]", "cost", "ms(med)",
-                "cpu_ms", "ref_exp", "ref_T", "ref_cost", "ref_ms", "speed", "cost<=");
+                "map", "ctl", "u", "check", "heur", "expanded", "T[s]", "cost", "ms(med)", "cpu_ms",
+                "ref_exp", "ref_T", "ref_cost", "ref_ms", "speed", "cost<=");
   }
   std::vector<std::string> heuristics = {"cheap"};
   if (o.lqmt) {

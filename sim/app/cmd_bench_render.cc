@@ -21,12 +21,12 @@
 #include <vector>
 
 #include "sim/app/commands.h"
-#include "sim/scenario/config.h"
-#include "sim/scenario/errors.h"
+#include "sim/core/simulator.h"
 #include "sim/render/render_context.h"
 #include "sim/render/renderer.h"
-#include "sim/core/simulator.h"
 #include "sim/render/video_writer.h"
+#include "sim/scenario/config.h"
+#include "sim/scenario/errors.h"
 
 namespace quadloop::app {
 namespace {

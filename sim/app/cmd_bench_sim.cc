@@ -2,7 +2,6 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
-
 #include <nlohmann/json.hpp>
 
 #include "sim/app/commands.h"
@@ -16,11 +15,13 @@ void RegisterBenchSimCommand(CLI::App& bench) {
   auto opts = std::make_shared<ScenarioOptions>();
   auto seconds = std::make_shared<double>(20.0);
   CLI::App* cmd = bench.add_subcommand(
-      "sim", "Real-time factor of the corridor flight: physics; + control; + lidar; full loop "
-             "(mapping, re-planning, clearances). Prints one JSON object");
+      "sim",
+      "Real-time factor of the corridor flight: physics; + control; + lidar; full loop "
+      "(mapping, re-planning, clearances). Prints one JSON object");
   AddScenarioOptions(cmd, opts.get());
-  cmd->add_option("--seconds", *seconds, "Simulated seconds per part (the full loop may end "
-                                         "sooner, at the goal)")
+  cmd->add_option("--seconds", *seconds,
+                  "Simulated seconds per part (the full loop may end "
+                  "sooner, at the goal)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->callback([opts, seconds] {
@@ -47,8 +48,7 @@ void RegisterBenchSimCommand(CLI::App& bench) {
                      {"wall_time_s", s.timing.wall_time_s},
                      {"real_time_factor", s.timing.real_time_factor},
                      {"outcome", sim::ToString(s.outcome)}};
-      std::fprintf(stderr, "bench sim: %-22s %.0fx real time\n", p.name,
-                   s.timing.real_time_factor);
+      std::fprintf(stderr, "bench sim: %-22s %.0fx real time\n", p.name, s.timing.real_time_factor);
     }
     std::cout << out.dump(2) << std::endl;
   });

@@ -1,14 +1,13 @@
 // quadloop check: load a scenario (config + --set + world) strictly, compose it, print it.
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "sim/app/commands.h"
 #include "sim/app/common_options.h"
-#include "sim/scenario/config.h"
 #include "sim/core/simulator.h"
+#include "sim/scenario/config.h"
 
 namespace quadloop::app {
 
@@ -23,9 +22,10 @@ void RegisterCheckCommand(CLI::App& app) {
     nlohmann::ordered_json out;
     out["config"] = sim::ScenarioToJson(config);
     const auto& v = simulator.vehicle();
-    out["vehicle"] = {{"mass_kg", v.mass_kg},
-                      {"inertia_diag_kg_m2", {v.inertia_B(0, 0), v.inertia_B(1, 1), v.inertia_B(2, 2)}},
-                      {"thrust_range_N", {v.thrust_min_N, v.thrust_max_N}}};
+    out["vehicle"] = {
+        {"mass_kg", v.mass_kg},
+        {"inertia_diag_kg_m2", {v.inertia_B(0, 0), v.inertia_B(1, 1), v.inertia_B(2, 2)}},
+        {"thrust_range_N", {v.thrust_min_N, v.thrust_max_N}}};
     const auto& s = simulator.mission_start();
     const auto& g = simulator.mission_goal();
     out["mission"] = {{"start", {s.x(), s.y(), s.z()}}, {"goal", {g.x(), g.y(), g.z()}}};

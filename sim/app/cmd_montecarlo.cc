@@ -1,5 +1,7 @@
 // quadloop montecarlo / merge / plot / bench montecarlo: batches of seeded closed-loop flights
 // over a sweep of planner variants x disturbance levels (sim/montecarlo.h).
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -8,20 +10,17 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
 
-#include <unistd.h>
-
-#include <nlohmann/json.hpp>
-
 #include "sim/app/commands.h"
+#include "sim/loop/flight_io.h"
+#include "sim/montecarlo/montecarlo.h"
+#include "sim/render/flight_video.h"
 #include "sim/scenario/config.h"
 #include "sim/scenario/errors.h"
-#include "sim/loop/flight_io.h"
-#include "sim/render/flight_video.h"
-#include "sim/montecarlo/montecarlo.h"
 
 namespace quadloop::app {
 
@@ -31,8 +30,8 @@ namespace fs = std::filesystem;
 
 struct MonteCarloCliOptions {
   std::string config;
-  int trials = 0;        // 0: the sweep's
-  int jobs = 0;          // 0: all cores
+  int trials = 0;  // 0: the sweep's
+  int jobs = 0;    // 0: all cores
   std::string out = "out/montecarlo";
   bool resume = false;
   std::string shard = "1/1";
@@ -96,8 +95,8 @@ sim::SweepConfig LoadSweepWithTrials(const std::string& path, int trials) {
 void PrintSummary(const std::string& dir) {
   std::ifstream in(dir + "/summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);
-  std::printf("%-24s %-10s %6s %8s %17s %7s %8s %9s %9s\n", "variant", "level", "trials",
-              "crash", "crash 95% CI", "goal", "t_goal_s", "te_rms_m", "clr_p5_m");
+  std::printf("%-24s %-10s %6s %8s %17s %7s %8s %9s %9s\n", "variant", "level", "trials", "crash",
+              "crash 95% CI", "goal", "t_goal_s", "te_rms_m", "clr_p5_m");
   const auto num = [](const nlohmann::json& j) {
     return j.is_number() ? j.get<double>() : std::nan("");
   };
@@ -106,8 +105,8 @@ void PrintSummary(const std::string& dir) {
                 c["variant"].get<std::string>().c_str(), c["level"].get<std::string>().c_str(),
                 c["trials"].get<long long>(), num(c["crash_rate"]),
                 c["crash_rate_ci95"][0].get<double>(), c["crash_rate_ci95"][1].get<double>(),
-                num(c["goal_rate"]), num(c["time_to_goal_mean_s"]),
-                num(c["tracking_rms_mean_m"]), num(c["min_clearance_m"]["p5"]));
+                num(c["goal_rate"]), num(c["time_to_goal_mean_s"]), num(c["tracking_rms_mean_m"]),
+                num(c["min_clearance_m"]["p5"]));
   }
 }
 
@@ -121,8 +120,9 @@ void RegisterMonteCarloCommand(CLI::App& app) {
       "trials.jsonl, sweep.json, summary.json/.csv, funnels.csv and plots to --out");
   cmd->add_option("--config", opts->config,
                   "Sweep YAML (default: config/montecarlo_corridor.yaml of the source tree)");
-  cmd->add_option("--trials", opts->trials, "Trials per (variant, level) cell, overrides the "
-                                            "sweep's `trials`");
+  cmd->add_option("--trials", opts->trials,
+                  "Trials per (variant, level) cell, overrides the "
+                  "sweep's `trials`");
   cmd->add_option("--jobs,-j", opts->jobs, "Worker threads (default 0: all cores)")
       ->capture_default_str();
   cmd->add_option("--out", opts->out, "Output directory (created)")->capture_default_str();
@@ -164,11 +164,12 @@ void RegisterMonteCarloCommand(CLI::App& app) {
     mc.progress = !opts->quiet;
     mc.max_new_trials = opts->stop_after;
     const sim::MonteCarloStats st = sim::RunMonteCarlo(sweep, path, mc);
-    std::printf("montecarlo: shard %d/%d: %lld trials, %lld already recorded, %lld flown in %.1f s "
-                "(%lld crashes, %lld errors) -> %s\n",
-                k, n, static_cast<long long>(st.total), static_cast<long long>(st.skipped),
-                static_cast<long long>(st.ran), st.wall_s, static_cast<long long>(st.crashes),
-                static_cast<long long>(st.errors), opts->out.c_str());
+    std::printf(
+        "montecarlo: shard %d/%d: %lld trials, %lld already recorded, %lld flown in %.1f s "
+        "(%lld crashes, %lld errors) -> %s\n",
+        k, n, static_cast<long long>(st.total), static_cast<long long>(st.skipped),
+        static_cast<long long>(st.ran), st.wall_s, static_cast<long long>(st.crashes),
+        static_cast<long long>(st.errors), opts->out.c_str());
     PrintSummary(opts->out);
     if (!opts->no_plot) sim::PlotMonteCarlo(opts->out);
     if (opts->videos > 0 || opts->crash_videos) {
@@ -182,8 +183,9 @@ void RegisterMergeCommand(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   auto no_plot = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand(
-      "merge", "Combine montecarlo batch directories (e.g. shards) into one; refuses mismatched "
-               "sweeps and duplicate trials");
+      "merge",
+      "Combine montecarlo batch directories (e.g. shards) into one; refuses mismatched "
+      "sweeps and duplicate trials");
   cmd->add_option("dirs", *dirs, "Batch directories to merge")->required();
   cmd->add_option("--out", *out, "Output directory (created; must not hold a batch)")->required();
   cmd->add_flag("--no-plot", *no_plot, "Do not run tools/plot_montecarlo.py at the end");
@@ -193,9 +195,11 @@ void RegisterMergeCommand(CLI::App& app) {
     std::printf("merge: %lld trials from %zu directories -> %s\n", static_cast<long long>(n),
                 dirs->size(), out->c_str());
     if (missing > 0) {
-      std::fprintf(stderr, "quadloop: warning: merge: %lld trials of the sweep are missing (not "
+      std::fprintf(stderr,
+                   "quadloop: warning: merge: %lld trials of the sweep are missing (not "
                    "all shards given, or some unfinished); `quadloop montecarlo --resume --out %s` "
-                   "flies them\n", static_cast<long long>(missing), out->c_str());
+                   "flies them\n",
+                   static_cast<long long>(missing), out->c_str());
     }
     PrintSummary(*out);
     if (!*no_plot) sim::PlotMonteCarlo(*out);
@@ -205,8 +209,9 @@ void RegisterMergeCommand(CLI::App& app) {
 void RegisterPlotCommand(CLI::App& app) {
   auto dir = std::make_shared<std::string>();
   CLI::App* cmd = app.add_subcommand(
-      "plot", "Plot a montecarlo batch directory: montecarlo_paths.png, montecarlo_funnels.png, "
-              "montecarlo_crash_rate.png");
+      "plot",
+      "Plot a montecarlo batch directory: montecarlo_paths.png, montecarlo_funnels.png, "
+      "montecarlo_crash_rate.png");
   cmd->add_option("dir", *dir, "Batch directory (with sweep.json, trials.jsonl)")->required();
   cmd->callback([dir] {
     if (!fs::is_regular_file(*dir + "/sweep.json")) {
@@ -222,19 +227,19 @@ void RegisterBenchMonteCarloCommand(CLI::App& bench) {
   auto trials = std::make_shared<int>(2);
   auto config = std::make_shared<std::string>();
   CLI::App* cmd = bench.add_subcommand(
-      "montecarlo", "Throughput of the Monte Carlo worker pool: the same small batch with 1 and "
-                    "2 jobs; prints JSON with trials/s and the ratio");
+      "montecarlo",
+      "Throughput of the Monte Carlo worker pool: the same small batch with 1 and "
+      "2 jobs; prints JSON with trials/s and the ratio");
   cmd->add_option("--trials", *trials, "Trials per cell of the batch")->capture_default_str();
   cmd->add_option("--config", *config,
                   "Sweep YAML (default: config/montecarlo_ci.yaml of the source tree)");
   cmd->callback([trials, config] {
-    const std::string path = config->empty()
-                                 ? std::string(QUADLOOP_SOURCE_DIR) + "/config/montecarlo_ci.yaml"
-                                 : *config;
+    const std::string path =
+        config->empty() ? std::string(QUADLOOP_SOURCE_DIR) + "/config/montecarlo_ci.yaml" : *config;
     if (*trials < 1) throw sim::UserError("--trials " + std::to_string(*trials) + ": allowed >= 1");
     const sim::SweepConfig sweep = LoadSweepWithTrials(path, *trials);
-    const fs::path base = fs::temp_directory_path() /
-                          ("quadloop_bench_montecarlo_" + std::to_string(::getpid()));
+    const fs::path base =
+        fs::temp_directory_path() / ("quadloop_bench_montecarlo_" + std::to_string(::getpid()));
     fs::remove_all(base);
     nlohmann::ordered_json out;
     out["benchmark"] = "montecarlo";

@@ -5,10 +5,9 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "planner/map_file.h"
 #include "planner/planner.h"
@@ -37,8 +36,8 @@ void WriteTrajectoryCsv(const std::string& path, const planner::Trajectory& traj
   for (int i = 0; i <= n + 1; ++i) {
     const double t = std::min(i * step, traj.duration());
     const planner::TrajectorySample s = traj.Sample(t);
-    f << t << ',' << s.p.x() << ',' << s.p.y() << ',' << s.p.z() << ',' << s.v.x() << ','
-      << s.v.y() << ',' << s.v.z() << ',' << s.a.x() << ',' << s.a.y() << ',' << s.a.z() << '\n';
+    f << t << ',' << s.p.x() << ',' << s.p.y() << ',' << s.p.z() << ',' << s.v.x() << ',' << s.v.y()
+      << ',' << s.v.z() << ',' << s.a.x() << ',' << s.a.y() << ',' << s.a.z() << '\n';
     if (t >= traj.duration()) break;
   }
   if (!f) throw sim::UserError("--out: " + path + ": write failed");
@@ -65,8 +64,8 @@ void RunPlan(const PlanOptions& o) {
     ms.push_back(result.planning_ms);
   }
   std::sort(ms.begin(), ms.end());
-  const double median = ms.size() % 2 ? ms[ms.size() / 2]
-                                      : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
+  const double median =
+      ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
   nlohmann::ordered_json j;
   j["status"] = planner::ToString(result.status);
   j["variant"] = pc.variant;
@@ -88,8 +87,9 @@ void RunPlan(const PlanOptions& o) {
 void RegisterPlanCommand(CLI::App& app) {
   auto o = std::make_shared<PlanOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "plan", "Plan on a map file (start/goal from the file unless mission.start/goal are set) "
-              "and print the result as one JSON object");
+      "plan",
+      "Plan on a map file (start/goal from the file unless mission.start/goal are set) "
+      "and print the result as one JSON object");
   cmd->add_option("--map", o->map,
                   "Occupancy map file (benchmark format, worlds/maps/README.md; default: the "
                   "shipped corridor.yaml)");

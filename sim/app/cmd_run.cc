@@ -3,15 +3,14 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-
 #include <nlohmann/json.hpp>
 
 #include "sim/app/commands.h"
 #include "sim/app/common_options.h"
 #include "sim/loop/closed_loop.h"
-#include "sim/scenario/config.h"
 #include "sim/loop/flight_io.h"
 #include "sim/render/flight_video.h"
+#include "sim/scenario/config.h"
 
 namespace quadloop::app {
 
@@ -27,9 +26,10 @@ struct RunOptions {
 void RegisterRunCommand(CLI::App& app) {
   auto opts = std::make_shared<RunOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "run", "Fly one scenario in closed loop (default: the corridor); write scenario.yaml (the "
-             "effective scenario: --config it to fly again), summary.json, log.csv, plans.csv, "
-             "timing.csv to --out");
+      "run",
+      "Fly one scenario in closed loop (default: the corridor); write scenario.yaml (the "
+      "effective scenario: --config it to fly again), summary.json, log.csv, plans.csv, "
+      "timing.csv to --out");
   AddScenarioOptions(cmd, &opts->scenario);
   cmd->add_option("--out", opts->out, "Output directory (created)")->capture_default_str();
   cmd->add_option("--video", opts->video,
@@ -40,8 +40,7 @@ void RegisterRunCommand(CLI::App& app) {
     std::error_code ec;
     std::filesystem::create_directories(opts->out, ec);
     if (ec || !std::filesystem::is_directory(opts->out)) {
-      throw sim::UserError("--out " + opts->out + ": cannot create the directory: " +
-                           ec.message());
+      throw sim::UserError("--out " + opts->out + ": cannot create the directory: " + ec.message());
     }
     sim::ClosedLoop loop(config);
     // The effective scenario (world's start and goal, paths, seed), before the flight: a killed
@@ -50,7 +49,8 @@ void RegisterRunCommand(CLI::App& app) {
     sim::WriteFileAtomic(
         opts->out + "/scenario.yaml",
         sim::ScenarioToYaml(flown, "Effective scenario of the flight in this directory (from " +
-                                       config.source + ", every key resolved).\n"
+                                       config.source +
+                                       ", every key resolved).\n"
                                        "Fly it again: quadloop run --config scenario.yaml"));
     std::unique_ptr<sim::FlightVideo> video;
     if (!opts->video.empty() || !opts->frames.empty()) {

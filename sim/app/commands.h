@@ -9,17 +9,17 @@ namespace quadloop::app {
 /// non-zero exit status without an error message throws CLI::RuntimeError(status).
 void RegisterCommands(CLI::App& app);
 
-void RegisterRunCommand(CLI::App& app);           // quadloop run
-void RegisterCheckCommand(CLI::App& app);         // quadloop check
-void RegisterConfigCommand(CLI::App& app);        // quadloop config --defaults
-void RegisterPlanCommand(CLI::App& app);          // quadloop plan
-void RegisterBenchLidarCommand(CLI::App& bench);  // quadloop bench lidar
-void RegisterBenchPlannerCommand(CLI::App& bench);  // quadloop bench planner
-void RegisterBenchSimCommand(CLI::App& bench);    // quadloop bench sim
-void RegisterBenchRenderCommand(CLI::App& bench);  // quadloop bench render
-void RegisterMonteCarloCommand(CLI::App& app);    // quadloop montecarlo
-void RegisterMergeCommand(CLI::App& app);         // quadloop merge
-void RegisterPlotCommand(CLI::App& app);          // quadloop plot
+void RegisterRunCommand(CLI::App& app);                // quadloop run
+void RegisterCheckCommand(CLI::App& app);              // quadloop check
+void RegisterConfigCommand(CLI::App& app);             // quadloop config --defaults
+void RegisterPlanCommand(CLI::App& app);               // quadloop plan
+void RegisterBenchLidarCommand(CLI::App& bench);       // quadloop bench lidar
+void RegisterBenchPlannerCommand(CLI::App& bench);     // quadloop bench planner
+void RegisterBenchSimCommand(CLI::App& bench);         // quadloop bench sim
+void RegisterBenchRenderCommand(CLI::App& bench);      // quadloop bench render
+void RegisterMonteCarloCommand(CLI::App& app);         // quadloop montecarlo
+void RegisterMergeCommand(CLI::App& app);              // quadloop merge
+void RegisterPlotCommand(CLI::App& app);               // quadloop plot
 void RegisterBenchMonteCarloCommand(CLI::App& bench);  // quadloop bench montecarlo
 
 }  // namespace quadloop::app

@@ -1,10 +1,9 @@
 #pragma once
 // Options shared by the subcommands that take a scenario: --config, --world, --seed, --set.
+#include <CLI/CLI.hpp>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "sim/scenario/scenario.h"
 

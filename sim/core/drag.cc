@@ -1,6 +1,5 @@
 #include "sim/core/drag.h"
 
-
 namespace quadloop::sim {
 Eigen::Vector3d DragForce_W(const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& v_air_rel_W,
                             const DragConfig& config) {

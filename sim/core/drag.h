@@ -22,7 +22,6 @@
 
 namespace quadloop::sim {
 
-
 /// Drag force on the CoM in world, N. R_WB: body-to-world rotation; v_air_rel_W: vehicle
 /// velocity minus air velocity, world, m/s.
 Eigen::Vector3d DragForce_W(const Eigen::Matrix3d& R_WB, const Eigen::Vector3d& v_air_rel_W,

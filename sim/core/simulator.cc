@@ -1,5 +1,7 @@
 #include "sim/core/simulator.h"
 
+#include <mujoco/mujoco.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -8,11 +10,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include <mujoco/mujoco.h>
-
-#include "sim/scenario/config.h"
 #include "sim/core/drag.h"
 #include "sim/core/seed.h"
+#include "sim/scenario/config.h"
 
 namespace quadloop::sim {
 namespace {
@@ -24,8 +24,9 @@ bool ReadNumeric(const mjModel* m, const char* name, int n, double* out, const s
   const int id = mj_name2id(m, mjOBJ_NUMERIC, name);
   if (id < 0) return false;
   if (m->numeric_size[id] != n) {
-    throw WorldError(file + ": custom numeric " + name + ": " + std::to_string(m->numeric_size[id]) +
-                     " values: allowed exactly " + std::to_string(n));
+    throw WorldError(file + ": custom numeric " + name + ": " +
+                     std::to_string(m->numeric_size[id]) + " values: allowed exactly " +
+                     std::to_string(n));
   }
   for (int i = 0; i < n; ++i) out[i] = m->numeric_data[m->numeric_adr[id] + i];
   return true;
@@ -110,10 +111,17 @@ std::string XmlAttribute(const std::string& value) {
   std::string out;
   for (const char c : value) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -121,9 +129,8 @@ std::string XmlAttribute(const std::string& value) {
 
 // The world and the vehicle composed by a wrapper MJCF in a private VFS that includes both.
 ModelPtr LoadComposed(const std::string& world_path, const std::string& model_path) {
-  const std::string xml = "<mujoco model=\"quadloop\"><include file=\"" +
-                          XmlAttribute(world_path) + "\"/><include file=\"" +
-                          XmlAttribute(model_path) + "\"/></mujoco>";
+  const std::string xml = "<mujoco model=\"quadloop\"><include file=\"" + XmlAttribute(world_path) +
+                          "\"/><include file=\"" + XmlAttribute(model_path) + "\"/></mujoco>";
   const VfsPtr vfs = MakeVfs();
   const char* kWrapper = "quadloop_scenario.xml";
   if (mj_makeEmptyFileVFS(vfs.get(), kWrapper, static_cast<int>(xml.size())) != 0) {
@@ -161,10 +168,10 @@ std::string JointText(const mjModel* m, int j) {
 std::string ExtraActuatorText(const mjModel* m) {
   for (int a = 0; a < m->nu; ++a) {
     const char* name = mj_id2name(m, mjOBJ_ACTUATOR, a);
-    const bool rotor = name && std::find_if(std::begin(kRotorNames), std::end(kRotorNames),
-                                            [&](const char* r) {
-                                              return std::strcmp(r, name) == 0;
-                                            }) != std::end(kRotorNames);
+    const bool rotor =
+        name && std::find_if(std::begin(kRotorNames), std::end(kRotorNames), [&](const char* r) {
+                  return std::strcmp(r, name) == 0;
+                }) != std::end(kRotorNames);
     if (!rotor) {
       return " (first not a rotor: " +
              (name ? "'" + std::string(name) + "'" : "#" + std::to_string(a)) + ")";
@@ -198,13 +205,20 @@ std::string Vec(const Eigen::Vector3d& v) {
 
 const char* ToString(Outcome outcome) {
   switch (outcome) {
-    case Outcome::kRunning: return "running";
-    case Outcome::kGoal: return "goal";
-    case Outcome::kCrash: return "crash";
-    case Outcome::kFlyAway: return "fly_away";
-    case Outcome::kDiverged: return "diverged";
-    case Outcome::kTimeout: return "timeout";
-    case Outcome::kStuck: return "stuck";
+    case Outcome::kRunning:
+      return "running";
+    case Outcome::kGoal:
+      return "goal";
+    case Outcome::kCrash:
+      return "crash";
+    case Outcome::kFlyAway:
+      return "fly_away";
+    case Outcome::kDiverged:
+      return "diverged";
+    case Outcome::kTimeout:
+      return "timeout";
+    case Outcome::kStuck:
+      return "stuck";
   }
   return "unknown";
 }
@@ -225,8 +239,9 @@ Simulator::Simulator(const ScenarioConfig& config) : config_(config) {
   // Mass, inertia and rotor layout come from the model, not the config (one source of truth).
   ExtractVehicleParams(model_path);
   // Start at the mission start at rest, rotors at hover; Reset also makes the wind.
-  Reset(start_, config.IsGiven("mission.start_velocity") ? config.mission.start_velocity
-                                                         : Eigen::Vector3d::Zero(),
+  Reset(start_,
+        config.IsGiven("mission.start_velocity") ? config.mission.start_velocity
+                                                 : Eigen::Vector3d::Zero(),
         config.mission.start_yaw, true);
 }
 
@@ -254,8 +269,8 @@ void Simulator::FindVehicle(const std::string& model_path, const std::string& wo
   }
   if (model_->nu != 4) {
     throw WorldError("world " + world_path + " with model " + model_path + ": " +
-                     std::to_string(model_->nu) + " actuators" +
-                     ExtraActuatorText(model_.get()) + ": allowed exactly the 4 rotors");
+                     std::to_string(model_->nu) + " actuators" + ExtraActuatorText(model_.get()) +
+                     ": allowed exactly the 4 rotors");
   }
   CheckCustomNumericNames(model_.get(), world_path);
   qpos_adr_ = model_->jnt_qposadr[root_joint];
@@ -459,8 +474,8 @@ void Simulator::Step() {
   const WindSample wind = wind_->Step(data_->time, dt, s.p_W, s.v_W);
   air_W_ = wind.v_air_W;
   const Eigen::Matrix3d R_WB = s.q_WB.toRotationMatrix();
-  applied_force_W_ = DragForce_W(R_WB, s.v_W - air_W_, config_.vehicle) + wind.force_W +
-                     extra_force_W_;
+  applied_force_W_ =
+      DragForce_W(R_WB, s.v_W - air_W_, config_.vehicle) + wind.force_W + extra_force_W_;
   mjtNum* xfrc = data_->xfrc_applied + 6 * vehicle_body_;
   for (int i = 0; i < 3; ++i) {
     xfrc[i] = applied_force_W_[i];
@@ -501,8 +516,8 @@ void Simulator::CheckOutcome() {
     if (v1 != v2) {
       const int other = v1 ? c.geom2 : c.geom1;
       const char* name = mj_id2name(model_.get(), mjOBJ_GEOM, other);
-      Latch(Outcome::kCrash, std::string("contact with geom ") +
-                                 (name ? name : std::to_string(other).c_str()));
+      Latch(Outcome::kCrash,
+            std::string("contact with geom ") + (name ? name : std::to_string(other).c_str()));
       return;
     }
   }

@@ -10,12 +10,11 @@
 //   4. mj_step
 //   5. outcome checks: contact vehicle-world = crash, outside the world's box = fly-away,
 //      NaN/Inf state or a MuJoCo warning = diverged, time >= mission.max_time = timeout.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <array>
 #include <memory>
 #include <string>
-
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 
 #include "controller/types.h"
 #include "sim/core/mujoco_ptr.h"
@@ -30,8 +29,8 @@ const char* ToString(Outcome outcome);
 
 /// What a world file says about itself (custom numerics quadloop_start/goal/bounds).
 struct WorldInfo {
-  Eigen::Vector3d start{0.0, 0.0, 1.5};                    // default mission start, m
-  Eigen::Vector3d goal{10.0, 0.0, 1.5};                    // default mission goal, m
+  Eigen::Vector3d start{0.0, 0.0, 1.5};                          // default mission start, m
+  Eigen::Vector3d goal{10.0, 0.0, 1.5};                          // default mission goal, m
   Eigen::Vector3d bounds_min{Eigen::Vector3d::Constant(-50.0)};  // fly-away box, m
   Eigen::Vector3d bounds_max{Eigen::Vector3d::Constant(50.0)};
 };

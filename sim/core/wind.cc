@@ -1,7 +1,5 @@
 #include "sim/core/wind.h"
 
-#include "config/check.h"
-
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -10,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <utility>
+
+#include "config/check.h"
 
 namespace quadloop::sim {
 namespace {

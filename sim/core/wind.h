@@ -53,8 +53,6 @@ namespace quadloop::sim {
 constexpr double kFootToMeter = 0.3048;
 constexpr double kKnotToMps = 1852.0 / 3600.0;
 
-
-
 /// W20 of a preset name in m/s (light 15 kt, moderate 30 kt, severe 45 kt); throws
 /// std::invalid_argument for another name.
 double PresetW20Mps(const std::string& preset);

@@ -1,5 +1,7 @@
 #include "sim/core/world_geometry.h"
 
+#include <mujoco/mujoco.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -7,10 +9,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include <mujoco/mujoco.h>
-
-#include "sim/scenario/errors.h"
 #include "sim/core/simulator.h"
+#include "sim/scenario/errors.h"
 
 namespace quadloop::sim {
 namespace {
@@ -527,8 +527,8 @@ void WorldGeometry::BuildPruningGrid() {
   }
   grid_origin_W_ = bounds_min_W_;
   const double half_diagonal = 0.5 * std::sqrt(3.0) * grid_cell_m_;
-  const std::int64_t num_cells = static_cast<std::int64_t>(grid_size_.x()) * grid_size_.y() *
-                                 grid_size_.z();
+  const std::int64_t num_cells =
+      static_cast<std::int64_t>(grid_size_.x()) * grid_size_.y() * grid_size_.z();
   offsets_.reserve(static_cast<std::size_t>(num_cells) + 1);
   offsets_.push_back(0);
   std::vector<std::pair<double, int>> cell_candidates;
@@ -571,8 +571,7 @@ planner::OccupancyGrid WorldGeometry::Rasterize2D(double altitude_m, double reso
   return Rasterize(2, altitude_m, resolution_m, bounds_min_W_, bounds_max_W_);
 }
 
-planner::OccupancyGrid WorldGeometry::Rasterize3D(double resolution_m,
-                                                  const Eigen::Vector3d& min_W,
+planner::OccupancyGrid WorldGeometry::Rasterize3D(double resolution_m, const Eigen::Vector3d& min_W,
                                                   const Eigen::Vector3d& max_W) const {
   return Rasterize(3, 0.0, resolution_m, min_W, max_W);
 }

@@ -23,11 +23,10 @@
 // lower bounds is used. Both give the same value as brute force (tested).
 //
 // Thread safety: all const members are safe to call concurrently (no mutable state).
+#include <Eigen/Core>
 #include <functional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "planner/occupancy_grid.h"
 
@@ -59,12 +58,12 @@ class WorldGeometry {
 
   /// One cached static geom, world frame.
   struct Geom {
-    int id = -1;                                          // MuJoCo geom id
-    std::string name;                                     // geom name ("geom<id>" if unnamed)
-    Shape shape = Shape::kBox;                            // shape the distance is computed for
-    bool bounding_box_only = false;                       // mesh/hfield replaced by its box
-    Eigen::Vector3d p_W{Eigen::Vector3d::Zero()};         // centre of the shape, world, m
-    Eigen::Matrix3d R_WG{Eigen::Matrix3d::Identity()};    // shape-to-world rotation
+    int id = -1;                                        // MuJoCo geom id
+    std::string name;                                   // geom name ("geom<id>" if unnamed)
+    Shape shape = Shape::kBox;                          // shape the distance is computed for
+    bool bounding_box_only = false;                     // mesh/hfield replaced by its box
+    Eigen::Vector3d p_W{Eigen::Vector3d::Zero()};       // centre of the shape, world, m
+    Eigen::Matrix3d R_WG{Eigen::Matrix3d::Identity()};  // shape-to-world rotation
     // m: sphere (r, 0, 0); capsule, cylinder (r, half length along local z, 0); box half
     // extents; ellipsoid radii sorted descending (R_WG's columns permuted alike); plane zeros.
     Eigen::Vector3d size{Eigen::Vector3d::Zero()};

@@ -1,20 +1,20 @@
 #include "sim/loop/closed_loop.h"
 
+#include <mujoco/mujoco.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <deque>
 #include <limits>
 
-#include <mujoco/mujoco.h>
-
 #include "controller/funnel.h"
 #include "planner/planning_map.h"
-#include "sim/scenario/config.h"
-#include "sim/sensors/lidar.h"
-#include "sim/scenario/errors.h"
 #include "sim/core/seed.h"
 #include "sim/core/world_geometry.h"
+#include "sim/scenario/config.h"
+#include "sim/scenario/errors.h"
+#include "sim/sensors/lidar.h"
 
 namespace quadloop::sim {
 namespace {
@@ -43,8 +43,8 @@ void RecordResolved(const Simulator& sim, ScenarioConfig* config) {
   if (!config->IsGiven("mission.start_velocity")) {
     config->mission.start_velocity = Eigen::Vector3d::Zero();
   }
-  config->given.insert({"model", "world", "mission.start", "mission.goal",
-                        "mission.start_velocity"});
+  config->given.insert(
+      {"model", "world", "mission.start", "mission.goal", "mission.start_velocity"});
 }
 
 // The controller of the `controller` config section (one kind so far: the tracking cascade).
@@ -89,7 +89,8 @@ ClosedLoop::ClosedLoop(const ScenarioConfig& config, LoopParts parts)
   geometry_ = std::make_unique<WorldGeometry>(*sim_);
   a_brake_ = config_.planner.a_max;
 
-  // Funnel bound: drag on |wind| + vehicle speed, through the PD error dynamics (controller/funnel.h).
+  // Funnel bound: drag on |wind| + vehicle speed, through the PD error dynamics
+  // (controller/funnel.h).
   controller::WindDisturbance w;
   w.k_lin = Eigen::Vector3d(config_.vehicle.rotor_drag_xy, config_.vehicle.rotor_drag_xy,
                             config_.vehicle.rotor_drag_z);
@@ -97,7 +98,8 @@ ClosedLoop::ClosedLoop(const ScenarioConfig& config, LoopParts parts)
   w.air_speed_bound_mps = MaxAirSpeedBound(config_.wind, z) + config_.planner.v_max;
   w.mass_kg = sim_->vehicle().mass_kg;
   controller::LagMargin lag;
-  lag.lag_s = controller::EffectiveLag(config_.controller.k_R, config_.controller.k_w, kRotorTauDown);
+  lag.lag_s =
+      controller::EffectiveLag(config_.controller.k_R, config_.controller.k_w, kRotorTauDown);
   const Eigen::Vector3d w_max =
       controller::DisturbanceBound(w, config_.controller.kp, config_.controller.kd, lag);
   funnel_bound_ = controller::FunnelBound(config_.controller.kp, config_.controller.kd, w_max);
@@ -157,8 +159,8 @@ Eigen::Vector3d ClosedLoop::PlannerTarget(const planner::PlanningMap& map,
   const planner::OccupancyGrid& g = map.raw;
   const double margin = config_.loop.goal_edge_margin_m;
   const Eigen::Vector3d lo = g.origin() + Eigen::Vector3d::Constant(margin);
-  Eigen::Vector3d hi = g.origin() + g.resolution() * g.size().cast<double>() -
-                       Eigen::Vector3d::Constant(margin);
+  Eigen::Vector3d hi =
+      g.origin() + g.resolution() * g.size().cast<double>() - Eigen::Vector3d::Constant(margin);
   const int dims = g.dim();
   auto inside = [&](const Eigen::Vector3d& p) {
     for (int a = 0; a < dims; ++a) {
@@ -541,8 +543,7 @@ FlightSummary ClosedLoop::Finish(RunState* run) const {
   summary.sim_time_s = sim_->time();
   summary.timing.wall_time_s =
       std::chrono::duration<double>(Clock::now() - run->wall_begin).count();
-  summary.timing.real_time_factor =
-      summary.sim_time_s / std::max(1e-9, summary.timing.wall_time_s);
+  summary.timing.real_time_factor = summary.sim_time_s / std::max(1e-9, summary.timing.wall_time_s);
   summary.tracking_error_rms_m = std::sqrt(run->err_sq / std::max(1L, run->control_steps));
   summary.funnel_bound_m = funnel_bound_.norm();
   if (summary.replans > 0) summary.timing.planning_ms_mean /= summary.replans;

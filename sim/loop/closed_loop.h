@@ -18,21 +18,20 @@
 // t_c + latency (fixed, deterministic) or t_c + measured wall time (option); a plan not ready by
 // t_s is dropped. A failed plan keeps the current trajectory while it is collision-free in the
 // latest map, else switches to a braking trajectory to rest.
+#include <Eigen/Core>
 #include <cstdint>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "controller/state_noise.h"
 #include "controller/tracking_controller.h"
 #include "planner/local_map.h"
 #include "planner/planner.h"
 #include "planner/planning_map.h"
-#include "sim/scenario/scenario.h"
 #include "sim/core/simulator.h"
+#include "sim/scenario/scenario.h"
 
 namespace quadloop::sim {
 
@@ -42,14 +41,14 @@ class WorldGeometry;
 
 /// One re-planning cycle, a row of plans.csv.
 struct PlanRecord {
-  double time = 0.0;              // s, cycle start t_c
-  std::string status;             // planner::ToString, or "dropped_late"
-  double planning_ms = 0.0;       // wall time of Plan() (measured: timing.csv, not plans.csv)
+  double time = 0.0;         // s, cycle start t_c
+  std::string status;        // planner::ToString, or "dropped_late"
+  double planning_ms = 0.0;  // wall time of Plan() (measured: timing.csv, not plans.csv)
   std::int64_t expanded = 0;
   double cost = 0.0;
   double collision_cost = 0.0;
-  double min_clearance_m = 0.0;   // of the plan, on the planner's map
-  std::string action;             // "replace" | "keep" | "brake" | "hold"
+  double min_clearance_m = 0.0;                     // of the plan, on the planner's map
+  std::string action;                               // "replace" | "keep" | "brake" | "hold"
   Eigen::Vector3d target{Eigen::Vector3d::Zero()};  // goal given to the planner
 };
 
@@ -58,9 +57,9 @@ struct LogRow {
   double t = 0.0;
   controller::VehicleState state;
   controller::Reference ref;
-  double tracking_error_m = 0.0;       // |p - p_ref|
-  double clearance_m = 0.0;            // vehicle centre to the nearest obstacle surface
-  double ref_clearance_m = 0.0;        // reference position to the nearest obstacle surface
+  double tracking_error_m = 0.0;  // |p - p_ref|
+  double clearance_m = 0.0;       // vehicle centre to the nearest obstacle surface
+  double ref_clearance_m = 0.0;   // reference position to the nearest obstacle surface
   Eigen::Vector3d air_W{Eigen::Vector3d::Zero()};
   Eigen::Vector4d thrust_N{Eigen::Vector4d::Zero()};
 };
@@ -71,10 +70,10 @@ struct LogRow {
 /// loop.charge_measured_latency.
 struct FlightTiming {
   double wall_time_s = 0.0;
-  double real_time_factor = 0.0;       // sim time / wall time
-  double planning_ms_mean = 0.0;       // wall time of Planner::Plan, mean over re-plans
+  double real_time_factor = 0.0;  // sim time / wall time
+  double planning_ms_mean = 0.0;  // wall time of Planner::Plan, mean over re-plans
   double planning_ms_max = 0.0;
-  int deadline_overruns = 0;           // re-plans whose wall time exceeded the charged latency
+  int deadline_overruns = 0;  // re-plans whose wall time exceeded the charged latency
 };
 
 /// The summary of one flight (summary.json, and one line of a Monte Carlo batch).
@@ -83,11 +82,11 @@ struct FlightSummary {
   std::string outcome_detail;
   double sim_time_s = 0.0;
   double path_length_m = 0.0;
-  double min_clearance_m = 0.0;        // vehicle centre to obstacles, min over the flight
-  double min_ref_clearance_m = 0.0;    // reference to obstacles, min over the flight
+  double min_clearance_m = 0.0;      // vehicle centre to obstacles, min over the flight
+  double min_ref_clearance_m = 0.0;  // reference to obstacles, min over the flight
   double tracking_error_rms_m = 0.0;
   double tracking_error_max_m = 0.0;
-  double funnel_bound_m = 0.0;         // computed bound (norm of the per-axis bound)
+  double funnel_bound_m = 0.0;  // computed bound (norm of the per-axis bound)
   int replans = 0;
   int plan_failures = 0;
   int keeps = 0;                       // failures that kept the current trajectory
@@ -96,12 +95,12 @@ struct FlightSummary {
   double switch_jump_p_max_m = 0.0;    // largest reference position jump at a switch
   double switch_jump_v_max_mps = 0.0;  // largest reference velocity jump at a switch
   std::uint64_t seed = 0;
-  FlightTiming timing;                 // measured, not part of the flight
+  FlightTiming timing;  // measured, not part of the flight
 };
 
 /// Which parts run (for `quadloop bench sim`): the full loop by default.
 struct LoopParts {
-  bool control = true;    // false: rotors held at hover thrust
+  bool control = true;  // false: rotors held at hover thrust
   bool lidar = true;
   bool mapping = true;    // insert scans and re-plan
   bool clearance = true;  // clearances against the true geometry each controller step
@@ -193,8 +192,8 @@ class ClosedLoop {
   const Scheduled& Latest() const { return queue_.empty() ? active_ : queue_.back(); }
   bool CollisionFree(const Scheduled& s, double from_t, const planner::PlanningMap& map) const;
 
-  Scheduled active_;               // the trajectory flown now
-  std::vector<Scheduled> queue_;   // the next ones, by increasing t0
+  Scheduled active_;              // the trajectory flown now
+  std::vector<Scheduled> queue_;  // the next ones, by increasing t0
 
   controller::Reference ref_;
   std::vector<Eigen::Vector3d> flown_;

@@ -1,10 +1,9 @@
 #include "sim/loop/flight_io.h"
 
+#include <Eigen/Geometry>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-
-#include <Eigen/Geometry>
 
 #include "sim/scenario/config.h"
 #include "sim/scenario/errors.h"
@@ -96,8 +95,8 @@ std::string ScenarioToYaml(const ScenarioConfig& config, const std::string& comm
   size_t pos = 0;
   while (!comment.empty() && pos <= comment.size()) {
     const size_t nl = comment.find('\n', pos);
-    out += "# " + comment.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos) +
-           "\n";
+    out +=
+        "# " + comment.substr(pos, nl == std::string::npos ? std::string::npos : nl - pos) + "\n";
     if (nl == std::string::npos) break;
     pos = nl + 1;
   }

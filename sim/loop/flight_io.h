@@ -6,9 +6,8 @@
 // byte-identical files; what the machine measured (wall times) goes to timing.csv and to the
 // `timing` object of summary.json. Writers flush as they go, so a killed run keeps what it wrote.
 #include <cstdio>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "sim/loop/closed_loop.h"
 #include "sim/scenario/scenario.h"

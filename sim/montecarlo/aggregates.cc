@@ -6,7 +6,6 @@
 #include <cstdlib>
 #include <limits>
 #include <map>
-
 #include <nlohmann/json.hpp>
 
 #include "sim/loop/flight_io.h"
@@ -168,13 +167,15 @@ ojson SummaryJson(const nlohmann::json& sweep, size_t trials_recorded,
   summary["trials_recorded"] = trials_recorded;
   summary["total_trials"] = sweep["total_trials"];
   summary["definitions"] = {
-      {"crash_rate", "crashes / trials with a flight outcome (errors excluded); Wilson 95 % "
-                     "score interval, no continuity correction"},
+      {"crash_rate",
+       "crashes / trials with a flight outcome (errors excluded); Wilson 95 % "
+       "score interval, no continuity correction"},
       {"time_to_goal_mean_s", "mean sim time of the trials that reached the goal"},
       {"tracking_rms_mean_m", "mean over trials of each trial's tracking-error RMS"},
       {"tracking_max_p95_m", "95th percentile over trials of each trial's maximum tracking error"},
-      {"min_clearance", "distribution over trials of each trial's minimum clearance (vehicle "
-                        "centre to obstacle surface); quantiles by linear interpolation (type 7)"}};
+      {"min_clearance",
+       "distribution over trials of each trial's minimum clearance (vehicle "
+       "centre to obstacle surface); quantiles by linear interpolation (type 7)"}};
   ojson jcells = ojson::array();
   for (size_t i = 0; i < cells.size(); ++i) jcells.push_back(CellJson(cells[i], rates[i]));
   summary["cells"] = std::move(jcells);
@@ -194,14 +195,13 @@ std::string SummaryCsv(const std::vector<CellTrials>& cells, const std::vector<C
     for (const auto& [k, v] : c.outcomes) {
       outcomes += (outcomes.empty() ? "" : " ") + k + "=" + std::to_string(v);
     }
-    csv += c.variant + "," + c.level + "," + std::to_string(c.n) + "," +
-           std::to_string(c.errors) + "," + std::to_string(c.crashes) + "," + Fmt(r.crash_rate) +
-           "," + Fmt(r.crash_ci.first) + "," + Fmt(r.crash_ci.second) + "," +
-           std::to_string(c.goals) + "," + Fmt(r.goal_rate) + "," + Fmt(r.goal_ci.first) + "," +
-           Fmt(r.goal_ci.second) + "," + Fmt(r.time_to_goal_mean) + "," + Fmt(r.rms_mean) + "," +
-           Fmt(r.max_p95) + "," + Fmt(r.clear_min) + "," + Fmt(r.clear_p5) + "," +
-           Fmt(r.clear_p50) + "," + Fmt(r.clear_p95) + "," + Fmt(r.funnel_bound) + "," +
-           outcomes + "\n";
+    csv += c.variant + "," + c.level + "," + std::to_string(c.n) + "," + std::to_string(c.errors) +
+           "," + std::to_string(c.crashes) + "," + Fmt(r.crash_rate) + "," + Fmt(r.crash_ci.first) +
+           "," + Fmt(r.crash_ci.second) + "," + std::to_string(c.goals) + "," + Fmt(r.goal_rate) +
+           "," + Fmt(r.goal_ci.first) + "," + Fmt(r.goal_ci.second) + "," +
+           Fmt(r.time_to_goal_mean) + "," + Fmt(r.rms_mean) + "," + Fmt(r.max_p95) + "," +
+           Fmt(r.clear_min) + "," + Fmt(r.clear_p5) + "," + Fmt(r.clear_p50) + "," +
+           Fmt(r.clear_p95) + "," + Fmt(r.funnel_bound) + "," + outcomes + "\n";
   }
   return csv;
 }
@@ -253,9 +253,9 @@ std::pair<double, double> WilsonInterval(std::int64_t successes, std::int64_t n,
 }
 
 double Quantile(std::vector<double> values, double q) {
-  values.erase(std::remove_if(values.begin(), values.end(),
-                              [](double v) { return !std::isfinite(v); }),
-               values.end());
+  values.erase(
+      std::remove_if(values.begin(), values.end(), [](double v) { return !std::isfinite(v); }),
+      values.end());
   if (values.empty()) return kNaN;
   std::sort(values.begin(), values.end());
   const double h = (static_cast<double>(values.size()) - 1.0) * std::clamp(q, 0.0, 1.0);
@@ -274,8 +274,10 @@ bool PlotMonteCarlo(const std::string& dir) {
   const std::string cmd = "/usr/bin/python3 " + quote(script) + " " + quote(dir);
   const int rc = std::system(cmd.c_str());
   if (rc != 0) {
-    std::fprintf(stderr, "quadloop: warning: plotting failed (%s, status %d); the results in %s "
-                 "are complete\n", cmd.c_str(), rc, dir.c_str());
+    std::fprintf(stderr,
+                 "quadloop: warning: plotting failed (%s, status %d); the results in %s "
+                 "are complete\n",
+                 cmd.c_str(), rc, dir.c_str());
     return false;
   }
   return true;

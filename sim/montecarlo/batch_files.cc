@@ -81,7 +81,8 @@ void StartBatch(const std::string& dir, const ojson& record, bool resume) {
     throw UserError(trials_path + ": exists without sweep.json: cannot resume it");
   }
   if (!resume && has_trials) {
-    throw UserError("--out " + dir + ": holds a batch already (trials.jsonl): allowed --resume "
+    throw UserError("--out " + dir +
+                    ": holds a batch already (trials.jsonl): allowed --resume "
                     "to continue it, or another --out");
   }
   std::ofstream(trials_path, std::ios::trunc);  // empty
@@ -222,8 +223,7 @@ void CreateOutDir(const std::string& dir) {
 }
 
 RecordedTrials PrepareBatchDir(const std::string& dir, const SweepConfig& sweep,
-                               const ojson& record, bool resume, int shard_index,
-                               int shard_count) {
+                               const ojson& record, bool resume, int shard_index, int shard_count) {
   CreateOutDir(dir);
   if (resume && fs::exists(dir + "/sweep.json")) {
     CheckSameBatch(dir, record);
@@ -244,11 +244,14 @@ void WriteCellRecords(const std::string& dir, const SweepConfig& sweep,
     if (ec) throw UserError(path + ": cannot create its directory: " + ec.message());
     ScenarioConfig record = c.config;
     record.seed = DeriveSeed(sweep.seed, 0);
-    WriteFileAtomic(path, ScenarioToYaml(
-        record, "Effective scenario of Monte Carlo cell variant " + c.variant_name + " x level " +
-                    c.level_name + " (every key resolved), with the seed of trial 0.\n"
-                    "Trial k: quadloop run --config " + path + " --seed <seed of its "
-                    "trials.jsonl line>"));
+    WriteFileAtomic(path,
+                    ScenarioToYaml(record, "Effective scenario of Monte Carlo cell variant " +
+                                               c.variant_name + " x level " + c.level_name +
+                                               " (every key resolved), with the seed of trial 0.\n"
+                                               "Trial k: quadloop run --config " +
+                                               path +
+                                               " --seed <seed of its "
+                                               "trials.jsonl line>"));
   }
 }
 
@@ -291,7 +294,8 @@ MergeInputs ReadMergeInputs(const std::vector<std::string>& dirs) {
 void CreateMergeDir(const std::string& out_dir) {
   CreateOutDir(out_dir);
   if (fs::exists(out_dir + "/trials.jsonl") && fs::file_size(out_dir + "/trials.jsonl") > 0) {
-    throw UserError("--out " + out_dir + ": holds a batch already (trials.jsonl): allowed a new "
+    throw UserError("--out " + out_dir +
+                    ": holds a batch already (trials.jsonl): allowed a new "
                     "directory");
   }
 }

@@ -4,11 +4,10 @@
 // and the checks that a directory may be resumed or that batch directories may be merged.
 #include <cstdint>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "sim/montecarlo/cells.h"
 #include "sim/scenario/sweep_config.h"
@@ -77,9 +76,9 @@ void WriteCellRecords(const std::string& dir, const SweepConfig& sweep,
 
 /// Batch directories read for a merge.
 struct MergeInputs {
-  nlohmann::json sweep;                            // sweep.json of the first
-  std::map<std::int64_t, nlohmann::json> trials;   // by index, from all
-  std::vector<std::string> shards;                 // the `shard` of each
+  nlohmann::json sweep;                           // sweep.json of the first
+  std::map<std::int64_t, nlohmann::json> trials;  // by index, from all
+  std::vector<std::string> shards;                // the `shard` of each
 };
 
 /// Refuses an empty `dirs` and an `out_dir` that is one of them.

@@ -40,8 +40,8 @@ SweepCell ResolveCell(const SweepConfig& sweep, const std::string& base, size_t 
   try {
     c.config = LoadScenario(base, CellSets(sweep, v, l, cli_sets));
   } catch (const ConfigError& e) {
-    throw ConfigError("sweep cell variant " + c.variant_name + " x level " + c.level_name +
-                      ": " + e.what());
+    throw ConfigError("sweep cell variant " + c.variant_name + " x level " + c.level_name + ": " +
+                      e.what());
   }
   c.config_hash = CellHash(c.config);
   // The record is the effective scenario; a world that does not load fails its trials.

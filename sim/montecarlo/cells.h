@@ -2,11 +2,10 @@
 // The cells of a sweep (variant x level, each with its resolved scenario), the fixed trial
 // enumeration over them and the shard syntax (the enumeration is documented in montecarlo.h).
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "sim/scenario/scenario.h"
 #include "sim/scenario/sweep_config.h"
@@ -29,9 +28,9 @@ struct SweepCell {
   int level = 0;
   std::string variant_name;
   std::string level_name;
-  ScenarioConfig config;     // effective scenario (ResolveScenario), or as composed if that failed
-  std::string config_hash;   // 16 hex digits, FNV-1a of the composed config JSON without seed
-                             // (before ResolveScenario, so batches of earlier versions resume)
+  ScenarioConfig config;      // effective scenario (ResolveScenario), or as composed if that failed
+  std::string config_hash;    // 16 hex digits, FNV-1a of the composed config JSON without seed
+                              // (before ResolveScenario, so batches of earlier versions resume)
   std::string resolve_error;  // why ResolveScenario failed (its trials record outcome "error")
 };
 
@@ -46,8 +45,8 @@ struct TrialId {
   std::int64_t index = 0;
   int variant = 0;
   int level = 0;
-  int trial = 0;             // k, 0..trials-1
-  std::uint64_t seed = 0;    // DeriveSeed(sweep.seed, k)
+  int trial = 0;           // k, 0..trials-1
+  std::uint64_t seed = 0;  // DeriveSeed(sweep.seed, k)
 };
 TrialId TrialOf(const SweepConfig& sweep, std::int64_t index);
 std::int64_t TotalTrials(const SweepConfig& sweep);

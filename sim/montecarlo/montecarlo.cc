@@ -61,8 +61,8 @@ MonteCarloStats RunMonteCarlo(const SweepConfig& sweep_in, const std::string& sw
 
   // Nothing is flown before the directory is known to be this batch's (or a new one).
   const std::string& dir = options.out_dir;
-  const RecordedTrials done = PrepareBatchDir(dir, sweep, record, options.resume,
-                                              options.shard_index, options.shard_count);
+  const RecordedTrials done =
+      PrepareBatchDir(dir, sweep, record, options.resume, options.shard_index, options.shard_count);
   WriteCellRecords(dir, sweep, cells);
 
   MonteCarloStats stats;

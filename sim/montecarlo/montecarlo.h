@@ -45,22 +45,22 @@ namespace quadloop::sim {
 
 struct MonteCarloOptions {
   std::string out_dir = "out/montecarlo";
-  int jobs = 0;                        // worker threads; 0: all cores
-  bool resume = false;                 // skip trials already in out_dir/trials.jsonl
-  int shard_index = 1;                 // K of K/N
-  int shard_count = 1;                 // N of K/N
-  std::vector<std::string> sets;       // --set scenario overrides for every trial
-  bool progress = true;                // progress bar on stderr
-  std::int64_t max_new_trials = -1;    // >= 0: start at most this many (tests: a simulated kill)
+  int jobs = 0;                      // worker threads; 0: all cores
+  bool resume = false;               // skip trials already in out_dir/trials.jsonl
+  int shard_index = 1;               // K of K/N
+  int shard_count = 1;               // N of K/N
+  std::vector<std::string> sets;     // --set scenario overrides for every trial
+  bool progress = true;              // progress bar on stderr
+  std::int64_t max_new_trials = -1;  // >= 0: start at most this many (tests: a simulated kill)
   const std::atomic<bool>* cancel = nullptr;  // set: no new trials start
 };
 
 struct MonteCarloStats {
-  std::int64_t total = 0;     // trials of this shard
-  std::int64_t skipped = 0;   // already recorded (resume)
-  std::int64_t ran = 0;       // flown in this call
-  std::int64_t crashes = 0;   // among `ran`
-  std::int64_t errors = 0;    // among `ran`
+  std::int64_t total = 0;    // trials of this shard
+  std::int64_t skipped = 0;  // already recorded (resume)
+  std::int64_t ran = 0;      // flown in this call
+  std::int64_t crashes = 0;  // among `ran`
+  std::int64_t errors = 0;   // among `ran`
   double wall_s = 0.0;
 };
 

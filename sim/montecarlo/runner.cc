@@ -38,8 +38,12 @@ class Pool {
   Pool(const SweepConfig& sweep, const std::vector<SweepCell>& cells,
        const std::vector<std::int64_t>& trials, const std::string& trials_path,
        const PoolProgress& progress, const std::atomic<bool>* cancel)
-      : sweep_(sweep), cells_(cells), trials_(trials), appender_(trials_path),
-        progress_(progress), cancel_(cancel) {}
+      : sweep_(sweep),
+        cells_(cells),
+        trials_(trials),
+        appender_(trials_path),
+        progress_(progress),
+        cancel_(cancel) {}
 
   PoolResult Run(int jobs) {
     const std::int64_t to_run = static_cast<std::int64_t>(trials_.size());

@@ -16,18 +16,18 @@ int WorkerCount(int jobs, std::int64_t to_run);
 
 /// What the progress bar counts besides the trials of this pool.
 struct PoolProgress {
-  bool show = true;                  // draw the bar on stderr
-  std::int64_t total = 0;            // trials of the shard
-  std::int64_t recorded = 0;         // already recorded before this pool (resume)
+  bool show = true;                   // draw the bar on stderr
+  std::int64_t total = 0;             // trials of the shard
+  std::int64_t recorded = 0;          // already recorded before this pool (resume)
   std::int64_t recorded_crashes = 0;  // crashes among `recorded`
 };
 
 /// What the pool did.
 struct PoolResult {
-  std::int64_t finished = 0;  // trials flown and appended (or whose append failed)
-  std::int64_t crashes = 0;   // among `finished`
-  std::int64_t errors = 0;    // among `finished`
-  double wall_s = 0.0;        // wall time of the pool
+  std::int64_t finished = 0;      // trials flown and appended (or whose append failed)
+  std::int64_t crashes = 0;       // among `finished`
+  std::int64_t errors = 0;        // among `finished`
+  double wall_s = 0.0;            // wall time of the pool
   std::string first_write_error;  // the first failed append, if any
 };
 

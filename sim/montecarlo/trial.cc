@@ -1,12 +1,11 @@
 #include "sim/montecarlo/trial.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
 #include <mutex>
-
-#include <Eigen/Core>
 
 #include "sim/loop/closed_loop.h"
 #include "sim/loop/flight_io.h"

@@ -2,9 +2,8 @@
 // One trial of a batch: the flight of a cell's scenario with the trial's seed, recorded as one
 // trials.jsonl line with the funnel data and the decimated path collected during the flight.
 #include <array>
-#include <vector>
-
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "sim/montecarlo/cells.h"
 #include "sim/scenario/sweep_config.h"
@@ -16,8 +15,8 @@ constexpr int kFunnelBins = 50;
 
 /// Per-trial funnel data and the decimated path, collected from the log rows of one flight.
 struct TrialTrace {
-  std::vector<double> tracking_max_m;     // kFunnelBins, NaN: bin not visited
-  std::vector<double> ref_clearance_min_m;  // kFunnelBins, NaN: bin not visited
+  std::vector<double> tracking_max_m;          // kFunnelBins, NaN: bin not visited
+  std::vector<double> ref_clearance_min_m;     // kFunnelBins, NaN: bin not visited
   std::vector<std::array<double, 2>> path_xy;  // every path_sample_s, plus the last point
 };
 

@@ -26,8 +26,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/scenario/render_config.h"
 #include "sim/render/video_writer.h"
+#include "sim/scenario/render_config.h"
 
 struct mjModel_;
 struct mjData_;

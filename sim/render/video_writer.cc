@@ -1,7 +1,5 @@
 #include "sim/render/video_writer.h"
 
-#include "config/check.h"
-
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -25,6 +23,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "config/check.h"
 #include "sim/scenario/errors.h"
 
 extern char** environ;

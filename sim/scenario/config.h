@@ -6,10 +6,9 @@
 // file, the key path, the value and what is allowed (config::BadValueMessage), e.g.
 //   config/x.yaml: planner.u_max: -1: allowed > 0
 // `sets` are "key.path=value" overrides applied on top of the file, each value read as YAML.
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "sim/scenario/config_archive.h"
 #include "sim/scenario/errors.h"
@@ -18,7 +17,8 @@
 namespace quadloop::sim {
 
 /// Loads `yaml_path` (empty: code defaults only), applies `sets`, validates. Throws ConfigError.
-ScenarioConfig LoadScenario(const std::string& yaml_path, const std::vector<std::string>& sets = {});
+ScenarioConfig LoadScenario(const std::string& yaml_path,
+                            const std::vector<std::string>& sets = {});
 
 /// The code defaults (config/default.yaml is generated from them).
 ScenarioConfig DefaultScenario();

@@ -3,12 +3,11 @@
 // JSON (for summaries and for echoing the resolved config). The strict YAML reader and the
 // default.yaml writer live in sim/config.cc, the only file that sees yaml-cpp; the range checker
 // in config/param.h. An archive's Visit takes (key, field, config::Param = {}).
+#include <Eigen/Core>
 #include <cstdint>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 #include "config/param.h"
 

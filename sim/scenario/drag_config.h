@@ -1,10 +1,9 @@
 #pragma once
 // The `vehicle:` (drag) section of a scenario (sim/drag.h has the model).
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "config/param.h"
 

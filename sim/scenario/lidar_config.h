@@ -1,10 +1,9 @@
 #pragma once
 // The `lidar:` section of a scenario (sim/lidar.h has the sensor).
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "config/param.h"
 
@@ -30,8 +29,7 @@ struct LidarConfig {
     a->Visit("beams", &beams,
              {"", "[1, 100000]",
               "beams per scan, evenly spaced over fov_deg (first at -fov/2, last at +fov/2)"});
-    a->Visit("range_min", &range_min,
-             {"m", ">= 0", "nearer returns are invalid; < range_max"});
+    a->Visit("range_min", &range_min, {"m", ">= 0", "nearer returns are invalid; < range_max"});
     a->Visit("range_max", &range_max,
              {"m", "(0, 1000]", "no return farther than this (reported as range_max, flagged)"});
     a->Visit("noise_sigma_near", &noise_sigma_near,

@@ -43,8 +43,7 @@ struct LoopConfig {
               "meets the floor)"});
     a->Visit("stuck_time_s", &stuck_time_s,
              {"s", "> 0", "stuck: no progress toward the goal for this long ..."});
-    a->Visit("stuck_progress_m", &stuck_progress_m,
-             {"m", "> 0", "... of at least this much"});
+    a->Visit("stuck_progress_m", &stuck_progress_m, {"m", "> 0", "... of at least this much"});
     a->Visit("goal_edge_margin_m", &goal_edge_margin_m,
              {"m", ">= 0", "a goal beyond the map is projected to its edge minus this margin"});
     a->Visit("log_every", &log_every, {"", ">= 1", "controller steps per log.csv row"});

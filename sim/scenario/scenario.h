@@ -3,12 +3,11 @@
 // once: its default in the field, its unit, range and help in Serialize (config/param.h).
 // config/default.yaml is generated from them (`quadloop config --defaults`, checked by
 // test/sim/config_defaults_test.cc).
+#include <Eigen/Core>
 #include <cstdint>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "config/param.h"
 #include "controller/controller_config.h"
@@ -30,8 +29,7 @@ struct SimConfig {
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("timestep", &timestep, {"s", "(0, 0.01]", "physics step"});
-    a->Visit("integrator", &integrator,
-             {"", "euler | rk4", "MuJoCo's semi-implicit Euler or RK4"});
+    a->Visit("integrator", &integrator, {"", "euler | rk4", "MuJoCo's semi-implicit Euler or RK4"});
   }
   void Validate() const;
 };
@@ -94,8 +92,7 @@ struct ScenarioConfig {
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("model", &model,
-             {"", "", "MJCF of the vehicle (mass, inertia, rotors come from it)"});
+    a->Visit("model", &model, {"", "", "MJCF of the vehicle (mass, inertia, rotors come from it)"});
     a->Visit("world", &world,
              {"", "", "MJCF of the static world (worlds/empty.xml, single_obstacle.xml, ...)"});
     a->Visit("seed", &seed, {"", "", "base seed of every random part, an integer >= 0"});
@@ -108,17 +105,15 @@ struct ScenarioConfig {
     a->Visit("lidar", &lidar,
              {"", "", "Hokuyo UTM-30LX-class planar scanner on top (sim/sensors/lidar.h)"});
     a->Visit("controller", &controller,
-             {"", "",
-              "PD position loop + SO(3) attitude loop (controller/controller_config.h)"});
+             {"", "", "PD position loop + SO(3) attitude loop (controller/controller_config.h)"});
     a->Visit("planner", &planner,
              {"", "", "search-based motion planner (planner/planner_config.h)"});
-    a->Visit("map", &map,
-             {"", "", "occupancy grid built from the lidar (planner/map_config.h)"});
+    a->Visit("map", &map, {"", "", "occupancy grid built from the lidar (planner/map_config.h)"});
     a->Visit("loop", &loop,
              {"", "", "receding-horizon navigation loop (sim/scenario/loop_config.h)"});
-    a->Visit("render", &render,
-             {"", "",
-              "off-screen videos (sim/scenario/render_config.h); used by run --video/--frames"});
+    a->Visit(
+        "render", &render,
+        {"", "", "off-screen videos (sim/scenario/render_config.h); used by run --video/--frames"});
   }
   /// Validates every section; throws std::invalid_argument "<section>.<key>: <value>: <allowed>".
   void Validate() const;

@@ -56,8 +56,7 @@ void SweepConfig::Validate() const {
   if (scenario.empty()) config::FailValue("scenario", "\"\"", "a path to a scenario YAML");
   for (size_t i = 0; i < sets.size(); ++i) {
     if (sets[i].find('=') == std::string::npos || sets[i].find('=') == 0) {
-      config::FailValue("sets[" + std::to_string(i) + "]", "\"" + sets[i] + "\"",
-                        "key.path=value");
+      config::FailValue("sets[" + std::to_string(i) + "]", "\"" + sets[i] + "\"", "key.path=value");
     }
   }
   ValidateAxis(variants, "variants");

@@ -1,10 +1,10 @@
 #pragma once
-// A Monte Carlo sweep file (config/montecarlo_*.yaml): cells = variants x levels (sim/montecarlo.h runs it).
+// A Monte Carlo sweep file (config/montecarlo_*.yaml): cells = variants x levels (sim/montecarlo.h
+// runs it).
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "config/param.h"
 

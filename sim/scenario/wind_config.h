@@ -1,10 +1,9 @@
 #pragma once
 // The `wind:` section of a scenario (sim/wind.h has the models and their references).
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "config/param.h"
 
@@ -20,8 +19,7 @@ struct GustConfig {
   void Serialize(Archive* a) {
     a->Visit("start_s", &start_s, {"s", ">= 0", "window start"});
     a->Visit("duration_s", &duration_s, {"s", "> 0", "window length"});
-    a->Visit("amplitude", &amplitude,
-             {"m/s", "", "peak air velocity (at mid-window), world"});
+    a->Visit("amplitude", &amplitude, {"m/s", "", "peak air velocity (at mid-window), world"});
   }
   /// Throws std::invalid_argument "<prefix>start_s: <value>: allowed ...".
   void Validate(const std::string& key_prefix = "") const {

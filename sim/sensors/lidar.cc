@@ -28,7 +28,6 @@ bool VisibleToMjRay(const mjModel* m, int g) {
   return m->mat_rgba[4 * mat + 3] != 0.0f;
 }
 
-
 // Where a box (centre v, half-axes a[k] = k-th axis times half extent, all in sensor
 // coordinates) cuts the scan plane z = 0, as seen from the sensor at the origin: kMiss (no cut),
 // kAround (the cut polygon contains or touches the origin: any direction), or kArc (directions
@@ -122,11 +121,9 @@ void CullingBox(const mjModel* m, int g, double box[3]) {
 
 }  // namespace
 
-
 Lidar::Lidar(const mjModel* m, const LidarConfig& config, int site_id, int vehicle_root_body,
              std::uint64_t seed)
-    : m_(m), config_(config), site_id_(site_id), vehicle_root_body_(vehicle_root_body),
-      rng_(seed) {
+    : m_(m), config_(config), site_id_(site_id), vehicle_root_body_(vehicle_root_body), rng_(seed) {
   CheckArguments();
   // Beam angles are fixed: their sines and cosines once, not per scan.
   PrecomputeBeams();

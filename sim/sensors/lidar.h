@@ -4,13 +4,13 @@
 // to the last bit before noise: Lidar::Scan (angular culling + mju_rayGeom on the candidates of
 // each beam) and Lidar::ScanWithMjRay (the reference: one mj_ray per beam). See
 // `quadloop bench lidar` for the speed ratio, test/sim/lidar_test.cc for the agreement.
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
 #include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <mujoco/mujoco.h>
 
 #include "config/param.h"
 #include "sim/core/mujoco_ptr.h"
@@ -18,18 +18,17 @@
 
 namespace quadloop::sim {
 
-
 /// One beam of a scan. Frames: S = sensor (the site), W = world.
 struct LidarBeam {
-  double angle = 0.0;        // rad, in the scan plane from sensor +x towards +y, [-fov/2, fov/2]
-  double range = 0.0;        // m, measured: range_true + noise, clamped to [range_min,
-                             // range_max]; range_max when !hit
-  double range_true = 0.0;   // m, exact distance to the nearest surface, before noise;
-                             // range_max when nothing within range_max; may be < range_min
-                             // (then too_near)
-  bool hit = false;          // a return with range_min <= range_true <= range_max
-  bool too_near = false;     // a surface nearer than range_min (!hit, range = range_max)
-  int geom_id = -1;          // MuJoCo geom of the nearest surface within range_max, else -1
+  double angle = 0.0;       // rad, in the scan plane from sensor +x towards +y, [-fov/2, fov/2]
+  double range = 0.0;       // m, measured: range_true + noise, clamped to [range_min,
+                            // range_max]; range_max when !hit
+  double range_true = 0.0;  // m, exact distance to the nearest surface, before noise;
+                            // range_max when nothing within range_max; may be < range_min
+                            // (then too_near)
+  bool hit = false;         // a return with range_min <= range_true <= range_max
+  bool too_near = false;    // a surface nearer than range_min (!hit, range = range_max)
+  int geom_id = -1;         // MuJoCo geom of the nearest surface within range_max, else -1
   Eigen::Vector3d dir_W{Eigen::Vector3d::Zero()};    // unit beam direction, world
   Eigen::Vector3d point_W{Eigen::Vector3d::Zero()};  // p_WS + range * dir_W, world, m (the
                                                      // measured end point; max range if !hit)
@@ -37,11 +36,11 @@ struct LidarBeam {
 
 /// One scan: all beams at one instant (the sensor is modelled as sweeping instantaneously).
 struct LidarScan {
-  double time = 0.0;                                       // s, mjData::time of the scan
-  Eigen::Vector3d p_WS{Eigen::Vector3d::Zero()};           // sensor origin, world, m
-  Eigen::Matrix3d R_WS{Eigen::Matrix3d::Identity()};       // sensor-to-world rotation
-  std::vector<LidarBeam> beams;                            // config.beams, by increasing angle
-  int num_hits = 0;                                        // beams with hit
+  double time = 0.0;                                  // s, mjData::time of the scan
+  Eigen::Vector3d p_WS{Eigen::Vector3d::Zero()};      // sensor origin, world, m
+  Eigen::Matrix3d R_WS{Eigen::Matrix3d::Identity()};  // sensor-to-world rotation
+  std::vector<LidarBeam> beams;                       // config.beams, by increasing angle
+  int num_hits = 0;                                   // beams with hit
 };
 
 /// Planar lidar over a MuJoCo model.
@@ -134,14 +133,14 @@ class Lidar {
   int vehicle_root_body_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
-  ModelPtr ray_model_;             // model copy for ScanWithMjRay (only for multi-body vehicles)
+  ModelPtr ray_model_;  // model copy for ScanWithMjRay (only for multi-body vehicles)
 
-  std::vector<double> cos_, sin_;               // per beam, of the beam angle
-  std::vector<int> visible_geoms_;              // geoms mj_ray would test, ascending id
-  std::vector<char> is_always_;                 // per visible_geoms_ entry
-  std::vector<double> box_half_;                // per visible_geoms_ entry: 3 half extents of a
-                                                // box containing the geom (geom frame), or 0s
-  std::vector<char> vehicle_geom_;              // per model geom
+  std::vector<double> cos_, sin_;   // per beam, of the beam angle
+  std::vector<int> visible_geoms_;  // geoms mj_ray would test, ascending id
+  std::vector<char> is_always_;     // per visible_geoms_ entry
+  std::vector<double> box_half_;    // per visible_geoms_ entry: 3 half extents of a
+                                    // box containing the geom (geom frame), or 0s
+  std::vector<char> vehicle_geom_;  // per model geom
   // scratch, per scan: geoms that may be hit, beams [lo, hi], hit no nearer than `near` (m)
   struct Candidate {
     double near;
@@ -150,9 +149,9 @@ class Lidar {
   };
   std::vector<Candidate> candidates_;
   // scratch, per beam
-  std::vector<double> dir_;                     // 3 x beams, world
-  std::vector<double> best_t_;                  // nearest ray distance, -1 none
-  std::vector<int> best_g_;                     // its geom
+  std::vector<double> dir_;     // 3 x beams, world
+  std::vector<double> best_t_;  // nearest ray distance, -1 none
+  std::vector<int> best_g_;     // its geom
   double origin_[3] = {0, 0, 0};
 };
 

@@ -1,8 +1,8 @@
 // Planning with motion uncertainty: the collision-cost plan keeps at least the nominal clearance
 // and still passes a gap that inflating every obstacle by d_thr would close.
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "planner/planner.h"
 #include "planner/search_planner.h"

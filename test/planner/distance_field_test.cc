@@ -14,7 +14,6 @@
 #include "planner/map_file.h"
 #include "planner/planning_map.h"
 
-
 namespace quadloop::planner {
 namespace {
 

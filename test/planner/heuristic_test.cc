@@ -2,10 +2,10 @@
 // consistent along every lattice edge.
 #include "planner/heuristic.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "planner/lattice_search.h"
 #include "planner/primitive.h"
@@ -39,7 +39,7 @@ TEST(HeuristicTest, LqmtNeverExceedsOptimalCostInOpenSpace) {
   std::uniform_real_distribution<double> pos(-3.0, 3.0), unit(-1.0, 1.0);
   int compared = 0;
   for (const DynamicsCase& s : {DynamicsCase{ControlOrder::kAcc, 1.0, 2.0, 1.0},
-                         DynamicsCase{ControlOrder::kJrk, 1.0, 2.0, 1.0}}) {
+                                DynamicsCase{ControlOrder::kJrk, 1.0, 2.0, 1.0}}) {
     const HeuristicParams hp = Params(s, HeuristicKind::kLqmt, goal);
     LatticeSearch search;
     LatticeSearchOptions opt;
@@ -84,7 +84,7 @@ TEST(HeuristicTest, ConsistentAlongLatticeEdges) {
   const Eigen::Vector3d goal(0.5, -0.5, 0.0);
   int edges = 0;
   for (const DynamicsCase& s : {DynamicsCase{ControlOrder::kAcc, 1.0, 2.0, 1.0},
-                         DynamicsCase{ControlOrder::kJrk, 1.0, 2.0, 1.0}}) {
+                                DynamicsCase{ControlOrder::kJrk, 1.0, 2.0, 1.0}}) {
     for (HeuristicKind kind :
          {HeuristicKind::kCheap, HeuristicKind::kLqmt, HeuristicKind::kLqmtSteps}) {
       const HeuristicParams hp = Params(s, kind, goal);
@@ -115,8 +115,8 @@ TEST(HeuristicTest, ConsistentAlongLatticeEdges) {
 }
 
 TEST(HeuristicTest, ZeroInsideTheGoalBoxOnly) {
-  const HeuristicParams hp =
-      Params(DynamicsCase{ControlOrder::kAcc, 1, 2, 1}, HeuristicKind::kLqmt, Eigen::Vector3d::Zero());
+  const HeuristicParams hp = Params(DynamicsCase{ControlOrder::kAcc, 1, 2, 1}, HeuristicKind::kLqmt,
+                                    Eigen::Vector3d::Zero());
   const double zero[3] = {0, 0, 0};
   const double inside[3] = {0.25, -0.25, 7.0};  // z is ignored in 2-D
   const double outside[3] = {0.26, 0.0, 0.0};

@@ -2,14 +2,14 @@
 // generic Primitive, std::map, std::priority_queue, the reference collision test).
 #include "planner/lattice_search.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
 #include <queue>
 #include <random>
-
-#include <gtest/gtest.h>
 
 namespace quadloop::planner {
 namespace {
@@ -124,8 +124,8 @@ TEST(LatticeSearchTest, AStarCostEqualsBruteForceDijkstra) {
       const Eigen::Vector3d start(0.5, 0.5, cs.dim == 3 ? 0.5 : 0.0);
       const Eigen::Vector3d goal(cs.dim == 2 ? 3.4 : 1.8, cs.dim == 2 ? 3.3 : 1.6,
                                  cs.dim == 3 ? 1.0 : 0.0);
-      const Eigen::Vector3i size = cs.dim == 2 ? Eigen::Vector3i(20, 20, 1)
-                                               : Eigen::Vector3i(12, 12, 8);
+      const Eigen::Vector3i size =
+          cs.dim == 2 ? Eigen::Vector3i(20, 20, 1) : Eigen::Vector3i(12, 12, 8);
       const OccupancyGrid grid = RandomGrid(cs.dim, size, 0.2, 0.15, seed, start, goal);
       LatticeSearchOptions opt;
       opt.dim = cs.dim;
@@ -188,8 +188,7 @@ TEST(LatticeSearchTest, BudgetExhaustion) {
   // The same search with a budget succeeds; the workspace is reusable.
   opt.max_expansions = 1000000;
   opt.max_time_ms = 1e6;
-  EXPECT_EQ(search.Search(st, Eigen::Vector3d(18, 18, 0), grid, opt).status,
-            PlanStatus::kSuccess);
+  EXPECT_EQ(search.Search(st, Eigen::Vector3d(18, 18, 0), grid, opt).status, PlanStatus::kSuccess);
 }
 
 TEST(LatticeSearchTest, EnclosedGoalIsNoPath) {

@@ -1,9 +1,9 @@
 // LocalMap (sliding window) and the fast InsertRay against the cell list of RayCells.
 #include "planner/local_map.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "planner/scan_insertion.h"
 
@@ -11,7 +11,8 @@ namespace quadloop::planner {
 namespace {
 
 // InsertRay's reference semantics written on RayCells' list.
-void InsertRayByList(OccupancyGrid* g, const Eigen::Vector3d& a, const Eigen::Vector3d& b, bool hit) {
+void InsertRayByList(OccupancyGrid* g, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                     bool hit) {
   const std::vector<Eigen::Vector3i> cells = RayCells(*g, a, b);
   if (cells.empty()) return;
   const bool end_inside = g->InBounds(g->CellOf(b));
@@ -26,8 +27,8 @@ TEST(LocalMapTest, FastInsertRayEqualsTheCellListOnRandomRays) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-3.0, 9.0);
   for (int dim : {2, 3}) {
-    OccupancyGrid fast(dim, Eigen::Vector3d(0.05, -0.1, 0.0), Eigen::Vector3i(40, 30, dim == 3 ? 20 : 1),
-                       0.15, kUnknown);
+    OccupancyGrid fast(dim, Eigen::Vector3d(0.05, -0.1, 0.0),
+                       Eigen::Vector3i(40, 30, dim == 3 ? 20 : 1), 0.15, kUnknown);
     for (std::int8_t& v : fast.mutable_data()) v = (rng() % 10 == 0) ? kOccupied : kUnknown;
     OccupancyGrid slow = fast;
     for (int i = 0; i < 3000; ++i) {

@@ -12,7 +12,6 @@
 
 #include "planner/map_config.h"
 
-
 namespace quadloop::planner {
 namespace {
 
@@ -252,8 +251,7 @@ TEST(MapConfigTest, SerializeListsKeysInOrder) {
   MapConfig c;
   KeyRecorder r;
   c.Serialize(&r);
-  const std::vector<std::string> expected{"resolution", "window_size_m",
-                                          "height_m"};
+  const std::vector<std::string> expected{"resolution", "window_size_m", "height_m"};
   EXPECT_EQ(r.keys, expected);
 }
 

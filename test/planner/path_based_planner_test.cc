@@ -9,7 +9,6 @@
 #include "planner/grid_search.h"
 #include "planner/map_file.h"
 
-
 namespace quadloop::planner {
 namespace {
 

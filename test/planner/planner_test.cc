@@ -2,11 +2,11 @@
 // trajectory, determinism, configuration checks.
 #include "planner/planner.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "planner/search_planner.h"
 

@@ -2,12 +2,12 @@
 // closed-form quartic against the general isolation method.
 #include "planner/polynomial_roots.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace quadloop::planner {
 namespace {

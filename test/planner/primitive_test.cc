@@ -1,11 +1,11 @@
 // Primitives: closed-form states, extrema and limits against dense sampling.
 #include "planner/primitive.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
-
-#include <gtest/gtest.h>
 
 namespace quadloop::planner {
 namespace {

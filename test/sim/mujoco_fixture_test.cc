@@ -1,10 +1,10 @@
 // The sim tests' main (mujoco_test_main.cc) turns any MuJoCo warning into a test failure.
-#include <cstring>
-#include <memory>
-
 #include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
+
+#include <cstring>
+#include <memory>
 
 #include "test/sim/mujoco_warnings.h"
 

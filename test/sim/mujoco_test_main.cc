@@ -2,11 +2,11 @@
 // mj_warning on an unstable simulation or a full contact buffer) fails the test that was running,
 // as MuJoCo's own test/fixture.h does. A test that provokes warnings on purpose holds a
 // test::ExpectMuJoCoWarnings for that scope (test/sim/mujoco_warnings.h).
-#include <atomic>
-#include <string>
-
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
+
+#include <atomic>
+#include <string>
 
 #include "test/sim/mujoco_warnings.h"
 

@@ -1,12 +1,12 @@
 #pragma once
 // Helpers for sim tests: scenarios with inline worlds, and running the `quadloop` program.
+#include <sys/wait.h>
+
 #include <array>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include <sys/wait.h>
 
 #include "sim/scenario/config.h"
 
@@ -14,8 +14,8 @@ namespace quadloop::test {
 
 /// A fresh temporary directory under the system temp dir, unique per test.
 inline std::filesystem::path TempDir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() / ("quadloop_test_" + name + "_" +
-                                                       std::to_string(::getpid()));
+  auto dir = std::filesystem::temp_directory_path() /
+             ("quadloop_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;

@@ -14,9 +14,9 @@
 #include "controller/funnel.h"
 #include "controller/state_noise.h"
 #include "controller/tracking_controller.h"
-#include "sim/scenario/config.h"
 #include "sim/core/simulator.h"
 #include "sim/core/wind.h"
+#include "sim/scenario/config.h"
 
 namespace quadloop {
 namespace {

@@ -1,9 +1,9 @@
 // The simulation core: hover, free fall, rotor lag, drag, crash and the other outcomes.
 #include "sim/core/simulator.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "sim/core/drag.h"
 #include "test/sim/mujoco_warnings.h"
@@ -31,8 +31,8 @@ TEST(SimulatorTest, VehicleParametersComeFromTheModel) {
   EXPECT_NEAR(v.thrust_min_N, 0.0, 1e-12);
   // Airframe 0.01/0.01/0.02 plus the lidar (0.27 kg, 0.08 m above) by the parallel-axis theorem.
   const double dz_air = 0.27 * 0.08 / 1.27, dz_lidar = 0.08 - dz_air;
-  EXPECT_NEAR(v.inertia_B(0, 0), 0.01 + 0.00012 + 1.0 * dz_air * dz_air + 0.27 * dz_lidar * dz_lidar,
-              1e-9);
+  EXPECT_NEAR(v.inertia_B(0, 0),
+              0.01 + 0.00012 + 1.0 * dz_air * dz_air + 0.27 * dz_lidar * dz_lidar, 1e-9);
   EXPECT_NEAR(v.inertia_B(2, 2), 0.02 + 0.00008, 1e-9);
   EXPECT_NEAR(v.rotor_p_B[0].x(), 0.21, 1e-12);
   EXPECT_NEAR(v.rotor_p_B[1].y(), 0.21, 1e-12);
@@ -62,8 +62,8 @@ TEST(SimulatorTest, HoverThrustHoldsTheVehicleFor5s) {
 }
 
 TEST(SimulatorTest, FreeFallMatchesGravity) {
-  Simulator sim(EmptyWorld({"vehicle.rotor_drag_xy=0", "vehicle.rotor_drag_z=0",
-                            "vehicle.body_drag_quadratic=0"}));
+  Simulator sim(EmptyWorld(
+      {"vehicle.rotor_drag_xy=0", "vehicle.rotor_drag_z=0", "vehicle.body_drag_quadratic=0"}));
   const Eigen::Vector3d p0(0, 0, 20.0);
   sim.Reset(p0, Eigen::Vector3d::Zero(), 0.0, /*rotors_at_hover=*/false);
   sim.SetRotorThrustCommand(Eigen::Vector4d::Zero());
@@ -133,8 +133,9 @@ TEST(SimulatorTest, ConstantWindOnAVehicleHeldStillGivesThePredictedDrag) {
 
 TEST(SimulatorTest, DroppedOntoAnObstacleIsACrashAtTheRightTime) {
   auto dir = TempDir("crash");
-  const std::string world = WriteFile(
-      dir / "box.xml", WorldXml("<geom name=\"table\" type=\"box\" pos=\"0 0 0.5\" size=\"1 1 0.5\"/>"));
+  const std::string world =
+      WriteFile(dir / "box.xml",
+                WorldXml("<geom name=\"table\" type=\"box\" pos=\"0 0 0.5\" size=\"1 1 0.5\"/>"));
   Simulator sim(ScenarioWithWorld(world));
   const Eigen::Vector3d p0(0, 0, 2.0);
   sim.Reset(p0, Eigen::Vector3d::Zero(), 0.0, false);

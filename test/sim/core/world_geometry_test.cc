@@ -2,6 +2,9 @@
 // raster, and inside tests.
 #include "sim/core/world_geometry.h"
 
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,11 +12,8 @@
 #include <random>
 #include <sstream>
 
-#include <gtest/gtest.h>
-#include <mujoco/mujoco.h>
-
-#include "sim/scenario/errors.h"
 #include "sim/core/simulator.h"
+#include "sim/scenario/errors.h"
 #include "test/sim/test_util.h"
 
 namespace quadloop::sim {
@@ -48,8 +48,7 @@ class RawWorld {
   RawWorld& operator=(const RawWorld&) = delete;
 
   WorldGeometry Geometry(const WorldGeometryOptions& options = {}) const {
-    return WorldGeometry(m_, d_, nullptr, Vector3d::Constant(-20), Vector3d::Constant(20),
-                         options);
+    return WorldGeometry(m_, d_, nullptr, Vector3d::Constant(-20), Vector3d::Constant(20), options);
   }
 
  private:
@@ -82,15 +81,15 @@ TEST(WorldGeometryTest, Sphere) {
 TEST(WorldGeometryTest, BoxFacesEdgesCornersInside) {
   RawWorld w("<geom type=\"box\" pos=\"0 0 0\" size=\"1 2 3\"/>");
   const WorldGeometry g = w.Geometry();
-  ExpectDistance(g, {3, 0, 0}, 2.0);                   // face
-  ExpectDistance(g, {0, -2.5, 0}, 0.5);                // face
-  ExpectDistance(g, {2, 3, 0}, std::sqrt(2.0));        // edge
-  ExpectDistance(g, {2, 3, 4}, std::sqrt(3.0));        // corner
-  ExpectDistance(g, {1, 2, 3}, 0.0);                   // on the corner
-  ExpectDistance(g, {1, 0, 0}, 0.0);                   // on a face
-  ExpectDistance(g, {0.5, 0, 0}, -0.5);                // inside, nearest face x
-  ExpectDistance(g, {0, 0, 0}, -1.0);                  // centre
-  ExpectDistance(g, {0.2, 1.9, 2.95}, -0.05);          // inside near a corner
+  ExpectDistance(g, {3, 0, 0}, 2.0);             // face
+  ExpectDistance(g, {0, -2.5, 0}, 0.5);          // face
+  ExpectDistance(g, {2, 3, 0}, std::sqrt(2.0));  // edge
+  ExpectDistance(g, {2, 3, 4}, std::sqrt(3.0));  // corner
+  ExpectDistance(g, {1, 2, 3}, 0.0);             // on the corner
+  ExpectDistance(g, {1, 0, 0}, 0.0);             // on a face
+  ExpectDistance(g, {0.5, 0, 0}, -0.5);          // inside, nearest face x
+  ExpectDistance(g, {0, 0, 0}, -1.0);            // centre
+  ExpectDistance(g, {0.2, 1.9, 2.95}, -0.05);    // inside near a corner
 }
 
 TEST(WorldGeometryTest, RotatedBox) {
@@ -111,29 +110,30 @@ TEST(WorldGeometryTest, RotatedBox) {
 TEST(WorldGeometryTest, CylinderSideCapsRimInside) {
   RawWorld w("<geom type=\"cylinder\" size=\"1 2\"/>");
   const WorldGeometry g = w.Geometry();
-  ExpectDistance(g, {3, 0, 0}, 2.0);                  // side
-  ExpectDistance(g, {0, 0, 5}, 3.0);                  // cap
-  ExpectDistance(g, {0.5, 0.5, -2.5}, 0.5);           // below the cap, over its disc
-  ExpectDistance(g, {2, 0, 3}, std::sqrt(2.0));       // off the rim
-  ExpectDistance(g, {0, 3, -4}, std::sqrt(8.0));      // off the bottom rim
-  ExpectDistance(g, {1, 0, 2}, 0.0);                  // on the rim
-  ExpectDistance(g, {0, 0, 1.5}, -0.5);               // inside, nearest the cap
-  ExpectDistance(g, {0.8, 0, 0}, -0.2);               // inside, nearest the side
-  ExpectDistance(g, {0, 0, 0}, -1.0);                 // centre
+  ExpectDistance(g, {3, 0, 0}, 2.0);              // side
+  ExpectDistance(g, {0, 0, 5}, 3.0);              // cap
+  ExpectDistance(g, {0.5, 0.5, -2.5}, 0.5);       // below the cap, over its disc
+  ExpectDistance(g, {2, 0, 3}, std::sqrt(2.0));   // off the rim
+  ExpectDistance(g, {0, 3, -4}, std::sqrt(8.0));  // off the bottom rim
+  ExpectDistance(g, {1, 0, 2}, 0.0);              // on the rim
+  ExpectDistance(g, {0, 0, 1.5}, -0.5);           // inside, nearest the cap
+  ExpectDistance(g, {0.8, 0, 0}, -0.2);           // inside, nearest the side
+  ExpectDistance(g, {0, 0, 0}, -1.0);             // centre
 }
 
 TEST(WorldGeometryTest, RotatedCylinderAndCapsule) {
   // 90 degrees about x: the axis (local z) points along world -y.
-  RawWorld w("<geom type=\"cylinder\" pos=\"0 0 5\" size=\"1 2\" euler=\"90 0 0\"/>"
-             "<geom type=\"capsule\" pos=\"10 0 5\" size=\"0.5 1\" euler=\"0 90 0\"/>");
+  RawWorld w(
+      "<geom type=\"cylinder\" pos=\"0 0 5\" size=\"1 2\" euler=\"90 0 0\"/>"
+      "<geom type=\"capsule\" pos=\"10 0 5\" size=\"0.5 1\" euler=\"0 90 0\"/>");
   const WorldGeometry g = w.Geometry();
-  ExpectDistance(g, {0, 5, 5}, 3.0);                  // beyond the cap, along the axis
-  ExpectDistance(g, {0, 0, 8}, 2.0);                  // side
-  ExpectDistance(g, {0, -3, 7}, std::sqrt(2.0));      // rim
+  ExpectDistance(g, {0, 5, 5}, 3.0);              // beyond the cap, along the axis
+  ExpectDistance(g, {0, 0, 8}, 2.0);              // side
+  ExpectDistance(g, {0, -3, 7}, std::sqrt(2.0));  // rim
   // Capsule axis along world x, segment x in [9, 11].
-  ExpectDistance(g, {13, 0, 5}, 1.5);                 // beyond the end cap
-  ExpectDistance(g, {10.5, 0, 7}, 1.5);               // side
-  ExpectDistance(g, {11, 0, 5}, -0.5);                // on the segment end
+  ExpectDistance(g, {13, 0, 5}, 1.5);    // beyond the end cap
+  ExpectDistance(g, {10.5, 0, 7}, 1.5);  // side
+  ExpectDistance(g, {11, 0, 5}, -0.5);   // on the segment end
   ExpectDistance(g, {12, 1, 6}, std::sqrt(3.0) - 0.5);
 }
 
@@ -147,8 +147,9 @@ TEST(WorldGeometryTest, CapsuleUpright) {
 }
 
 TEST(WorldGeometryTest, EllipsoidAxesAndAgainstSampledSurface) {
-  RawWorld w("<geom type=\"ellipsoid\" size=\"3 2 1\"/>"
-             "<geom type=\"ellipsoid\" pos=\"10 0 0\" size=\"0.5 1.5 1\" euler=\"30 20 10\"/>");
+  RawWorld w(
+      "<geom type=\"ellipsoid\" size=\"3 2 1\"/>"
+      "<geom type=\"ellipsoid\" pos=\"10 0 0\" size=\"0.5 1.5 1\" euler=\"30 20 10\"/>");
   const WorldGeometry g = w.Geometry();
   ExpectDistance(g, {5, 0, 0}, 2.0);
   ExpectDistance(g, {0, -4, 0}, 2.0);
@@ -181,8 +182,8 @@ TEST(WorldGeometryTest, EllipsoidAxesAndAgainstSampledSurface) {
       }
       for (double step = M_PI / n; step > 1e-10; step *= 0.5) {
         for (int iter = 0; iter < 8; ++iter) {
-          for (const auto& [dt, dp] : {std::pair{step, 0.0}, {-step, 0.0}, {0.0, step},
-                                       {0.0, -step}}) {
+          for (const auto& [dt, dp] :
+               {std::pair{step, 0.0}, {-step, 0.0}, {0.0, step}, {0.0, -step}}) {
             const double dist = (surface(bt + dt, bp + dp) - p).norm();
             if (dist < best) best = dist, bt += dt, bp += dp;
           }
@@ -207,10 +208,10 @@ TEST(WorldGeometryTest, PlaneOnlyWhenAsked) {
   options.include_planes = true;
   const WorldGeometry g = w.Geometry(options);
   ASSERT_EQ(g.geoms().size(), 2u);
-  ExpectDistance(g, {3, 4, 2}, 2.0);     // above the ground, below the flipped ceiling at 5
-  ExpectDistance(g, {3, 4, 4.5}, 0.5);   // nearer the ceiling
-  ExpectDistance(g, {0, 0, -1}, -1.0);   // under the ground: inside its half-space
-  ExpectDistance(g, {0, 0, 6}, -1.0);    // above the ceiling: inside its half-space
+  ExpectDistance(g, {3, 4, 2}, 2.0);    // above the ground, below the flipped ceiling at 5
+  ExpectDistance(g, {3, 4, 4.5}, 0.5);  // nearer the ceiling
+  ExpectDistance(g, {0, 0, -1}, -1.0);  // under the ground: inside its half-space
+  ExpectDistance(g, {0, 0, 6}, -1.0);   // above the ceiling: inside its half-space
 }
 
 TEST(WorldGeometryTest, MeshAndHfieldUseTheirBoundingBoxes) {
@@ -218,9 +219,10 @@ TEST(WorldGeometryTest, MeshAndHfieldUseTheirBoundingBoxes) {
       "<asset><mesh name=\"cube\" vertex=\"-1 -1 -1  1 -1 -1  -1 1 -1  1 1 -1  -1 -1 1  1 -1 1  "
       "-1 1 1  1 1 1\" scale=\"0.5 1 1.5\"/>"
       "<hfield name=\"terrain\" nrow=\"2\" ncol=\"2\" size=\"1 2 0.5 0.1\"/></asset>";
-  RawWorld w("<geom type=\"mesh\" mesh=\"cube\" pos=\"5 0 0\"/>"
-             "<geom type=\"hfield\" hfield=\"terrain\" pos=\"-5 0 0\"/>",
-             assets);
+  RawWorld w(
+      "<geom type=\"mesh\" mesh=\"cube\" pos=\"5 0 0\"/>"
+      "<geom type=\"hfield\" hfield=\"terrain\" pos=\"-5 0 0\"/>",
+      assets);
   const WorldGeometry g = w.Geometry();
   ASSERT_EQ(g.geoms().size(), 2u);
   EXPECT_TRUE(g.geoms()[0].bounding_box_only);
@@ -235,8 +237,9 @@ TEST(WorldGeometryTest, MeshAndHfieldUseTheirBoundingBoxes) {
 }
 
 TEST(WorldGeometryTest, NonStaticGeomIsAWorldErrorNamingIt) {
-  RawWorld w("<body name=\"door\"><joint type=\"hinge\"/>"
-             "<geom name=\"panel\" type=\"box\" size=\"1 1 1\"/></body>");
+  RawWorld w(
+      "<body name=\"door\"><joint type=\"hinge\"/>"
+      "<geom name=\"panel\" type=\"box\" size=\"1 1 1\"/></body>");
   try {
     w.Geometry();
     FAIL() << "expected WorldError";
@@ -286,8 +289,8 @@ std::string RandomWorldXml(const std::vector<RandomGeom>& geoms) {
   for (std::size_t i = 0; i < geoms.size(); ++i) {
     const RandomGeom& g = geoms[i];
     xml << "<geom name=\"g" << i << "\" type=\"" << g.type << "\" pos=\"" << g.pos.x() << " "
-        << g.pos.y() << " " << g.pos.z() << "\" quat=\"" << g.quat.w() << " " << g.quat.x()
-        << " " << g.quat.y() << " " << g.quat.z() << "\" size=\"";
+        << g.pos.y() << " " << g.pos.z() << "\" quat=\"" << g.quat.w() << " " << g.quat.x() << " "
+        << g.quat.y() << " " << g.quat.z() << "\" size=\"";
     if (g.type == "sphere") {
       xml << g.size.x();
     } else if (g.type == "capsule" || g.type == "cylinder") {
@@ -524,12 +527,13 @@ TEST_F(WorldGeometryCorridorTest, PrintsQueryAndRasterTime) {
   EXPECT_TRUE(std::isfinite(sum));
   using Ns = std::chrono::duration<double, std::nano>;
   using Ms = std::chrono::duration<double, std::milli>;
-  std::printf("[ info ] corridor (%zu geoms): build %.1f ms (%.2f candidates per cell), Distance "
-              "%.0f ns/call pruned, %.0f ns/call brute force, Rasterize2D(1.5 m, 0.1 m) %.1f ms "
-              "for %lld cells\n",
-              geometry.geoms().size(), Ms(t1 - t0).count(), geometry.mean_candidates_per_cell(),
-              Ns(t3 - t2).count() / points.size(), Ns(t4 - t3).count() / points.size(),
-              Ms(t5 - t4).count(), static_cast<long long>(grid.num_cells()));
+  std::printf(
+      "[ info ] corridor (%zu geoms): build %.1f ms (%.2f candidates per cell), Distance "
+      "%.0f ns/call pruned, %.0f ns/call brute force, Rasterize2D(1.5 m, 0.1 m) %.1f ms "
+      "for %lld cells\n",
+      geometry.geoms().size(), Ms(t1 - t0).count(), geometry.mean_candidates_per_cell(),
+      Ns(t3 - t2).count() / points.size(), Ns(t4 - t3).count() / points.size(), Ms(t5 - t4).count(),
+      static_cast<long long>(grid.num_cells()));
 }
 
 TEST(WorldGeometryRasterTest, BadArgumentsThrow) {
@@ -560,9 +564,10 @@ TEST_F(WorldGeometryRandomTest, PrintsQueryTime) {
   const double grid_ns = time_ns([&](const Vector3d& p) { return pruned.Distance(p); });
   const double brute_ns =
       time_ns([&](const Vector3d& p) { return pruned.NearestBruteForce(p).distance; });
-  std::printf("[ info ] 100 random geoms: Distance %.0f ns/call pruned, %.0f ns/call brute force "
-              "(ratio %.1f)\n",
-              grid_ns, brute_ns, brute_ns / grid_ns);
+  std::printf(
+      "[ info ] 100 random geoms: Distance %.0f ns/call pruned, %.0f ns/call brute force "
+      "(ratio %.1f)\n",
+      grid_ns, brute_ns, brute_ns / grid_ns);
   const auto t0 = std::chrono::steady_clock::now();
   const WorldGeometry rebuilt(*sim_);
   const auto t1 = std::chrono::steady_clock::now();

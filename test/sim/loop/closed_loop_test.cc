@@ -2,9 +2,9 @@
 // continuity of re-planning from a moving state, an unreachable goal.
 #include "sim/loop/closed_loop.h"
 
-#include <string>
-
 #include <gtest/gtest.h>
+
+#include <string>
 
 #include "sim/scenario/config.h"
 #include "test/sim/test_util.h"
@@ -34,25 +34,27 @@ TEST_P(StillAirFlightTest, ReachesTheGoalWithoutCrashing) {
   EXPECT_LT((p - loop.simulator().mission_goal()).norm(), config.mission.goal_radius + 1e-9);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Worlds, StillAirFlightTest,
-    ::testing::Values(Flight{"worlds/corridor.xml", "search"},
-                      Flight{"worlds/corridor.xml", "search_collision_cost"},
-                      Flight{"worlds/corridor.xml", "path_based"},
-                      Flight{"worlds/single_obstacle.xml", "search"},
-                      Flight{"worlds/single_obstacle.xml", "search_collision_cost"},
-                      Flight{"worlds/single_obstacle.xml", "path_based"}),
-    [](const auto& info) {
-      std::string w = info.param.world.find("corridor") != std::string::npos ? "corridor"
-                                                                              : "single_obstacle";
-      return w + "_" + info.param.variant;
-    });
+INSTANTIATE_TEST_SUITE_P(Worlds, StillAirFlightTest,
+                         ::testing::Values(Flight{"worlds/corridor.xml", "search"},
+                                           Flight{"worlds/corridor.xml", "search_collision_cost"},
+                                           Flight{"worlds/corridor.xml", "path_based"},
+                                           Flight{"worlds/single_obstacle.xml", "search"},
+                                           Flight{"worlds/single_obstacle.xml",
+                                                  "search_collision_cost"},
+                                           Flight{"worlds/single_obstacle.xml", "path_based"}),
+                         [](const auto& info) {
+                           std::string w = info.param.world.find("corridor") != std::string::npos
+                                               ? "corridor"
+                                               : "single_obstacle";
+                           return w + "_" + info.param.variant;
+                         });
 
 TEST(ClosedLoopTest, ReplanningFromAMovingStateSwitchesWithoutAJump) {
   for (const char* variant : {"search", "path_based"}) {
-    const ScenarioConfig config = LoadScenario(
-        DefaultConfigPath(), {"world=worlds/single_obstacle.xml", "mission.start_velocity=[1.5,0,0]",
-                              std::string("planner.variant=") + variant});
+    const ScenarioConfig config =
+        LoadScenario(DefaultConfigPath(),
+                     {"world=worlds/single_obstacle.xml", "mission.start_velocity=[1.5,0,0]",
+                      std::string("planner.variant=") + variant});
     ClosedLoop loop(config);
     const FlightSummary s = loop.Run();
     EXPECT_GT(s.switches, 5) << variant;
@@ -66,17 +68,16 @@ TEST(ClosedLoopTest, UnreachableGoalEndsAsStuckOrTimeoutNotAFailure) {
   // The goal sits inside a closed room: no plan reaches it.
   const auto dir = test::TempDir("unreachable");
   const std::string world = test::WriteFile(
-      dir / "room.xml",
-      test::WorldXml("<geom type=\"plane\" size=\"30 30 .1\"/>"
-                     "<geom type=\"box\" pos=\"10 2 1.5\" size=\"2.1 .1 1.5\"/>"
-                     "<geom type=\"box\" pos=\"10 -2 1.5\" size=\"2.1 .1 1.5\"/>"
-                     "<geom type=\"box\" pos=\"8 0 1.5\" size=\".1 2.1 1.5\"/>"
-                     "<geom type=\"box\" pos=\"12 0 1.5\" size=\".1 2.1 1.5\"/>",
-                     "-10 -10 -1 30 10 10"));
+      dir / "room.xml", test::WorldXml("<geom type=\"plane\" size=\"30 30 .1\"/>"
+                                       "<geom type=\"box\" pos=\"10 2 1.5\" size=\"2.1 .1 1.5\"/>"
+                                       "<geom type=\"box\" pos=\"10 -2 1.5\" size=\"2.1 .1 1.5\"/>"
+                                       "<geom type=\"box\" pos=\"8 0 1.5\" size=\".1 2.1 1.5\"/>"
+                                       "<geom type=\"box\" pos=\"12 0 1.5\" size=\".1 2.1 1.5\"/>",
+                                       "-10 -10 -1 30 10 10"));
   const ScenarioConfig config =
-      LoadScenario(DefaultConfigPath(), {"world=\"" + world + "\"", "mission.start=[0,0,1.5]",
-                                         "mission.goal=[10,0,1.5]", "mission.max_time=40",
-                                         "loop.stuck_time_s=8"});
+      LoadScenario(DefaultConfigPath(),
+                   {"world=\"" + world + "\"", "mission.start=[0,0,1.5]", "mission.goal=[10,0,1.5]",
+                    "mission.max_time=40", "loop.stuck_time_s=8"});
   ClosedLoop loop(config);
   const FlightSummary s = loop.Run();
   EXPECT_TRUE(s.outcome == Outcome::kStuck || s.outcome == Outcome::kTimeout)

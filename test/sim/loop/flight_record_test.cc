@@ -2,7 +2,7 @@
 // world's start and goal, the paths and the seed resolved, and re-flies the flight byte for byte
 // from the repository root and from the run directory; log.csv and plans.csv hold no wall time
 // (that is timing.csv and the `timing` object of summary.json).
-#include "sim/loop/flight_io.h"
+#include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,15 +10,14 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 
-#include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
-
-#include "sim/loop/closed_loop.h"
-#include "sim/scenario/config.h"
 #include "sim/core/simulator.h"
+#include "sim/loop/closed_loop.h"
+#include "sim/loop/flight_io.h"
+#include "sim/scenario/config.h"
 #include "test/sim/test_util.h"
 
 namespace quadloop::sim {
@@ -93,8 +92,8 @@ TEST(ResolveScenario, TakesStartGoalAndPathsFromTheWorld) {
   EXPECT_EQ(resolved.mission.goal, Eigen::Vector3d(39, 0, 1.5));
   EXPECT_TRUE(resolved.IsGiven("mission.start"));
   EXPECT_TRUE(fs::path(resolved.world).is_absolute());
-  EXPECT_TRUE(fs::equivalent(resolved.world, std::string(QUADLOOP_SOURCE_DIR) +
-                                                 "/worlds/corridor.xml"));
+  EXPECT_TRUE(
+      fs::equivalent(resolved.world, std::string(QUADLOOP_SOURCE_DIR) + "/worlds/corridor.xml"));
   EXPECT_TRUE(fs::path(resolved.model).is_absolute());
   // A ClosedLoop records the same: its config is the effective scenario.
   const ClosedLoop loop(given);
@@ -114,15 +113,17 @@ TEST(FlightRecord, ScenarioYamlReFliesByteIdentical) {
   const fs::path world = dir / "corridor.xml";
   const std::string world_text = ReadText(fs::path(root) / "worlds" / "corridor.xml");
   test::WriteFile(world, world_text);
-  const test::CommandResult first = RunIn(
-      root, "run --world '" + world.string() + "' --seed 5 --set wind.model=dryden --set "
-            "wind.preset=light --set mission.max_time=6 --out '" + a.string() + "'");
+  const test::CommandResult first =
+      RunIn(root, "run --world '" + world.string() +
+                      "' --seed 5 --set wind.model=dryden --set "
+                      "wind.preset=light --set mission.max_time=6 --out '" +
+                      a.string() + "'");
   ASSERT_EQ(first.status, 0) << first.output;
   // The world now says other things; the record must not depend on them.
   std::string moved = world_text;
-  for (const auto& [from, to] : {std::pair<std::string, std::string>{"data=\"1 0 1.5\"",
-                                                                     "data=\"2 0.5 1.5\""},
-                                 {"data=\"39 0 1.5\"", "data=\"30 0 1.5\""}}) {
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"data=\"1 0 1.5\"", "data=\"2 0.5 1.5\""},
+        {"data=\"39 0 1.5\"", "data=\"30 0 1.5\""}}) {
     const size_t at = moved.find(from);
     ASSERT_NE(at, std::string::npos) << from;
     moved.replace(at, from.size(), to);
@@ -159,12 +160,11 @@ TEST(FlightRecord, ScenarioYamlReFliesByteIdentical) {
   }
 
   // Flown again from the run directory and from the repository root.
-  const test::CommandResult again = RunIn(a, "run --config scenario.yaml --out '" + b.string() +
-                                                 "'");
+  const test::CommandResult again =
+      RunIn(a, "run --config scenario.yaml --out '" + b.string() + "'");
   ASSERT_EQ(again.status, 0) << again.output;
-  const test::CommandResult from_root =
-      RunIn(root, "run --config '" + (a / "scenario.yaml").string() + "' --out '" + c.string() +
-                      "'");
+  const test::CommandResult from_root = RunIn(
+      root, "run --config '" + (a / "scenario.yaml").string() + "' --out '" + c.string() + "'");
   ASSERT_EQ(from_root.status, 0) << from_root.output;
   const std::string log_a = ReadText(a / "log.csv");
   EXPECT_GT(log_a.size(), 1000u);

@@ -26,14 +26,14 @@
 // cc-only 2, search-only 2, sign-test p = 0.69 (printed as "[crash-rate] ..."): on these seeds
 // the two planners tie. With the earlier rho_c = 10 the same seeds gave search 5, collision cost
 // 11. Every trial must be a flight (no "error" outcome). 160 flights, 46 s on 2 cores.
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <string>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 #include "sim/montecarlo/montecarlo.h"
 #include "test/sim/test_util.h"
@@ -63,8 +63,8 @@ TEST(CrashRateRegression, SignTestTail) {
 }
 
 TEST(CrashRateRegression, CollisionCostPlannerInModerateWind) {
-  SweepConfig sweep = LoadSweep(std::string(QUADLOOP_SOURCE_DIR) +
-                                "/config/montecarlo_corridor.yaml");
+  SweepConfig sweep =
+      LoadSweep(std::string(QUADLOOP_SOURCE_DIR) + "/config/montecarlo_corridor.yaml");
   std::vector<SweepAxisEntry> variants, levels;
   for (const SweepAxisEntry& v : sweep.variants) {
     if (v.name == "search" || v.name == "search_collision_cost") variants.push_back(v);
@@ -105,11 +105,12 @@ TEST(CrashRateRegression, CollisionCostPlannerInModerateWind) {
   const double cc_rate = static_cast<double>(cc_n) / kTrials;
   const auto cc_ci = WilsonInterval(cc_n, kTrials);
   const double p_sign = UpperTailHalf(cc_only, cc_only + search_only);
-  std::printf("[crash-rate] moderate, %d trials, seed %llu: search %d crashes, "
-              "search_collision_cost %d crashes (rate %.3f, Wilson 95%% [%.3f, %.3f]); "
-              "discordant: cc-only %d, search-only %d, one-sided sign-test p %.3f\n",
-              kTrials, static_cast<unsigned long long>(kSeed), search_n, cc_n, cc_rate,
-              cc_ci.first, cc_ci.second, cc_only, search_only, p_sign);
+  std::printf(
+      "[crash-rate] moderate, %d trials, seed %llu: search %d crashes, "
+      "search_collision_cost %d crashes (rate %.3f, Wilson 95%% [%.3f, %.3f]); "
+      "discordant: cc-only %d, search-only %d, one-sided sign-test p %.3f\n",
+      kTrials, static_cast<unsigned long long>(kSeed), search_n, cc_n, cc_rate, cc_ci.first,
+      cc_ci.second, cc_only, search_only, p_sign);
   EXPECT_LE(cc_rate, kMaxCollisionCostCrashRate);
   EXPECT_GE(p_sign, kSignTestAlpha)
       << "the collision-cost planner crashes significantly more often than the nominal one";

@@ -4,6 +4,8 @@
 // resumed, on a loaded machine, and for a trial re-flown from its cell's scenario record.
 #include "sim/montecarlo/montecarlo.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cstdio>
@@ -15,11 +17,9 @@
 #include <thread>
 #include <vector>
 
-#include <gtest/gtest.h>
-
+#include "sim/loop/flight_io.h"
 #include "sim/scenario/config.h"
 #include "sim/scenario/errors.h"
-#include "sim/loop/flight_io.h"
 #include "test/sim/test_util.h"
 
 namespace quadloop::sim {
@@ -34,9 +34,9 @@ TEST(WilsonInterval, MatchesPublishedValues) {
     int k, n;
     double lo, hi;
   };
-  for (const Case& c : {Case{0, 10, 0.0, 0.2775}, Case{1, 10, 0.0179, 0.4042},
-                        Case{5, 10, 0.2366, 0.7634}, Case{10, 10, 0.7225, 1.0},
-                        Case{50, 100, 0.4038, 0.5962}, Case{0, 100, 0.0, 0.0370}}) {
+  for (const Case& c :
+       {Case{0, 10, 0.0, 0.2775}, Case{1, 10, 0.0179, 0.4042}, Case{5, 10, 0.2366, 0.7634},
+        Case{10, 10, 0.7225, 1.0}, Case{50, 100, 0.4038, 0.5962}, Case{0, 100, 0.0, 0.0370}}) {
     const auto [lo, hi] = WilsonInterval(c.k, c.n);
     EXPECT_NEAR(lo, c.lo, 1e-4) << c.k << "/" << c.n;
     EXPECT_NEAR(hi, c.hi, 1e-4) << c.k << "/" << c.n;
@@ -126,14 +126,16 @@ TEST(Sweep, StrictParsingNamesFileKeyValue) {
   expect_error("trials: 0\n" + axes, {"trials", "0", "[1, 1000000]"});
   expect_error("trials: many\n" + axes, {"trials", "many", "integer"});
   expect_error("variants: []\nlevels: [{name: calm, sets: []}]\n", {"variants"});
-  expect_error("variants: [{name: a, sets: []}, {name: a, sets: []}]\n"
-               "levels: [{name: calm, sets: []}]\n", {"variants[1].name", "a"});
+  expect_error(
+      "variants: [{name: a, sets: []}, {name: a, sets: []}]\n"
+      "levels: [{name: calm, sets: []}]\n",
+      {"variants[1].name", "a"});
   expect_error("variants: [{name: a, sets: [nonsense]}]\nlevels: [{name: c, sets: []}]\n",
                {"variants[0].sets[0]", "nonsense", "key.path=value"});
   // A bad scenario override names the cell.
-  const std::string path = test::WriteFile(
-      dir / "cell.yaml", "variants: [{name: a, sets: [planner.variant=magic]}]\n"
-                         "levels: [{name: calm, sets: []}]\n");
+  const std::string path = test::WriteFile(dir / "cell.yaml",
+                                           "variants: [{name: a, sets: [planner.variant=magic]}]\n"
+                                           "levels: [{name: calm, sets: []}]\n");
   try {
     ResolveCells(LoadSweep(path), {});
     ADD_FAILURE() << "no error for planner.variant=magic";
@@ -226,9 +228,9 @@ TEST_F(Batch, MergedShardsEqualOneRun) {
     EXPECT_EQ(st.total, 3);
   }
   std::int64_t missing = -1;
-  const std::int64_t n = MergeMonteCarlo(
-      {(*root_ / "shard1").string(), (*root_ / "shard2").string()}, (*root_ / "merged").string(),
-      &missing);
+  const std::int64_t n =
+      MergeMonteCarlo({(*root_ / "shard1").string(), (*root_ / "shard2").string()},
+                      (*root_ / "merged").string(), &missing);
   EXPECT_EQ(n, 6);
   EXPECT_EQ(missing, 0);
   EXPECT_EQ(Canonical((*root_ / "merged").string()), *reference_);
@@ -273,9 +275,9 @@ TEST_F(Batch, ATrialReFliesFromItsCellRecordAndSeed) {
 
   // The command the record's comment gives: its summary equals the trial line's fields.
   const fs::path out = *root_ / "refly";
-  const test::CommandResult r = test::RunQuadloop(
-      "run --config '" + record + "' --seed " + std::to_string(id.seed) + " --out '" +
-      out.string() + "'");
+  const test::CommandResult r =
+      test::RunQuadloop("run --config '" + record + "' --seed " + std::to_string(id.seed) +
+                        " --out '" + out.string() + "'");
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream in(out / "summary.json");
   const nlohmann::json summary = WithoutTiming(nlohmann::json::parse(in));

@@ -1,8 +1,8 @@
 // quadloop montecarlo --videos K --crash-videos: the chosen trials are re-flown with video, and
 // the re-flown flights are the recorded ones.
-#include <filesystem>
-
 #include <gtest/gtest.h>
+
+#include <filesystem>
 
 #include "test/sim/test_util.h"
 
@@ -14,7 +14,8 @@ TEST(MonteCarloVideoTest, RendersTheFirstTrialsOfEachCellAndTheyMatchTheRecord) 
   const test::CommandResult r = test::RunQuadloop(
       "montecarlo --config config/montecarlo_ci.yaml --trials 1 --jobs 2 --no-plot --quiet "
       "--videos 1 --crash-videos --set render.width=160 --set render.height=120 "
-      "--set render.fps=5 --out " + (dir / "mc").string());
+      "--set render.fps=5 --out " +
+      (dir / "mc").string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_EQ(r.output.find("DIFFERS"), std::string::npos) << r.output;
   int videos = 0;

@@ -21,9 +21,12 @@ namespace quadloop::sim {
 namespace {
 
 TEST(FlightVideoTest, SummaryIsIdenticalWithAndWithoutRendering) {
-  const std::vector<std::string> sets = {"world=worlds/single_obstacle.xml", "wind.model=dryden",
-                                         "wind.preset=light", "render.width=160",
-                                         "render.height=120", "render.fps=10"};
+  const std::vector<std::string> sets = {"world=worlds/single_obstacle.xml",
+                                         "wind.model=dryden",
+                                         "wind.preset=light",
+                                         "render.width=160",
+                                         "render.height=120",
+                                         "render.fps=10"};
   const ScenarioConfig config = LoadScenario(DefaultConfigPath(), sets);
   const FlightSummary plain = ClosedLoop(config).Run();
 
@@ -45,9 +48,10 @@ TEST(FlightVideoTest, SummaryIsIdenticalWithAndWithoutRendering) {
   // The video holds one frame per 1/fps of simulated time.
   const test::CommandResult probe = [&] {
     test::CommandResult r;
-    const std::string cmd = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                            "stream=nb_read_frames,width,height -of csv=p=0 " +
-                            (dir / "f.mp4").string() + " 2>&1";
+    const std::string cmd =
+        "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+        "stream=nb_read_frames,width,height -of csv=p=0 " +
+        (dir / "f.mp4").string() + " 2>&1";
     FILE* p = ::popen(cmd.c_str(), "r");
     char buf[256];
     while (p && std::fgets(buf, sizeof(buf), p)) r.output += buf;

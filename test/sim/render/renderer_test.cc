@@ -15,10 +15,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "sim/scenario/errors.h"
-#include "sim/render/render_context.h"
 #include "sim/core/simulator.h"
+#include "sim/render/render_context.h"
 #include "sim/render/video_writer.h"
+#include "sim/scenario/errors.h"
 #include "test/sim/test_util.h"
 
 namespace quadloop::sim {

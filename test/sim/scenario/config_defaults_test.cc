@@ -1,6 +1,8 @@
 // config/default.yaml is generated from the key declarations (config::Param in each Serialize):
 // the checked-in file must equal the generated text, load to the built-in defaults, and every
 // declared range must be the one Validate() enforces.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <fstream>
 #include <limits>
@@ -9,11 +11,9 @@
 #include <type_traits>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 #include "config/param.h"
-#include "sim/scenario/config.h"
 #include "sim/montecarlo/montecarlo.h"
+#include "sim/scenario/config.h"
 #include "test/sim/test_util.h"
 
 namespace quadloop {

@@ -2,6 +2,11 @@
 // own-body exclusion, tilt, no-return flags, noise statistics and determinism.
 #include "sim/sensors/lidar.h"
 
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+#include <unistd.h>
+
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -11,11 +16,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <Eigen/Geometry>
-#include <gtest/gtest.h>
-#include <mujoco/mujoco.h>
-#include <unistd.h>
 
 namespace quadloop::sim {
 namespace {
@@ -294,10 +294,9 @@ std::string RandomWorldXml(std::uint64_t seed, int n) {
   for (int i = 0; i < n; ++i) {
     const char* type = types[static_cast<int>(U(0, 5)) % 5];
     const double big = u(rng) < 0.1 ? 4.0 : 1.0;
-    w << "<geom type=\"" << type << "\" size=\"" << U(0.05, 0.8) * big << " " << U(0.05, 1.2)
-      << " " << U(0.05, 1.2) << "\" pos=\"" << U(-10, 10) << " " << U(-10, 10) << " "
-      << U(0.0, 3.0) << "\" euler=\"" << U(-180, 180) << " " << U(-180, 180) << " "
-      << U(-180, 180) << "\"";
+    w << "<geom type=\"" << type << "\" size=\"" << U(0.05, 0.8) * big << " " << U(0.05, 1.2) << " "
+      << U(0.05, 1.2) << "\" pos=\"" << U(-10, 10) << " " << U(-10, 10) << " " << U(0.0, 3.0)
+      << "\" euler=\"" << U(-180, 180) << " " << U(-180, 180) << " " << U(-180, 180) << "\"";
     const double r = u(rng);
     if (r < 0.05) {
       w << " rgba=\"1 0 0 0\"";
@@ -340,8 +339,8 @@ TEST_F(LidarTest, FastScanEqualsMjRayInRandomWorlds) {
       }
       const Eigen::Quaterniond q = Rpy(u(rng) * kPi / 3, u(rng) * kPi / 3, u(rng) * kPi);
       Pose(p, q);
-      hits += ExpectScansAgree("world " + std::to_string(world_seed) + " pose " +
-                               std::to_string(pose));
+      hits +=
+          ExpectScansAgree("world " + std::to_string(world_seed) + " pose " + std::to_string(pose));
       beams += lidar_->config().beams;
       if (HasFailure()) return;
     }
@@ -352,8 +351,8 @@ TEST_F(LidarTest, FastScanEqualsMjRayInRandomWorlds) {
 
 // Other scan patterns: a full circle (first and last beam coincide), a narrow fan, one beam.
 TEST_F(LidarTest, FastScanEqualsMjRayForOtherFieldsOfView) {
-  for (const auto& [fov, beams] : {std::pair{360.0, 720}, std::pair{30.0, 101},
-                                   std::pair{359.0, 37}, std::pair{90.0, 1}}) {
+  for (const auto& [fov, beams] :
+       {std::pair{360.0, 720}, std::pair{30.0, 101}, std::pair{359.0, 37}, std::pair{90.0, 1}}) {
     LidarConfig config = NoiseFree();
     config.fov_deg = fov;
     config.beams = beams;
@@ -375,12 +374,13 @@ TEST_F(LidarTest, FastScanEqualsMjRayForOtherFieldsOfView) {
 // Geoms close behind and around the sensor, swept through every yaw: each crosses the +-135 deg
 // edges of the field of view and the +-180 deg wrap of atan2.
 TEST_F(LidarTest, FastScanEqualsMjRayAcrossTheWrapAngle) {
-  Build(Wrap("<geom type=\"sphere\" pos=\"-1 0 1.6\" size=\"0.8\"/>\n"
-             "<geom type=\"box\" pos=\"0.6 -0.6 1.6\" size=\"0.1 0.4 0.3\" euler=\"0 0 20\"/>\n"
-             "<geom type=\"capsule\" fromto=\"-3 -3 1.6 -3 3 1.6\" size=\"0.2\"/>\n"
-             "<geom type=\"cylinder\" pos=\"0 0.5 1.6\" size=\"0.1 1\"/>\n"
-             "<geom type=\"ellipsoid\" pos=\"0 0 1.6\" size=\"6 7 0.5\"/>\n" +
-             VehicleXml()));
+  Build(
+      Wrap("<geom type=\"sphere\" pos=\"-1 0 1.6\" size=\"0.8\"/>\n"
+           "<geom type=\"box\" pos=\"0.6 -0.6 1.6\" size=\"0.1 0.4 0.3\" euler=\"0 0 20\"/>\n"
+           "<geom type=\"capsule\" fromto=\"-3 -3 1.6 -3 3 1.6\" size=\"0.2\"/>\n"
+           "<geom type=\"cylinder\" pos=\"0 0.5 1.6\" size=\"0.1 1\"/>\n"
+           "<geom type=\"ellipsoid\" pos=\"0 0 1.6\" size=\"6 7 0.5\"/>\n" +
+           VehicleXml()));
   for (int deg = -180; deg < 180; ++deg) {
     Pose(Eigen::Vector3d(0, 0, 1.5), Rpy(0, 0, deg * kPi / 180));
     EXPECT_EQ(ExpectScansAgree("yaw " + std::to_string(deg)), 1081);
@@ -417,8 +417,8 @@ TEST_F(LidarTest, FastScanEqualsMjRayWithPelicanModel) {
   if (vehicle.empty()) GTEST_SKIP() << "models/pelican.xml not there";
   // Compose through includes in a temporary file, paths relative to it (MuJoCo 2.2.2 resolves
   // include files relative to the main file, even absolute ones).
-  const std::filesystem::path tmp =
-      std::filesystem::temp_directory_path() / ("quadloop_lidar_test_" + std::to_string(::getpid()));
+  const std::filesystem::path tmp = std::filesystem::temp_directory_path() /
+                                    ("quadloop_lidar_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(tmp);
   const std::filesystem::path main = tmp / "composed.xml";
   {
@@ -452,9 +452,10 @@ TEST_F(LidarTest, FastScanEqualsMjRayWithPelicanModel) {
 // Coincident surfaces: mj_ray keeps the lower geom id (strict comparison in id order); so must
 // the fast scan.
 TEST_F(LidarTest, TiesGoToTheLowerGeomIdAsInMjRay) {
-  Build(Wrap("<geom name=\"first\" type=\"box\" pos=\"3 0 1.6\" size=\"0.5 2 1\"/>\n"
-             "<geom name=\"second\" type=\"box\" pos=\"3 0 1.6\" size=\"0.5 2 1\"/>\n" +
-             VehicleXml()));
+  Build(
+      Wrap("<geom name=\"first\" type=\"box\" pos=\"3 0 1.6\" size=\"0.5 2 1\"/>\n"
+           "<geom name=\"second\" type=\"box\" pos=\"3 0 1.6\" size=\"0.5 2 1\"/>\n" +
+           VehicleXml()));
   const int first = mj_name2id(m_.get(), mjOBJ_GEOM, "first");
   EXPECT_GT(ExpectScansAgree("coincident boxes"), 100);
   LidarScan scan;
@@ -536,9 +537,10 @@ TEST_F(LidarTest, TiltingTheBodyTiltsTheBeams) {
 TEST_F(LidarTest, NoReturnIsMaxRangeAndFlagged) {
   // one wall beyond range; one narrow box whose face, 4 cm left of the sensor, catches the beams
   // from 38.7 deg to 135 deg at less than range_min
-  Build(Wrap("<geom type=\"box\" pos=\"40 0 1.6\" size=\"0.5 50 5\"/>\n"
-             "<geom name=\"near\" type=\"box\" pos=\"0 0.54 1.6\" size=\"0.05 0.5 0.5\"/>\n" +
-             VehicleXml()));
+  Build(
+      Wrap("<geom type=\"box\" pos=\"40 0 1.6\" size=\"0.5 50 5\"/>\n"
+           "<geom name=\"near\" type=\"box\" pos=\"0 0.54 1.6\" size=\"0.05 0.5 0.5\"/>\n" +
+           VehicleXml()));
   const int near = mj_name2id(m_.get(), mjOBJ_GEOM, "near");
   LidarScan fast, ref;
   lidar_->Scan(d_.get(), &fast);
@@ -598,8 +600,8 @@ TEST_F(LidarTest, NoiseSigmaNearAndFarWithin5Percent) {
 }
 
 TEST_F(LidarTest, NoiseIsDeterministicBySeed) {
-  Build(Wrap("<geom type=\"sphere\" pos=\"0 0 1.6\" size=\"8\"/>\n" + VehicleXml()),
-        LidarConfig(), 5);
+  Build(Wrap("<geom type=\"sphere\" pos=\"0 0 1.6\" size=\"8\"/>\n" + VehicleXml()), LidarConfig(),
+        5);
   const int site = lidar_->site_id();
   Lidar same(m_.get(), LidarConfig(), site, vehicle_, 5);
   Lidar other(m_.get(), LidarConfig(), site, vehicle_, 6);
