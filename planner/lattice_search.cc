@@ -761,8 +761,10 @@ void LatticeSearch::Reconstruct(const SearchSetup& s, std::int32_t goal_node,
   for (int n = goal_node; nodes_[static_cast<std::size_t>(n)].parent >= 0;
        n = nodes_[static_cast<std::size_t>(n)].parent) {
     const Node& child = nodes_[static_cast<std::size_t>(n)];
-    // A node is made after its parent, so the chain strictly descends and ends at the start.
-    QUADLOOP_CHECK(child.parent < n, "lattice search: a node's parent was made after it");
+    // Relaxation may re-parent a node to a later one, but only for a strictly smaller g, so the
+    // chain cannot cycle: it is shorter than the node count.
+    QUADLOOP_CHECK(result->primitives.size() < nodes_.size(),
+                   "lattice search: the parent chain of the goal does not reach the start");
     const Node& par = nodes_[static_cast<std::size_t>(child.parent)];
     Primitive pr;
     pr.dt = s.opt->dt;
