@@ -7,6 +7,10 @@
 
 #include "config/check.h"
 
+// The search's stages run once per expansion or per candidate: inlined into Search, so that cutting
+// it into named stages costs no calls in the hot loop (GCC and Clang).
+#define QUADLOOP_STAGE __attribute__((always_inline)) inline
+
 namespace quadloop::planner {
 
 namespace {
@@ -407,7 +411,7 @@ void LatticeSearch::PushStart(const SearchSetup& s, const PrimitiveState& start)
   heap_.push_back({s.opt->epsilon * n.h, 0.0, 0});
 }
 
-std::int32_t LatticeSearch::PopOpen() {
+QUADLOOP_STAGE std::int32_t LatticeSearch::PopOpen() {
   while (!heap_.empty()) {
     std::pop_heap(heap_.begin(), heap_.end(), HeapLess{});
     const HeapItem item = heap_.back();
@@ -430,7 +434,7 @@ bool LatticeSearch::OverBudget(const SearchSetup& s, std::int64_t expanded) cons
   return false;
 }
 
-void LatticeSearch::Expand(const SearchSetup& s, std::int32_t index) {
+QUADLOOP_STAGE void LatticeSearch::Expand(const SearchSetup& s, std::int32_t index) {
   Expansion e;
   e.index = index;
   const Node& cur = nodes_[static_cast<std::size_t>(index)];
@@ -452,7 +456,7 @@ void LatticeSearch::Expand(const SearchSetup& s, std::int32_t index) {
   for (int k = 0; k < n_cand; ++k) Relax(s, e, candidates_[static_cast<std::size_t>(k)]);
 }
 
-std::int32_t LatticeSearch::AxisBlock(const SearchSetup& s, const Expansion& e, int i) {
+QUADLOOP_STAGE std::int32_t LatticeSearch::AxisBlock(const SearchSetup& s, const Expansion& e, int i) {
   const LatticeSearchOptions& opt = *s.opt;
   const double p = e.p[i], v = e.v[i], a = e.a[i];
   std::int64_t q[4] = {i, Round(p * (1.0 / kStateQuantum)), Round(v * (1.0 / kStateQuantum)),
@@ -489,7 +493,7 @@ std::int32_t LatticeSearch::AxisBlock(const SearchSetup& s, const Expansion& e, 
   return block;
 }
 
-void LatticeSearch::AxisEndStates(const SearchSetup& s, const Expansion& e, int i) {
+QUADLOOP_STAGE void LatticeSearch::AxisEndStates(const SearchSetup& s, const Expansion& e, int i) {
   // From the node's own state, so successors do not depend on the cache's rounding.
   const LatticeSearchOptions& opt = *s.opt;
   const double p = e.p[i], v = e.v[i], a = e.a[i];
@@ -507,7 +511,7 @@ void LatticeSearch::AxisEndStates(const SearchSetup& s, const Expansion& e, int 
   }
 }
 
-double LatticeSearch::NodeClearance(const SearchSetup& s, const Expansion& e) const {
+QUADLOOP_STAGE double LatticeSearch::NodeClearance(const SearchSetup& s, const Expansion& e) const {
   // See LatticeSearchOptions::distance.
   if (s.distance == nullptr) return 0.0;
   std::int64_t idx = 0;
@@ -518,7 +522,7 @@ double LatticeSearch::NodeClearance(const SearchSetup& s, const Expansion& e) co
   return s.distance[idx] - s.cell_diagonal;
 }
 
-int LatticeSearch::CollectCandidates(const SearchSetup& s, const Expansion& e) {
+QUADLOOP_STAGE int LatticeSearch::CollectCandidates(const SearchSetup& s, const Expansion& e) {
   // The dynamically feasible successors, their keys, and prefetches of their hash slots (the
   // table is far larger than the cache: overlapping the misses pays).
   const int dim = s.dim, nc = s.nc;
@@ -579,7 +583,7 @@ int LatticeSearch::CollectCandidates(const SearchSetup& s, const Expansion& e) {
   return n_cand;
 }
 
-void LatticeSearch::Relax(const SearchSetup& s, const Expansion& e, const Candidate& cd) {
+QUADLOOP_STAGE void LatticeSearch::Relax(const SearchSetup& s, const Expansion& e, const Candidate& cd) {
   // Closed or non-improving successors are skipped before the collision test (consistent h).
   Slot* slot = &FindSlot(cd.key, cd.hash);
   const bool exists = slot->generation == generation_;
@@ -616,7 +620,7 @@ void LatticeSearch::Relax(const SearchSetup& s, const Expansion& e, const Candid
   std::push_heap(heap_.begin(), heap_.end(), HeapLess{});
 }
 
-inline bool LatticeSearch::FreeByClearance(const SearchSetup& s, const Expansion& e,
+QUADLOOP_STAGE bool LatticeSearch::FreeByClearance(const SearchSetup& s, const Expansion& e,
                                            const Candidate& cd) const {
   // The primitive's bounding box stays within the node's clearance: no per-cell test needed.
   if (s.distance == nullptr || !(e.clearance > 0.0)) return false;
@@ -630,7 +634,7 @@ inline bool LatticeSearch::FreeByClearance(const SearchSetup& s, const Expansion
   return inside && r2 < e.clearance * e.clearance;
 }
 
-bool LatticeSearch::AxisSampleTables(const SearchSetup& s, const Expansion& e, const Candidate& cd,
+QUADLOOP_STAGE bool LatticeSearch::AxisSampleTables(const SearchSetup& s, const Expansion& e, const Candidate& cd,
                                      std::size_t* base) {
   // Per-axis sample tables, built on first use in this search; false if one leaves the grid.
   const LatticeSearchOptions& opt = *s.opt;
@@ -663,7 +667,7 @@ bool LatticeSearch::AxisSampleTables(const SearchSetup& s, const Expansion& e, c
   return true;
 }
 
-inline bool LatticeSearch::SweptCellsFree(const SearchSetup& s, const std::size_t* base) const {
+QUADLOOP_STAGE bool LatticeSearch::SweptCellsFree(const SearchSetup& s, const std::size_t* base) const {
   // Every cell of every piece's box is usable; a one-cell box is a single load.
   const std::int8_t* cells = s.cells;
   const std::int64_t* stride = s.stride;
@@ -713,7 +717,7 @@ inline bool LatticeSearch::SweptCellsFree(const SearchSetup& s, const std::size_
   return ok;
 }
 
-inline double LatticeSearch::CollisionCost(const SearchSetup& s, const std::size_t* base) const {
+QUADLOOP_STAGE double LatticeSearch::CollisionCost(const SearchSetup& s, const std::size_t* base) const {
   // Jc: right Riemann sum of U(p) |v| over the pieces.
   double jc = 0.0;
   for (int j = 0; j < s.n_samples; ++j) {
@@ -731,7 +735,7 @@ inline double LatticeSearch::CollisionCost(const SearchSetup& s, const std::size
   return jc;
 }
 
-std::int32_t LatticeSearch::AddNode(const SearchSetup& s, const Candidate& cd, Slot* slot) {
+QUADLOOP_STAGE std::int32_t LatticeSearch::AddNode(const SearchSetup& s, const Candidate& cd, Slot* slot) {
   // Registers the candidate's state in `slot` (g, parent: set by the caller).
   const std::int32_t child = static_cast<std::int32_t>(nodes_.size());
   slot->hash = cd.hash;
