@@ -456,7 +456,8 @@ QUADLOOP_STAGE void LatticeSearch::Expand(const SearchSetup& s, std::int32_t ind
   for (int k = 0; k < n_cand; ++k) Relax(s, e, candidates_[static_cast<std::size_t>(k)]);
 }
 
-QUADLOOP_STAGE std::int32_t LatticeSearch::AxisBlock(const SearchSetup& s, const Expansion& e, int i) {
+QUADLOOP_STAGE std::int32_t LatticeSearch::AxisBlock(const SearchSetup& s, const Expansion& e,
+                                                     int i) {
   const LatticeSearchOptions& opt = *s.opt;
   const double p = e.p[i], v = e.v[i], a = e.a[i];
   std::int64_t q[4] = {i, Round(p * (1.0 / kStateQuantum)), Round(v * (1.0 / kStateQuantum)),
@@ -583,7 +584,8 @@ QUADLOOP_STAGE int LatticeSearch::CollectCandidates(const SearchSetup& s, const 
   return n_cand;
 }
 
-QUADLOOP_STAGE void LatticeSearch::Relax(const SearchSetup& s, const Expansion& e, const Candidate& cd) {
+QUADLOOP_STAGE void LatticeSearch::Relax(const SearchSetup& s, const Expansion& e,
+                                         const Candidate& cd) {
   // Closed or non-improving successors are skipped before the collision test (consistent h).
   Slot* slot = &FindSlot(cd.key, cd.hash);
   const bool exists = slot->generation == generation_;
@@ -621,7 +623,7 @@ QUADLOOP_STAGE void LatticeSearch::Relax(const SearchSetup& s, const Expansion& 
 }
 
 QUADLOOP_STAGE bool LatticeSearch::FreeByClearance(const SearchSetup& s, const Expansion& e,
-                                           const Candidate& cd) const {
+                                                   const Candidate& cd) const {
   // The primitive's bounding box stays within the node's clearance: no per-cell test needed.
   if (s.distance == nullptr || !(e.clearance > 0.0)) return false;
   double r2 = 0.0;
@@ -634,8 +636,8 @@ QUADLOOP_STAGE bool LatticeSearch::FreeByClearance(const SearchSetup& s, const E
   return inside && r2 < e.clearance * e.clearance;
 }
 
-QUADLOOP_STAGE bool LatticeSearch::AxisSampleTables(const SearchSetup& s, const Expansion& e, const Candidate& cd,
-                                     std::size_t* base) {
+QUADLOOP_STAGE bool LatticeSearch::AxisSampleTables(const SearchSetup& s, const Expansion& e,
+                                                    const Candidate& cd, std::size_t* base) {
   // Per-axis sample tables, built on first use in this search; false if one leaves the grid.
   const LatticeSearchOptions& opt = *s.opt;
   const int n_samples = s.n_samples;
@@ -667,7 +669,8 @@ QUADLOOP_STAGE bool LatticeSearch::AxisSampleTables(const SearchSetup& s, const 
   return true;
 }
 
-QUADLOOP_STAGE bool LatticeSearch::SweptCellsFree(const SearchSetup& s, const std::size_t* base) const {
+QUADLOOP_STAGE bool LatticeSearch::SweptCellsFree(const SearchSetup& s,
+                                                  const std::size_t* base) const {
   // Every cell of every piece's box is usable; a one-cell box is a single load.
   const std::int8_t* cells = s.cells;
   const std::int64_t* stride = s.stride;
@@ -717,7 +720,8 @@ QUADLOOP_STAGE bool LatticeSearch::SweptCellsFree(const SearchSetup& s, const st
   return ok;
 }
 
-QUADLOOP_STAGE double LatticeSearch::CollisionCost(const SearchSetup& s, const std::size_t* base) const {
+QUADLOOP_STAGE double LatticeSearch::CollisionCost(const SearchSetup& s,
+                                                   const std::size_t* base) const {
   // Jc: right Riemann sum of U(p) |v| over the pieces.
   double jc = 0.0;
   for (int j = 0; j < s.n_samples; ++j) {
@@ -735,7 +739,8 @@ QUADLOOP_STAGE double LatticeSearch::CollisionCost(const SearchSetup& s, const s
   return jc;
 }
 
-QUADLOOP_STAGE std::int32_t LatticeSearch::AddNode(const SearchSetup& s, const Candidate& cd, Slot* slot) {
+QUADLOOP_STAGE std::int32_t LatticeSearch::AddNode(const SearchSetup& s, const Candidate& cd,
+                                                   Slot* slot) {
   // Registers the candidate's state in `slot` (g, parent: set by the caller).
   const std::int32_t child = static_cast<std::int32_t>(nodes_.size());
   slot->hash = cd.hash;
