@@ -1,5 +1,5 @@
 #pragma once
-// Error tiers (see ../shared/STYLE.md): bad user input throws a UserError whose message names the
+// Error tiers (docs/ARCHITECTURE.md): bad user input throws a UserError whose message names the
 // file, the key path, the value and what is allowed; the `quadloop` program prints it and exits 2.
 #include <stdexcept>
 #include <string>
