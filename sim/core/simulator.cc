@@ -219,6 +219,8 @@ const char* ToString(Outcome outcome) {
       return "timeout";
     case Outcome::kStuck:
       return "stuck";
+    case Outcome::kGoalBlocked:
+      return "goal_blocked";
   }
   return "unknown";
 }

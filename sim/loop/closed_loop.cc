@@ -8,7 +8,9 @@
 #include <deque>
 #include <limits>
 
+#include "config/check.h"
 #include "controller/funnel.h"
+#include "planner/safe_stop.h"
 #include "planner/planning_map.h"
 #include "sim/core/seed.h"
 #include "sim/core/world_geometry.h"
@@ -88,6 +90,7 @@ ClosedLoop::ClosedLoop(const ScenarioConfig& config, LoopParts parts)
                                              start);
   geometry_ = std::make_unique<WorldGeometry>(*sim_);
   a_brake_ = config_.planner.a_max;
+  hull_radius_ = 0.35;
 
   // Funnel bound: drag on |wind| + vehicle speed, through the PD error dynamics
   // (controller/funnel.h).
@@ -154,6 +157,45 @@ void ClosedLoop::Scan() {
   map_->Insert(from, rays);
 }
 
+namespace {
+
+// The free cell of `map` (inflated) nearest to `target` by breadth-first search over cells, up to
+// max_range_m away, preferring cells for which `inside` holds (if `target` itself is inside);
+// `target` if none is found.
+template <typename Inside>
+Eigen::Vector3d NearestFreeCell(const planner::PlanningMap& map, const Eigen::Vector3d& target,
+                                double max_range_m, double altitude_m, const Inside& inside) {
+  const planner::OccupancyGrid& g = map.raw;
+  const int dims = g.dim();
+  const Eigen::Vector3i c0 = g.CellOf(target);
+  const int max_r = static_cast<int>(max_range_m / g.resolution());
+  std::vector<char> seen(g.data().size(), 0);
+  std::deque<Eigen::Vector3i> open{c0};
+  if (g.InBounds(c0)) seen[g.Index(c0)] = 1;
+  while (!open.empty()) {
+    const Eigen::Vector3i c = open.front();
+    open.pop_front();
+    if (g.InBounds(c) && map.IsFreeCell(c)) {
+      Eigen::Vector3d p = g.CenterOf(c);
+      if (dims == 2) p.z() = altitude_m;
+      if (inside(p) || !inside(target)) return p;
+    }
+    for (int a = 0; a < dims; ++a) {
+      for (int s = -1; s <= 1; s += 2) {
+        Eigen::Vector3i n = c;
+        n[a] += s;
+        if (!g.InBounds(n) || (n - c0).cwiseAbs().maxCoeff() > max_r) continue;
+        if (seen[g.Index(n)]) continue;
+        seen[g.Index(n)] = 1;
+        open.push_back(n);
+      }
+    }
+  }
+  return target;
+}
+
+}  // namespace
+
 Eigen::Vector3d ClosedLoop::PlannerTarget(const planner::PlanningMap& map,
                                           const Eigen::Vector3d& from) const {
   const planner::OccupancyGrid& g = map.raw;
@@ -181,32 +223,8 @@ Eigen::Vector3d ClosedLoop::PlannerTarget(const planner::PlanningMap& map,
   }
   if (dims == 2) target.z() = config_.loop.altitude_m;
   if (map.IsFree(target)) return target;
-  // Nearest free cell of the inflated map (breadth-first over cells, up to 4 m away).
-  const Eigen::Vector3i c0 = g.CellOf(target);
-  const int max_r = static_cast<int>(4.0 / g.resolution());
-  std::vector<char> seen(g.data().size(), 0);
-  std::deque<Eigen::Vector3i> open{c0};
-  if (g.InBounds(c0)) seen[g.Index(c0)] = 1;
-  while (!open.empty()) {
-    const Eigen::Vector3i c = open.front();
-    open.pop_front();
-    if (g.InBounds(c) && map.IsFreeCell(c)) {
-      Eigen::Vector3d p = g.CenterOf(c);
-      if (dims == 2) p.z() = config_.loop.altitude_m;
-      if (inside(p) || !inside(target)) return p;
-    }
-    for (int a = 0; a < dims; ++a) {
-      for (int s = -1; s <= 1; s += 2) {
-        Eigen::Vector3i n = c;
-        n[a] += s;
-        if (!g.InBounds(n) || (n - c0).cwiseAbs().maxCoeff() > max_r) continue;
-        if (seen[g.Index(n)]) continue;
-        seen[g.Index(n)] = 1;
-        open.push_back(n);
-      }
-    }
-  }
-  return target;
+  // Nearest free cell of the inflated map, up to 4 m away.
+  return NearestFreeCell(map, target, 4.0, config_.loop.altitude_m, inside);
 }
 
 bool ClosedLoop::CollisionFree(const Scheduled& s, double from_t,
@@ -220,11 +238,24 @@ bool ClosedLoop::CollisionFree(const Scheduled& s, double from_t,
   return true;
 }
 
-// Where one re-planning cycle starts and plans from: the reference delta ahead on the latest
-// trajectory, so the new plan continues it.
+// Every sample of `traj` (from local time tau_from) on a known-free cell of the planning map.
+bool ClosedLoop::InKnownFree(const planner::Trajectory& traj, double tau_from) const {
+  const planner::OccupancyGrid& g = planning_map_.raw;
+  const double step = g.resolution() / std::max(1.0, config_.planner.v_max);
+  for (double tau = std::max(0.0, tau_from); tau <= traj.duration() + 1e-9; tau += step) {
+    Eigen::Vector3d p = traj.Sample(tau).p;
+    if (config_.loop.planning_dim == 2) p.z() = config_.loop.altitude_m;
+    const Eigen::Vector3i c = g.CellOf(p);
+    if (!g.InBounds(c) || known_free_[g.Index(c)] == 0) return false;
+  }
+  return true;
+}
+
+// Where one re-planning cycle starts and plans from: the reference one planning budget ahead on
+// the latest trajectory, so the new plan continues it.
 struct ClosedLoop::Cycle {
   double t_c = 0.0;                   // s, cycle start (now)
-  double t_s = 0.0;                   // s, t_c + horizon: where the new plan takes over
+  double t_s = 0.0;                   // s, t_c + planning budget: where the new plan takes over
   double period = 0.0;                // s, re-planning period
   const Scheduled* latest = nullptr;  // the trajectory flown at t_s (last queued, or active)
   planner::TrajectorySample start;    // latest at t_s
@@ -236,6 +267,7 @@ void ClosedLoop::Replan(FlightSummary* summary, const PlanFn& on_plan) {
   RebuildPlanningMap();
   PlanRecord rec;
   rec.time = cycle.t_c;
+  RecordKnownFree(cycle, &rec, summary);
   // Already on a trajectory that comes to rest at the goal and is free in the latest map.
   if (cycle.latest->ends_at_goal && CollisionFree(*cycle.latest, cycle.t_c, planning_map_)) {
     rec.status = "at_goal";
@@ -243,8 +275,11 @@ void ClosedLoop::Replan(FlightSummary* summary, const PlanFn& on_plan) {
     rec.target = goal_;
   } else {
     double wall_ms = 0.0;
-    const planner::PlanResult result = PlanFromReference(cycle, &rec, &wall_ms);
+    planner::PlanResult result = PlanFromReference(cycle, &rec, &wall_ms);
     RecordPlan(result, wall_ms, cycle, &rec, summary);
+    if (result.status == planner::PlanStatus::kInvalidStart) {
+      EscapeInflation(cycle, &result, &rec, summary);
+    }
     Decide(result, wall_ms, cycle, &rec, summary);
   }
   if (on_plan) on_plan(rec);
@@ -255,7 +290,7 @@ ClosedLoop::Cycle ClosedLoop::BeginCycle() const {
   Cycle cycle;
   cycle.t_c = sim_->time();
   cycle.period = 1.0 / config_.loop.replan_hz;
-  cycle.t_s = cycle.t_c + config_.loop.horizon_periods * cycle.period;
+  cycle.t_s = cycle.t_c + config_.loop.planning_budget_s;
   cycle.latest = &Latest();
   cycle.start = cycle.latest->traj.Sample(cycle.t_s - cycle.latest->t0);
   cycle.start_ref = ReferenceAt(cycle.latest->traj, cycle.latest->t0, cycle.t_s);
@@ -263,7 +298,7 @@ ClosedLoop::Cycle ClosedLoop::BeginCycle() const {
 }
 
 // The planner and the keep/brake check see the local map as of now, inflated (in place: no
-// allocation once the window has its size).
+// allocation once the window has its size), and which of its cells are known to be free.
 void ClosedLoop::RebuildPlanningMap() {
   try {
     planner::BuildPlanningMap(map_->grid(), config_.planner.robot_radius,
@@ -271,17 +306,56 @@ void ClosedLoop::RebuildPlanningMap() {
   } catch (const std::invalid_argument& e) {
     throw ConfigError(config_.source + ": map: " + e.what());
   }
+  planner::KnownFreeMask(planning_map_, &known_free_);
+}
+
+// How far ahead the known free space reaches from the cycle's start (along its velocity, or
+// toward the goal when at rest), and whether a stop from there lies inside it.
+void ClosedLoop::RecordKnownFree(const Cycle& cycle, PlanRecord* rec, FlightSummary* summary) {
+  planner::TrajectorySample s = cycle.start;
+  s.p = cycle.start_ref.p_W;
+  s.v = cycle.start_ref.v_W;
+  s.a = cycle.start_ref.a_W;
+  Eigen::Vector3d dir = s.v;
+  if (dir.norm() < 0.1) dir = goal_ - s.p;
+  if (config_.loop.planning_dim == 2) dir.z() = 0.0;
+  rec->known_free_ahead_m =
+      dir.norm() < 1e-9 ? 0.0
+                        : planner::KnownFreeRange(s.p, dir.normalized(), planning_map_.raw,
+                                                  known_free_, 0.5 * config_.map.window_size_m);
+  rec->stop_known_free = planner::StopInKnownFree(s, config_.loop.planning_budget_s, a_brake_,
+                                                  planning_map_.raw, known_free_);
+  summary->known_free_ahead_min_m =
+      std::min(summary->known_free_ahead_min_m, rec->known_free_ahead_m);
+  summary->known_free_ahead_mean_m += rec->known_free_ahead_m;  // divided at the end
+  summary->known_free_samples++;
+  if (!rec->stop_known_free) summary->stops_outside_known_free++;
+}
+
+// The request of one cycle: from the reference at t_s to `target`, ending at rest there, every
+// state of the first period able to stop inside the known free space, one planning budget of
+// latency included.
+planner::PlanRequest ClosedLoop::Request(const Cycle& cycle, const Eigen::Vector3d& target,
+                                         const std::vector<std::uint8_t>* known_free) const {
+  planner::PlanRequest req;
+  req.start_p = cycle.start_ref.p_W;
+  req.start_v = cycle.start_ref.v_W;
+  req.start_a = cycle.start_ref.a_W;
+  req.goal_p = target;
+  req.goal_at_rest = true;
+  req.known_free = known_free;
+  req.stop_check_s = cycle.period;
+  req.latency_s = config_.loop.planning_budget_s;
+  req.a_brake = a_brake_;
+  return req;
 }
 
 // Plans from the reference at t_s toward the goal (or its stand-in on the map); measures the
 // planner's wall time, which only loop.charge_measured_latency lets into the flight.
 planner::PlanResult ClosedLoop::PlanFromReference(const Cycle& cycle, PlanRecord* rec,
                                                   double* wall_ms) {
-  planner::PlanRequest req;
-  req.start_p = cycle.start_ref.p_W;
-  req.start_v = cycle.start_ref.v_W;
-  req.start_a = cycle.start_ref.a_W;
-  req.goal_p = PlannerTarget(planning_map_, cycle.start_ref.p_W);
+  const planner::PlanRequest req =
+      Request(cycle, PlannerTarget(planning_map_, cycle.start_ref.p_W), &known_free_);
   rec->target = req.goal_p;
 
   const auto t_begin = Clock::now();
@@ -290,9 +364,37 @@ planner::PlanResult ClosedLoop::PlanFromReference(const Cycle& cycle, PlanRecord
   return result;
 }
 
+// A start inside the planner's inflation but clear of the hull (a stop near an obstacle): plan
+// out of it on the map inflated by the hull radius only, to the nearest cell free in the planner's
+// map, so that later plans start from a valid state. Replaces *result if that plan succeeds.
+void ClosedLoop::EscapeInflation(const Cycle& cycle, planner::PlanResult* result, PlanRecord* rec,
+                                 FlightSummary* summary) {
+  const Eigen::Vector3d p = cycle.start_ref.p_W;
+  const double hull = std::min(hull_radius_, config_.planner.robot_radius);
+  if (planning_map_.IsFree(p) || planning_map_.Clearance(p) < hull) return;
+  try {
+    planner::BuildPlanningMap(map_->grid(), hull, config_.planner.unknown_is_occupied,
+                              &escape_map_);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(config_.source + ": map: " + e.what());
+  }
+  planner::KnownFreeMask(escape_map_, &escape_known_free_);
+  const Eigen::Vector3d exit = NearestFreeCell(planning_map_, p, 2.0, config_.loop.altitude_m,
+                                               [](const Eigen::Vector3d&) { return true; });
+  if (!planning_map_.IsFree(exit)) return;
+  planner::PlanResult escape =
+      planner_->Plan(Request(cycle, exit, &escape_known_free_), escape_map_);
+  if (!escape) return;
+  *result = std::move(escape);
+  rec->target = exit;
+  rec->status = "escape";
+  summary->escapes++;
+}
+
 // What the planner returned and how long it took, into the plan row and the summary.
 void ClosedLoop::RecordPlan(const planner::PlanResult& result, double wall_ms, const Cycle& cycle,
                             PlanRecord* rec, FlightSummary* summary) {
+  (void)cycle;
   summary->replans++;
   summary->timing.planning_ms_mean += wall_ms;  // divided at the end
   summary->timing.planning_ms_max = std::max(summary->timing.planning_ms_max, wall_ms);
@@ -303,71 +405,101 @@ void ClosedLoop::RecordPlan(const planner::PlanResult& result, double wall_ms, c
   rec->collision_cost = result.collision_cost;
   rec->min_clearance_m = result.min_clearance_m;
   last_status_ = rec->status;
-  const double latency_s = config_.loop.latency_periods * cycle.period;
-  if (wall_ms / 1000.0 > latency_s) summary->timing.deadline_overruns++;
+  if (wall_ms / 1000.0 > config_.loop.planning_budget_s) summary->timing.deadline_overruns++;
 }
 
 // A usable plan replaces the future from t_s; without one, keep the current trajectory while it
-// is free in the latest map, else brake to rest from t_s.
+// is free in the latest map and can still stop inside the known free space, else stop safely.
 void ClosedLoop::Decide(const planner::PlanResult& result, double wall_ms, const Cycle& cycle,
                         PlanRecord* rec, FlightSummary* summary) {
   bool usable = static_cast<bool>(result) && !result.trajectory.empty();
-  if (usable && config_.loop.charge_measured_latency && cycle.t_c + wall_ms / 1000.0 > cycle.t_s) {
+  if (usable && config_.loop.charge_measured_latency &&
+      wall_ms / 1000.0 > config_.loop.planning_budget_s) {
     usable = false;
     rec->status = "dropped_late";
   }
+  // Every variant's plan is checked here as well, by the loop's own samples.
+  if (usable && !planner::TrajectoryStopsInKnownFree(
+                    result.trajectory, 0.0, cycle.period, config_.loop.planning_budget_s,
+                    a_brake_, planning_map_.raw, KnownFreeFor(*rec), nullptr)) {
+    usable = false;
+    rec->status = "outruns_known_free";
+    summary->outruns++;
+  }
   if (usable) {
     ScheduleReplacement(result.trajectory, cycle, rec->target);
-    rec->action = "replace";
+    rec->action = rec->status == "escape" ? "escape" : "replace";
     return;
   }
   summary->plan_failures++;
-  if (CollisionFree(*cycle.latest, cycle.t_c, planning_map_)) {
+  if (KeepIsSafe(cycle)) {
     summary->keeps++;
     rec->action = "keep";
   } else {
-    summary->brakes++;
-    ScheduleBrake(cycle);
-    rec->action = "brake";
+    ScheduleStop(cycle, rec, summary);
   }
 }
 
-// Queues `plan` from t_s with a tail to rest: settling at the goal when it was the target,
-// braking otherwise, so the vehicle stops if no later plan takes over.
+// The mask an accepted plan was planned against (an escape plan: the hull-inflated map's).
+const std::vector<std::uint8_t>& ClosedLoop::KnownFreeFor(const PlanRecord& rec) const {
+  return rec.status == "escape" ? escape_known_free_ : known_free_;
+}
+
+// Keeping the trajectory flown at t_s is safe while it is free in the latest map and every state of
+// the next period can still stop inside the known free space; a trajectory at rest is kept.
+bool ClosedLoop::KeepIsSafe(const Cycle& cycle) const {
+  if (!CollisionFree(*cycle.latest, cycle.t_c, planning_map_)) return false;
+  const double tau = cycle.t_s - cycle.latest->t0;
+  if (tau >= cycle.latest->traj.duration()) return true;  // at rest from t_s on
+  return planner::TrajectoryStopsInKnownFree(cycle.latest->traj, tau, tau + cycle.period,
+                                             config_.loop.planning_budget_s, a_brake_,
+                                             planning_map_.raw, known_free_, nullptr);
+}
+
+// Queues `plan` from t_s; plans end at rest (PlanRequest::goal_at_rest), at the goal when it was
+// the target.
 void ClosedLoop::ScheduleReplacement(const planner::Trajectory& plan, const Cycle& cycle,
                                      const Eigen::Vector3d& target) {
   Scheduled next;
   next.traj = plan;
   next.traj.yaw = cycle.latest->traj.yaw;
   next.t0 = cycle.t_s;
-  // A plan of zero duration (the start already in the goal box) ends where it starts.
-  planner::TrajectorySample end_state = cycle.start;
-  if (next.traj.duration() > 1e-9) {
-    end_state = next.traj.Sample(next.traj.duration());
-  } else {
-    next.traj = planner::Trajectory();
-    next.traj.yaw = cycle.latest->traj.yaw;
-  }
-  if (config_.loop.planning_dim == 2) {
-    end_state.p.z() = config_.loop.altitude_m;
-    end_state.v.z() = end_state.a.z() = 0.0;
-  }
-  const bool to_goal = (target - goal_).norm() < 1e-9;
-  const planner::Trajectory tail =
-      to_goal ? planner::MakeSettleTrajectory(end_state, goal_, config_.planner.v_max, a_brake_)
-              : planner::MakeBrakingTrajectory(end_state, a_brake_);
-  // (In 2-D the z of the plan and of the tail are irrelevant: ReferenceAt flies altitude_m.)
-  planner::AppendTrajectory(&next.traj, tail);
-  next.ends_at_goal = to_goal;
+  const planner::TrajectorySample end = next.traj.Sample(next.traj.duration());
+  QUADLOOP_CHECK(end.v.norm() < 1e-6 && end.a.norm() < 1e-6,
+                 "a planner returned a plan that does not end at rest");
+  next.ends_at_goal = (target - goal_).norm() < 1e-9;
   queue_.push_back(std::move(next));
 }
 
-// Queues a stop from the state at t_s, continuous with the trajectory it cuts short.
-void ClosedLoop::ScheduleBrake(const Cycle& cycle) {
-  Scheduled brake;
-  brake.traj = planner::MakeBrakingTrajectory(cycle.start, a_brake_);
-  brake.t0 = cycle.t_s;
-  queue_.push_back(std::move(brake));
+// Queues a stop from the state at t_s, continuous with the trajectory it cuts short: the straight
+// brake if it stays inside the known free space, else a planned stop manoeuvre (a lattice search
+// for any state at rest on known-free cells), else the straight brake all the same (counted).
+void ClosedLoop::ScheduleStop(const Cycle& cycle, PlanRecord* rec, FlightSummary* summary) {
+  Scheduled stop;
+  stop.fallback = true;
+  stop.t0 = cycle.t_s;
+  stop.traj = planner::MakeBrakingTrajectory(cycle.start, a_brake_);
+  // From rest the brake stays where it is: nothing to check.
+  const bool at_rest = cycle.start.v.norm() < 1e-3 && cycle.start.a.norm() < 1e-3;
+  if (at_rest || InKnownFree(stop.traj, 0.0)) {
+    summary->brakes++;
+    rec->action = "brake";
+  } else {
+    planner::PlanResult planned =
+        planner::PlanStop(config_.planner, Request(cycle, cycle.start_ref.p_W, &known_free_),
+                          planning_map_, known_free_);
+    if (planned && !planned.trajectory.empty()) {
+      stop.traj = std::move(planned.trajectory);
+      stop.traj.yaw = cycle.latest->traj.yaw;
+      summary->stops++;
+      rec->action = "stop";
+    } else {
+      summary->brakes++;
+      summary->unchecked_brakes++;
+      rec->action = "brake_unchecked";
+    }
+  }
+  queue_.push_back(std::move(stop));
 }
 
 // The rates, schedules and running sums of one Run; the stages share it.
@@ -419,6 +551,7 @@ ClosedLoop::RunState ClosedLoop::BeginRun() {
   run.eps = 0.5 * run.dt;
   run.summary.min_clearance_m = std::numeric_limits<double>::infinity();
   run.summary.min_ref_clearance_m = std::numeric_limits<double>::infinity();
+  run.summary.known_free_ahead_min_m = std::numeric_limits<double>::infinity();
   run.best_goal_dist = std::numeric_limits<double>::infinity();
   run.last_p = sim_->TrueState().p_W;
   flown_.clear();
@@ -531,7 +664,17 @@ void ClosedLoop::CheckEnd(const controller::VehicleState& s, RunState* run) {
     run->best_goal_dist = goal_dist;
     run->last_progress_t = sim_->time();
   } else if (sim_->time() - run->last_progress_t > config_.loop.stuck_time_s && parts_.mapping) {
-    sim_->DeclareOutcome(Outcome::kStuck, "no progress toward the goal for loop.stuck_time_s");
+    // A goal the map has seen inside an obstacle (inflation included) cannot be reached.
+    const planner::OccupancyGrid& g = planning_map_.raw;
+    const Eigen::Vector3i goal_cell = g.CellOf(goal_);
+    if (g.dim() > 0 && g.InBounds(goal_cell) && g.At(goal_cell) != planner::kUnknown &&
+        !planning_map_.IsFreeCell(goal_cell)) {
+      sim_->DeclareOutcome(Outcome::kGoalBlocked,
+                           "the mission goal lies inside an obstacle of the map (inflated by "
+                           "planner.robot_radius); no progress for loop.stuck_time_s");
+    } else {
+      sim_->DeclareOutcome(Outcome::kStuck, "no progress toward the goal for loop.stuck_time_s");
+    }
   }
 }
 
@@ -547,6 +690,11 @@ FlightSummary ClosedLoop::Finish(RunState* run) const {
   summary.tracking_error_rms_m = std::sqrt(run->err_sq / std::max(1L, run->control_steps));
   summary.funnel_bound_m = funnel_bound_.norm();
   if (summary.replans > 0) summary.timing.planning_ms_mean /= summary.replans;
+  if (summary.known_free_samples > 0) {
+    summary.known_free_ahead_mean_m /= summary.known_free_samples;
+  } else {
+    summary.known_free_ahead_min_m = 0.0;
+  }
   if (!parts_.clearance) summary.min_clearance_m = summary.min_ref_clearance_m = 0.0;
   return std::move(summary);
 }

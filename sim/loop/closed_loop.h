@@ -11,13 +11,19 @@
 // TrackPath, CheckEnd) in a loop, then Finish; Replan is BeginCycle, RebuildPlanningMap, then
 // hold at the goal, or PlanFromReference, RecordPlan and Decide (replace | keep | brake).
 //
-// Re-planning cycle at t_c: plan from the reference state at t_s = t_c + delta on the current
-// trajectory toward the goal (or toward its projection on the known map's edge). The new
-// trajectory replaces the old one from t_s on, so position and velocity are continuous there
-// (acceleration too under jerk control). Latency is charged in sim time: the plan is ready at
-// t_c + latency (fixed, deterministic) or t_c + measured wall time (option); a plan not ready by
-// t_s is dropped. A failed plan keeps the current trajectory while it is collision-free in the
-// latest map, else switches to a braking trajectory to rest.
+// Re-planning cycle at t_c: plan from the reference state at t_s = t_c + loop.planning_budget_s
+// on the current trajectory toward the goal (or toward its projection on the known map's edge).
+// The plan ends at rest at its target, and every state of its first period can brake to rest
+// inside the space the lidar has seen free, a further budget of latency included (known-free
+// cells: observed, and free in the inflated map; unknown cells never count, whatever
+// planner.unknown_is_occupied says). It replaces the old trajectory from t_s on, so position and
+// velocity are continuous there (acceleration too under jerk control). Latency is charged in sim
+// time: the budget (deterministic), or with loop.charge_measured_latency the measured wall time,
+// a plan later than the budget being dropped. Without a usable plan the loop keeps the current
+// trajectory while it is free in the latest map and still stops inside the known free space,
+// else stops: the straight brake if it stays in known-free space, else a planned stop manoeuvre
+// (planner::PlanStop), else the straight brake counted as unchecked. A start inside the
+// planner's inflation but clear of the hull plans its way out on the hull-inflated map.
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
@@ -48,8 +54,11 @@ struct PlanRecord {
   double cost = 0.0;
   double collision_cost = 0.0;
   double min_clearance_m = 0.0;                     // of the plan, on the planner's map
-  std::string action;                               // "replace" | "keep" | "brake" | "hold"
+  // "replace" | "escape" | "keep" | "brake" | "stop" | "brake_unchecked" | "hold"
+  std::string action;
   Eigen::Vector3d target{Eigen::Vector3d::Zero()};  // goal given to the planner
+  double known_free_ahead_m = 0.0;  // known-free range from the start state along its velocity
+  bool stop_known_free = false;     // a brake from the start state stays in known-free space
 };
 
 /// One controller step, a row of log.csv.
@@ -90,7 +99,15 @@ struct FlightSummary {
   int replans = 0;
   int plan_failures = 0;
   int keeps = 0;                       // failures that kept the current trajectory
-  int brakes = 0;                      // failures that switched to braking
+  int brakes = 0;                      // failures that switched to the straight brake
+  int stops = 0;                       // failures that flew a planned stop manoeuvre instead
+  int unchecked_brakes = 0;            // brakes that left the known free space (no stop found)
+  int escapes = 0;                     // plans out of the inflation after a stop close to it
+  int outruns = 0;                     // plans rejected: a state could not stop in known space
+  double known_free_ahead_min_m = 0.0;   // min over re-plans of PlanRecord::known_free_ahead_m
+  double known_free_ahead_mean_m = 0.0;  // mean over re-plans
+  int known_free_samples = 0;            // re-plans behind the mean
+  int stops_outside_known_free = 0;      // re-plans whose start could not stop in known space
   int switches = 0;                    // trajectories that took over
   double switch_jump_p_max_m = 0.0;    // largest reference position jump at a switch
   double switch_jump_v_max_mps = 0.0;  // largest reference velocity jump at a switch
@@ -167,9 +184,16 @@ class ClosedLoop {
                   PlanRecord* rec, FlightSummary* summary);
   void Decide(const planner::PlanResult& result, double wall_ms, const Cycle& cycle,
               PlanRecord* rec, FlightSummary* summary);
+  void RecordKnownFree(const Cycle& cycle, PlanRecord* rec, FlightSummary* summary);
+  planner::PlanRequest Request(const Cycle& cycle, const Eigen::Vector3d& target,
+                               const std::vector<std::uint8_t>* known_free) const;
+  void EscapeInflation(const Cycle& cycle, planner::PlanResult* result, PlanRecord* rec,
+                       FlightSummary* summary);
+  const std::vector<std::uint8_t>& KnownFreeFor(const PlanRecord& rec) const;
+  bool KeepIsSafe(const Cycle& cycle) const;
   void ScheduleReplacement(const planner::Trajectory& plan, const Cycle& cycle,
                            const Eigen::Vector3d& target);
-  void ScheduleBrake(const Cycle& cycle);
+  void ScheduleStop(const Cycle& cycle, PlanRecord* rec, FlightSummary* summary);
   Eigen::Vector3d PlannerTarget(const planner::PlanningMap& map, const Eigen::Vector3d& from) const;
 
   ScenarioConfig config_;
@@ -181,6 +205,9 @@ class ClosedLoop {
   std::unique_ptr<LidarScan> scan_;
   std::unique_ptr<planner::LocalMap> map_;
   planner::PlanningMap planning_map_;  // rebuilt in place at every re-plan
+  std::vector<std::uint8_t> known_free_;  // per cell of planning_map_: observed and free (inflated)
+  planner::PlanningMap escape_map_;       // inflated by the hull radius only (escape plans)
+  std::vector<std::uint8_t> escape_known_free_;
   std::unique_ptr<planner::Planner> planner_;
   std::unique_ptr<WorldGeometry> geometry_;
   // A trajectory and the sim time at which it starts (and takes over).
@@ -188,9 +215,11 @@ class ClosedLoop {
     planner::Trajectory traj;
     double t0 = 0.0;
     bool ends_at_goal = false;  // it comes to rest at the mission goal
+    bool fallback = false;      // a brake or stop after a failed plan
   };
   const Scheduled& Latest() const { return queue_.empty() ? active_ : queue_.back(); }
   bool CollisionFree(const Scheduled& s, double from_t, const planner::PlanningMap& map) const;
+  bool InKnownFree(const planner::Trajectory& traj, double tau_from) const;
 
   Scheduled active_;              // the trajectory flown now
   std::vector<Scheduled> queue_;  // the next ones, by increasing t0
@@ -201,6 +230,7 @@ class ClosedLoop {
   std::string last_status_ = "none";
   Eigen::Vector3d goal_{Eigen::Vector3d::Zero()};
   double a_brake_ = 1.0;
+  double hull_radius_ = 0.0;  // m, the vehicle's collision radius
 };
 
 /// The effective scenario of `config`, with nothing left to the world or the working directory:

@@ -34,6 +34,13 @@ nlohmann::ordered_json SummaryToJson(const FlightSummary& s) {
   j["plan_failures"] = s.plan_failures;
   j["plan_keeps"] = s.keeps;
   j["plan_brakes"] = s.brakes;
+  j["plan_stops"] = s.stops;
+  j["unchecked_brakes"] = s.unchecked_brakes;
+  j["escapes"] = s.escapes;
+  j["plans_outrunning_known_free"] = s.outruns;
+  j["known_free_ahead_min_m"] = s.known_free_ahead_min_m;
+  j["known_free_ahead_mean_m"] = s.known_free_ahead_mean_m;
+  j["starts_unable_to_stop_in_known_free"] = s.stops_outside_known_free;
   j["switches"] = s.switches;
   j["switch_jump_p_max_m"] = s.switch_jump_p_max_m;
   j["switch_jump_v_max_mps"] = s.switch_jump_v_max_mps;
@@ -136,7 +143,7 @@ void LogWriter::Write(const LogRow& r) {
 PlanWriter::PlanWriter(const std::string& path) : f_(Open(path)) {
   std::fprintf(f_,
                "time,status,action,expanded,cost,collision_cost,min_clearance_m,target_x,target_y,"
-               "target_z\n");
+               "target_z,known_free_ahead_m,stop_known_free\n");
 }
 
 PlanWriter::~PlanWriter() {
@@ -144,9 +151,10 @@ PlanWriter::~PlanWriter() {
 }
 
 void PlanWriter::Write(const PlanRecord& r) {
-  std::fprintf(f_, "%.4f,%s,%s,%lld,%.6g,%.6g,%.4f,%.3f,%.3f,%.3f\n", r.time, r.status.c_str(),
-               r.action.c_str(), static_cast<long long>(r.expanded), r.cost, r.collision_cost,
-               r.min_clearance_m, r.target.x(), r.target.y(), r.target.z());
+  std::fprintf(f_, "%.4f,%s,%s,%lld,%.6g,%.6g,%.4f,%.3f,%.3f,%.3f,%.3f,%d\n", r.time,
+               r.status.c_str(), r.action.c_str(), static_cast<long long>(r.expanded), r.cost,
+               r.collision_cost, r.min_clearance_m, r.target.x(), r.target.y(), r.target.z(),
+               r.known_free_ahead_m, r.stop_known_free ? 1 : 0);
   std::fflush(f_);
 }
 

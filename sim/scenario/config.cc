@@ -415,9 +415,9 @@ void MissionConfig::Validate() const { config::CheckParams(*this); }
 
 void LoopConfig::Validate() const {
   config::CheckParams(*this);
-  if (!(latency_periods <= horizon_periods)) {
-    config::FailValue("latency_periods", config::FormatValue(latency_periods),
-                      "(0, horizon_periods]");
+  if (!(planning_budget_s <= 1.0 / replan_hz + 1e-12)) {
+    config::FailValue("planning_budget_s", config::FormatValue(planning_budget_s),
+                      "(0, 1 / replan_hz] (a plan must be ready before the next cycle)");
   }
 }
 

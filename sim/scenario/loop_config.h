@@ -9,8 +9,7 @@ namespace quadloop::sim {
 
 struct LoopConfig {
   double replan_hz = 3.0;
-  double horizon_periods = 1.0;
-  double latency_periods = 1.0;
+  double planning_budget_s = 0.1;
   bool charge_measured_latency = false;
   int planning_dim = 2;
   double altitude_m = 1.5;
@@ -23,17 +22,14 @@ struct LoopConfig {
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("replan_hz", &replan_hz, {"Hz", "(0, 50]", "re-planning rate"});
-    a->Visit("horizon_periods", &horizon_periods,
-             {"planning periods", "(0, 10]",
-              "each cycle plans from the reference at t + delta, delta = horizon / replan_hz"});
-    a->Visit("latency_periods", &latency_periods,
-             {"planning periods", "(0, 10]",
-              "a plan takes effect (in sim time) this long after its cycle starts; <= "
-              "horizon_periods"});
+    a->Visit("planning_budget_s", &planning_budget_s,
+             {"s", "(0, 1]; at most 1 / replan_hz",
+              "sim time one plan is given: each cycle plans from the reference this far ahead, "
+              "and the plan takes over there (the latency charged, deterministic)"});
     a->Visit("charge_measured_latency", &charge_measured_latency,
              {"", "",
               "charge the measured planning wall time instead (non-deterministic; a plan later "
-              "than delta is dropped)"});
+              "than planning_budget_s is dropped)"});
     a->Visit("planning_dim", &planning_dim,
              {"", "2 | 3", "2: plan in the horizontal plane at altitude_m"});
     a->Visit("altitude_m", &altitude_m, {"m", "(0, 100]", "flight altitude of 2-D planning"});
