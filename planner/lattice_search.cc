@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "config/check.h"
+#include "planner/safe_stop.h"
 
 // The search's stages run once per expansion or per candidate: inlined into Search, so that cutting
 // it into named stages costs no calls in the hot loop (GCC and Clang).
@@ -136,7 +137,23 @@ bool LatticeSearch::Key::operator==(const Key& o) const {
   for (int i = 0; i < 9; ++i) {
     if (q[i] != o.q[i]) return false;
   }
-  return true;
+  return layer == o.layer;
+}
+
+void LatticeRestTolerances(const std::vector<double>& axis_controls, double dt, ControlOrder order,
+                           double* rest_speed, double* rest_acc) {
+  double du = 0.0;
+  for (double u : axis_controls) {
+    if (u > 0.0 && (du == 0.0 || u < du)) du = u;
+  }
+  constexpr double kSlack = 1e-9;
+  if (order == ControlOrder::kAcc) {
+    *rest_speed = 0.5 * du * dt + kSlack;
+    *rest_acc = 0.0;
+  } else {
+    *rest_speed = 0.5 * du * dt * dt + kSlack;
+    *rest_acc = 0.5 * du * dt + kSlack;
+  }
 }
 
 LatticeSearch::Key LatticeSearch::MakeKey(const double* p, const double* v, const double* a) const {
@@ -146,6 +163,7 @@ LatticeSearch::Key LatticeSearch::MakeKey(const double* p, const double* v, cons
     k.q[3 * i + 1] = Round(v[i] * (1.0 / kStateQuantum));
     k.q[3 * i + 2] = Round(a[i] * (1.0 / kStateQuantum));
   }
+  k.layer = 0;
   return k;
 }
 
@@ -160,10 +178,15 @@ inline std::uint64_t AxisHash(const std::int64_t* q, int axis) {
 inline std::uint64_t CombineAxisHashes(std::uint64_t hx, std::uint64_t hy, std::uint64_t hz) {
   return Mix(hx ^ (hy * 0xff51afd7ed558ccdULL) ^ (hz * 0xc4ceb9fe1a85ec53ULL));
 }
+// The state hash with the key's layer (unchanged for layer 0, i.e. always without stop check).
+inline std::uint64_t WithLayer(std::uint64_t h, std::int32_t layer) {
+  return layer == 0 ? h : Mix(h ^ (static_cast<std::uint64_t>(layer) * 0xd6e8feb86659fd93ULL));
+}
 }  // namespace
 
 std::uint64_t LatticeSearch::Hash(const Key& k) {
-  return CombineAxisHashes(AxisHash(&k.q[0], 0), AxisHash(&k.q[3], 1), AxisHash(&k.q[6], 2));
+  return WithLayer(
+      CombineAxisHashes(AxisHash(&k.q[0], 0), AxisHash(&k.q[3], 1), AxisHash(&k.q[6], 2)), k.layer);
 }
 
 LatticeSearch::Slot& LatticeSearch::FindSlot(const Key& key, std::uint64_t hash) {
@@ -174,7 +197,9 @@ LatticeSearch::Slot& LatticeSearch::FindSlot(const Key& key, std::uint64_t hash)
     if (s.generation != generation_) return s;
     if (s.hash == hash) {
       const Node& n = nodes_[static_cast<std::size_t>(s.node)];
-      if (MakeKey(n.p, n.v, n.a) == key) return s;
+      Key nk = MakeKey(n.p, n.v, n.a);
+      nk.layer = n.layer;
+      if (nk == key) return s;
     }
     i = (i + 1) & mask;
   }
@@ -255,6 +280,16 @@ struct LatticeSearch::SearchSetup {
   HeuristicParams hp;
   Key fixed_key{};  // 2-D: the z part of every key (start z, v = a = 0)
   std::uint64_t fixed_axis_hash = 0;
+  // Goal test (see LatticeSearchOptions).
+  bool goal_at_rest = false;
+  bool goal_anywhere = false;
+  double rest_speed = 0.0, rest_acc = 0.0;
+  double stop_h_step = 0.0;  // a_max dt: the stop heuristic's velocity change per step
+  // Stop check: on, the deepest checked layer D, states per primitive M.
+  bool stop_check = false;
+  std::int32_t stop_last_depth = -1;
+  int stop_samples = 0;
+  const std::vector<std::uint8_t>* known_free = nullptr;
 };
 
 // The expanded node, copied (nodes_ may reallocate while its successors are added), with what
@@ -265,6 +300,7 @@ struct LatticeSearch::Expansion {
   double g, jq, jc;
   int block_base[3] = {0, 0, 0};  // block * nc of axis i in the axis cache
   double clearance = 0.0;         // clearance of its cell minus a cell diagonal (or 0)
+  std::int32_t layer = 0;         // Node::layer
 };
 
 LatticeSearchResult LatticeSearch::Search(const PrimitiveState& start, const Eigen::Vector3d& goal,
@@ -281,17 +317,19 @@ LatticeSearchResult LatticeSearch::Search(const PrimitiveState& start, const Eig
   for (std::int32_t index = PopOpen(); index >= 0; index = PopOpen()) {
     ++result.expanded;
     // Goal test on expansion (not on generation): with epsilon = 1 the plan is optimal.
-    if (InGoalBox(s.hp, nodes_[static_cast<std::size_t>(index)].p)) {
+    if (IsGoal(s, nodes_[static_cast<std::size_t>(index)])) {
       goal_node = index;
       break;
     }
     if (OverBudget(s, result.expanded)) {
       result.status = PlanStatus::kBudgetExhausted;
+      result.stop_rejected = stop_rejected_;
       return result;
     }
     // Candidates from the axis cache, then the swept-cell test, collision cost and relax.
     Expand(s, index);
   }
+  result.stop_rejected = stop_rejected_;
   if (goal_node < 0) {
     result.status = PlanStatus::kNoPath;
     return result;
@@ -339,6 +377,23 @@ LatticeSearch::SearchSetup LatticeSearch::MakeSetup(const PrimitiveState& start,
   const double pz[3] = {0.0, 0.0, start.p.z()}, zero[3] = {0.0, 0.0, 0.0};
   s.fixed_key = MakeKey(pz, zero, zero);
   s.fixed_axis_hash = AxisHash(&s.fixed_key.q[6], 2);
+  s.goal_anywhere = opt.goal_anywhere;
+  s.goal_at_rest = opt.goal_at_rest || opt.goal_anywhere;
+  s.rest_speed = opt.rest_speed;
+  s.rest_acc = opt.rest_acc;
+  s.stop_h_step = opt.a_max * opt.dt;
+  s.stop_check = opt.stop_check_s > 0.0;
+  if (s.stop_check) {
+    QUADLOOP_CHECK(opt.known_free != nullptr &&
+                       opt.known_free->size() == static_cast<std::size_t>(grid.num_cells()),
+                   "lattice search: the stop check needs a known-free mask of the grid's size");
+    QUADLOOP_CHECK(opt.a_brake > 0.0 && opt.latency_s >= 0.0,
+                   "lattice search: the stop check needs a_brake > 0 and latency_s >= 0");
+    s.known_free = opt.known_free;
+    s.stop_last_depth = static_cast<std::int32_t>(std::floor(opt.stop_check_s / opt.dt + 1e-9));
+    s.stop_samples =
+        std::max(2 * s.n_samples, static_cast<int>(std::ceil(opt.dt / kStopCheckMaxStep_s - 1e-9)));
+  }
   return s;
 }
 
@@ -364,6 +419,7 @@ void LatticeSearch::ResetWorkspace(const SearchSetup& s) {
   table_used_ = 0;
   nodes_.clear();
   heap_.clear();
+  stop_rejected_ = 0;
   // The axis cache lives for one search (a new generation empties its table).
   axis_table_used_ = 0;
   if (generation_ == 1) {
@@ -396,11 +452,13 @@ void LatticeSearch::PushStart(const SearchSetup& s, const PrimitiveState& start)
     n.a[i] = (s.jrk && i < s.dim) ? start.a[i] : 0.0;
   }
   n.g = 0.0;
-  n.h = Heuristic(s.hp, n.p, n.v, n.a);
+  n.h = NodeHeuristic(s, n);
   n.parent = -1;
   n.control = -1;
+  n.layer = s.stop_check ? 1 : 0;  // depth 0
   n.closed = false;
-  const Key key = MakeKey(n.p, n.v, n.a);
+  Key key = MakeKey(n.p, n.v, n.a);
+  key.layer = n.layer;
   const std::uint64_t hash = Hash(key);
   Slot& slot = FindSlot(key, hash);
   slot.hash = hash;
@@ -446,6 +504,7 @@ QUADLOOP_STAGE void LatticeSearch::Expand(const SearchSetup& s, std::int32_t ind
   e.g = cur.g;
   e.jq = cur.jq;
   e.jc = cur.jc;
+  e.layer = cur.layer;
   // Per axis: the cached block of this axis state, then its end states from this node.
   for (int i = 0; i < s.dim; ++i) {
     e.block_base[i] = AxisBlock(s, e, i) * s.nc;
@@ -531,6 +590,8 @@ QUADLOOP_STAGE int LatticeSearch::CollectCandidates(const SearchSetup& s, const 
   int ci[3] = {0, 0, 0};
   const int n_combo = dim == 3 ? nc * nc * nc : nc * nc;
   const std::size_t mask = table_.size() - 1;
+  // Successors of layer-k nodes (depth k - 1) have depth k: still a layer if k <= D.
+  const std::int32_t child_layer = (e.layer != 0 && e.layer <= s.stop_last_depth) ? e.layer + 1 : 0;
   for (int combo = 0; combo < n_combo; ++combo) {
     if (combo > 0) {
       for (int i = 0; i < dim; ++i) {
@@ -578,7 +639,8 @@ QUADLOOP_STAGE int LatticeSearch::CollectCandidates(const SearchSetup& s, const 
         for (int k = 0; k < 3; ++k) cd.key.q[3 * i + k] = s.fixed_key.q[3 * i + k];
       }
     }
-    cd.hash = CombineAxisHashes(ah[0], ah[1], ah[2]);
+    cd.key.layer = child_layer;
+    cd.hash = WithLayer(CombineAxisHashes(ah[0], ah[1], ah[2]), child_layer);
     __builtin_prefetch(&table_[static_cast<std::size_t>(cd.hash) & mask]);
   }
   return n_cand;
@@ -601,6 +663,10 @@ QUADLOOP_STAGE void LatticeSearch::Relax(const SearchSetup& s, const Expansion& 
   if (!FreeByClearance(s, e, cd)) {
     if (!AxisSampleTables(s, e, cd, base)) return;  // leaves the grid
     if (!SweptCellsFree(s, base)) return;
+  }
+  if (e.layer != 0 && !StopCheckPasses(s, e, cd)) {
+    ++stop_rejected_;
+    return;
   }
   const double jc = s.potential != nullptr ? CollisionCost(s, base) : 0.0;
   const double g_new = e.g + cd.jq + s.edge_time_cost + s.opt->rho_c * jc;
@@ -753,11 +819,60 @@ QUADLOOP_STAGE std::int32_t LatticeSearch::AddNode(const SearchSetup& s, const C
     n.v[i] = cd.v[i];
     n.a[i] = cd.a[i];
   }
-  n.h = Heuristic(s.hp, n.p, n.v, n.a);
+  n.h = NodeHeuristic(s, n);
+  n.layer = cd.key.layer;
   n.closed = false;
   nodes_.push_back(n);
   if (2 * table_used_ > table_.size()) GrowTable();
   return child;
+}
+
+bool LatticeSearch::StopCheckPasses(const SearchSetup& s, const Expansion& e,
+                                    const Candidate& cd) const {
+  const LatticeSearchOptions& opt = *s.opt;
+  constexpr double kTimeSlack = 1e-9;
+  const double t_node = (e.layer - 1) * opt.dt;
+  const int m = s.stop_samples;
+  // A primitive that starts before stop_check_s is checked at its end state as well.
+  const bool check_end = t_node < opt.stop_check_s - kTimeSlack;
+  for (int j = 0; j <= m; ++j) {
+    double t = SampleTime(j, m, opt.dt);
+    if (t_node + t > opt.stop_check_s + kTimeSlack) {
+      if (!check_end) break;  // later samples are later still
+      j = m;
+      t = opt.dt;
+    }
+    TrajectorySample ts;
+    ts.p.z() = e.p[2];
+    for (int i = 0; i < s.dim; ++i) {
+      const double u = s.ctrl[cd.ci[i]];
+      ts.p[i] = e.p[i] + AxisOffset(e.v[i], e.a[i], u, t, opt.order);
+      ts.v[i] = AxisVelocity(e.v[i], e.a[i], u, t, opt.order);
+      ts.a[i] = AxisAcceleration(e.a[i], u, t, opt.order);
+    }
+    if (!StopInKnownFree(ts, opt.latency_s, opt.a_brake, *s.grid, *s.known_free)) return false;
+  }
+  return true;
+}
+
+QUADLOOP_STAGE bool LatticeSearch::IsGoal(const SearchSetup& s, const Node& n) const {
+  if (!s.goal_anywhere && !InGoalBox(s.hp, n.p)) return false;
+  if (!s.goal_at_rest) return true;
+  for (int i = 0; i < s.dim; ++i) {
+    if (std::abs(n.v[i]) > s.rest_speed) return false;
+    if (s.jrk && std::abs(n.a[i]) > s.rest_acc) return false;
+  }
+  return true;
+}
+
+QUADLOOP_STAGE double LatticeSearch::NodeHeuristic(const SearchSetup& s, const Node& n) const {
+  if (!s.goal_anywhere) return Heuristic(s.hp, n.p, n.v, n.a);
+  // Whole steps to slow every axis to rest_speed at a_max (LatticeSearchOptions::goal_anywhere).
+  double k = 0.0;
+  for (int i = 0; i < s.dim; ++i) {
+    k = std::max(k, std::ceil((std::abs(n.v[i]) - s.rest_speed) / s.stop_h_step - 1e-6));
+  }
+  return s.opt->rho * s.opt->dt * k;
 }
 
 void LatticeSearch::Reconstruct(const SearchSetup& s, std::int32_t goal_node,

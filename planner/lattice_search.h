@@ -12,7 +12,28 @@
 // Edge cost: |u|^2 dt + rho dt + rho_c Jc, Jc = sum_j U(p(t_j)) |v(t_j)| dt / N.
 // Duplicate detection: states whose position, velocity (and acceleration) agree after rounding
 // to kStateQuantum are the same node (lattice states agree up to floating round-off).
-// Goal: the first expanded node inside the L-inf goal box (any velocity, like the reference).
+// Goal: the first expanded node inside the L-inf goal box (any velocity, like the reference);
+// with goal_at_rest also per-axis |v_i| <= rest_speed (and |a_i| <= rest_acc under jrk), with
+// goal_anywhere any node at rest (the stop search). The heuristics stay admissible and
+// consistent: they bound the cost to the box, and every goal state at rest lies in the box (the
+// stop search's own bound is derived at LatticeSearchOptions::goal_anywhere); consistency is a
+// property of h and the edges alone, which do not change. So the first goal node expanded is
+// still the optimal one (epsilon = 1).
+//
+// Stop check (stop_check_s > 0): a successor of a node reached at time t_n <= stop_check_s is
+// rejected unless StopInKnownFree (planner/safe_stop.h) holds at the primitive's states at
+// local times t_j = j dt / M (M = max(2 N, ceil(dt / kStopCheckMaxStep_s)); the state on the
+// primitive, so under acc control a = u) with t_n + t_j <= stop_check_s, and at its end state
+// when t_n < stop_check_s. (t_n = stop_check_s is included so that the plan's state at exactly
+// stop_check_s, whose acceleration is the next primitive's, is checked too.) The first layers
+// are thereby time-dependent: which successors a state has depends on when it is reached. A*
+// stays exact because those layers are made time-invariant: for depth k <= D = floor(
+// stop_check_s / dt) the key includes k (the same (p, v, a) reached at two depths are two
+// nodes), deeper nodes share one key as before (no check applies to their successors, so their
+// validity does not depend on the depth). The search runs on the graph of (state, min(depth,
+// D + 1)), whose edges and costs are fixed; the heuristics depend on the state only, so they
+// stay admissible and consistent on it. Off (the default), every key has depth part 0 and the
+// search is the same as without the check, bit for bit.
 //
 // Speed: the per-axis limit checks and sample cells of the (2 samples + 1) controls of an axis
 // are computed once per distinct axis state in a search (cached: many nodes share the state of
@@ -77,7 +98,33 @@ struct LatticeSearchOptions {
   // closer to the start cell than that distance (minus one cell diagonal) skips the per-cell
   // test, with the same outcome. Unused with a tunnel or a collision cost.
   const std::vector<double>* distance = nullptr;
+  // Goal at rest (see above): rest tolerances from LatticeRestTolerances.
+  bool goal_at_rest = false;
+  double rest_speed = 0.0;  // m/s, per axis
+  double rest_acc = 0.0;    // m/s^2, per axis (jrk only)
+  // Stop search: the goal is any state at rest (the goal position is ignored; implies
+  // goal_at_rest). Heuristic, instead of `heuristic`: rho dt k with k = max_i ceil((|v_i| -
+  // rest_speed) / (a_max dt)) (|a_i| <= a_max on a primitive, so one changes v_i by at most
+  // a_max dt: admissible; k drops by at most one per step: consistent).
+  bool goal_anywhere = false;
+  // Stop check (see above), off if stop_check_s <= 0. known_free: per cell of the grid.
+  const std::vector<std::uint8_t>* known_free = nullptr;
+  double stop_check_s = 0.0;  // s
+  double latency_s = 0.0;     // s
+  double a_brake = 0.0;       // m/s^2
 };
+
+/// Rest tolerances on the lattice of `axis_controls` (per-axis control values; du = the least
+/// positive one, 0 if none) and dt, with a 1e-9 slack:
+///   acc: rest_speed = du dt / 2. Velocities of one axis move in steps of du dt from the start
+///        velocity, so one of them is within half a step of 0; rest_acc = 0 (a is always 0).
+///   jrk: rest_acc = du dt / 2 (accelerations move in steps of du dt); rest_speed = du dt^2 / 2.
+///        After N steps with inputs m_k du, a_N = a_0 + du dt M (M = sum m_k) and v_N = v_0 +
+///        N a_0 dt + (du dt^2 / 2) S, S = sum m_k (2 (N - k) - 1), so S = M mod 2: with M fixed
+///        (|a_N| <= du dt / 2) the velocities reachable are spaced du dt^2, one within du dt^2 / 2
+///        of 0 (for N large enough that S spans them; the map and the limits permitting).
+void LatticeRestTolerances(const std::vector<double>& axis_controls, double dt, ControlOrder order,
+                           double* rest_speed, double* rest_acc);
 
 struct LatticeSearchResult {
   PlanStatus status = PlanStatus::kNoPath;
@@ -86,6 +133,7 @@ struct LatticeSearchResult {
   double control_cost = 0.0;          // Jq
   double collision_cost = 0.0;        // Jc (with the given potential)
   std::int64_t expanded = 0;
+  std::int64_t stop_rejected = 0;  // successors rejected by the stop check
 };
 
 class LatticeSearch {
@@ -97,7 +145,8 @@ class LatticeSearch {
 
  private:
   struct Key {
-    std::int64_t q[9];  // rounded p, v, a per axis
+    std::int64_t q[9];   // rounded p, v, a per axis
+    std::int32_t layer;  // stop check: depth + 1 for depth <= D, else 0 (always 0 when off)
     bool operator==(const Key& o) const;
   };
   struct Node {
@@ -105,6 +154,7 @@ class LatticeSearch {
     double g, h, jq, jc;
     std::int32_t parent;
     std::int32_t control;  // combo index of the primitive from the parent
+    std::int32_t layer;    // Key::layer
     bool closed;
   };
   struct Slot {  // 16 bytes: the key itself lives in the node
@@ -168,6 +218,7 @@ class LatticeSearch {
     int ci[3];
   };
   std::vector<Candidate> candidates_;
+  std::int64_t stop_rejected_ = 0;  // this search's stop-check rejections
 
   // The stages of Search (lattice_search.cc), in the order they run.
   struct SearchSetup;  // per-search constants (sampling, usable cells, heuristic, key parts)
@@ -194,6 +245,10 @@ class LatticeSearch {
   // Look-up, pruning, swept-cell test, collision cost, and the open-list update of one successor.
   void Relax(const SearchSetup& s, const Expansion& e, const Candidate& cd);
   bool FreeByClearance(const SearchSetup& s, const Expansion& e, const Candidate& cd) const;
+  // The stop check of cd's primitive from a node of the first layers (see above).
+  bool StopCheckPasses(const SearchSetup& s, const Expansion& e, const Candidate& cd) const;
+  bool IsGoal(const SearchSetup& s, const Node& n) const;
+  double NodeHeuristic(const SearchSetup& s, const Node& n) const;
   // Per axis the offset of cd's sample table in axis_lo_ etc. (built on first use) in base[i];
   // false if the primitive leaves the grid.
   bool AxisSampleTables(const SearchSetup& s, const Expansion& e, const Candidate& cd,

@@ -7,6 +7,7 @@
 
 #include "planner/grid_search.h"
 #include "planner/polynomial_smoothing.h"
+#include "planner/safe_stop.h"
 #include "planner/search_planner.h"
 
 namespace quadloop::planner {
@@ -133,6 +134,7 @@ PlanResult PathBasedPlanner::Plan(const PlanRequest& request, const PlanningMap&
   const PlannerConfig& c = config_;
   const int dim = map.dim();
   if (dim != 2 && dim != 3) return finish(PlanStatus::kInvalidStart);
+  CheckStopRequest(request, map);
 
   // On a 2-D map the plan stays at the start height with no vertical motion.
   SmoothingStart s0;
@@ -154,8 +156,17 @@ PlanResult PathBasedPlanner::Plan(const PlanRequest& request, const PlanningMap&
   // max_time_ms is checked between stages.
   if (ElapsedMs(t_begin) > c.max_time_ms) return finish(PlanStatus::kBudgetExhausted);
 
-  return finish(FitPolynomial(PathWaypoints(c, map, request.start_p, goal, path), s0, map,
-                              request.start_p.z(), t_begin, &out));
+  const PlanStatus fit = FitPolynomial(PathWaypoints(c, map, request.start_p, goal, path), s0, map,
+                                       request.start_p.z(), t_begin, &out);
+  if (fit != PlanStatus::kSuccess) return finish(fit);
+  // The polynomial ends at rest at the goal, so goal_at_rest holds as it is; the stop check is
+  // a post-check of the fitted trajectory.
+  if (request.stop_check_s > 0.0 &&
+      !TrajectoryStopsInKnownFree(out.trajectory, 0.0, request.stop_check_s, request.latency_s,
+                                  request.a_brake, map.inflated, *request.known_free, nullptr)) {
+    return finish(PlanStatus::kOutrunsKnownFree);
+  }
+  return finish(PlanStatus::kSuccess);
 }
 
 PlanStatus PathBasedPlanner::FitPolynomial(std::vector<Eigen::Vector3d> waypoints,

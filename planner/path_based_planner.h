@@ -22,6 +22,9 @@ namespace quadloop::planner {
 // the plan keeps the start height); the goal is reached exactly, at rest. goal_tolerance,
 // epsilon, heuristic, u_max, samples, dt, j_max, smoothing are not used. The map must have been
 // built with config.robot_radius (not checked). PlanResult::expanded counts grid cells expanded.
+// PlanRequest::goal_at_rest needs nothing more (the plan always ends at rest at the goal); with
+// PlanRequest::stop_check_s > 0 the plan is post-checked with TrajectoryStopsInKnownFree over
+// [0, stop_check_s] (planner/safe_stop.h) -> kOutrunsKnownFree if it fails.
 // Throws std::invalid_argument if the config does not Validate().
 std::unique_ptr<Planner> MakePathBasedPlanner(const PlannerConfig& config);
 

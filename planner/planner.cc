@@ -17,6 +17,10 @@ const char* ToString(PlanStatus status) {
       return "no_path";
     case PlanStatus::kBudgetExhausted:
       return "budget_exhausted";
+    case PlanStatus::kOutrunsKnownFree:
+      return "outruns_known_free";
+    case PlanStatus::kRestTailBlocked:
+      return "rest_tail_blocked";
   }
   return "unknown";
 }

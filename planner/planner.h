@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <memory>
+#include <vector>
 
 #include "planner/plan_status.h"
 #include "planner/planner_config.h"
@@ -19,6 +20,19 @@ struct PlanRequest {
   Eigen::Vector3d start_v{Eigen::Vector3d::Zero()};  // start velocity, m/s
   Eigen::Vector3d start_a{Eigen::Vector3d::Zero()};  // start acceleration, m/s^2 (jrk control)
   Eigen::Vector3d goal_p{Eigen::Vector3d::Zero()};   // goal position, m
+  // The plan ends at rest: the search's goal is a state in the goal box with per-axis
+  // |v_i| <= rest speed (and |a_i| <= rest acceleration under jrk; LatticeRestTolerances), then
+  // a checked quintic to exact rest (at the goal, else straight braking) is appended. false: the
+  // goal is any state in the box (as before). path_based always ends at rest at the goal.
+  bool goal_at_rest = false;
+  // Stop check (planner/safe_stop.h): every state of the plan at times in [0, stop_check_s] can
+  // fly on for latency_s and brake at a_brake within known-free cells (StopInKnownFree).
+  // stop_check_s <= 0: off (the default). With it on, known_free must hold one entry per cell
+  // of map.inflated (KnownFreeMask), latency_s >= 0 and a_brake > 0 (always-on checks).
+  const std::vector<std::uint8_t>* known_free = nullptr;  // per cell, != 0: known free
+  double stop_check_s = 0.0;                              // s, plan time checked up to
+  double latency_s = 0.0;                                 // s, until a new plan takes over
+  double a_brake = 0.0;                                   // m/s^2, braking acceleration
 };
 
 struct PlanResult {

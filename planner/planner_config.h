@@ -79,6 +79,7 @@ struct PlannerConfig {
   std::string heuristic = "lqmt_steps";
   double robot_radius = 0.4;
   std::int64_t max_expansions = 500000;
+  std::int64_t stop_max_expansions = 20000;
   double max_time_ms = 60000.0;
   bool unknown_is_occupied = false;
   std::string collision_check = "sweep";
@@ -109,7 +110,7 @@ struct PlannerConfig {
     a->Visit("goal_tolerance", &goal_tolerance,
              {"m", "> 0",
               "half-size of the L-inf goal box around the goal position (any velocity is "
-              "accepted)"});
+              "accepted unless the request asks for the goal at rest)"});
     a->Visit("epsilon", &epsilon, {"", ">= 1", "weighted-A* inflation of the heuristic"});
     a->Visit("heuristic", &heuristic,
              {"", "cheap | lqmt | lqmt_steps",
@@ -121,6 +122,10 @@ struct PlannerConfig {
               "obstacle inflation of the planning map (vehicle collision radius "
               "0.35 m)"});
     a->Visit("max_expansions", &max_expansions, {"nodes", ">= 1", "A* budget in nodes"});
+    a->Visit("stop_max_expansions", &stop_max_expansions,
+             {"nodes", ">= 1",
+              "budget of the stop search (PlanStop, planner/safe_stop.h): a lattice search from "
+              "the current state to any state at rest on known-free cells"});
     a->Visit("max_time_ms", &max_time_ms,
              {"ms", "> 0",
               "A* budget in wall time. A wall-time budget makes a flight depend on machine load, "

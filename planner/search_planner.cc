@@ -7,6 +7,7 @@
 
 #include "planner/distance_field.h"
 #include "planner/polynomial_smoothing.h"
+#include "planner/safe_stop.h"
 
 namespace quadloop::planner {
 
@@ -142,8 +143,9 @@ PlanStatus CheckEnds(const PlannerConfig& c, const PlanningMap& map, const Primi
   return PlanStatus::kSuccess;
 }
 
-// The lattice search of the nominal plan (no collision cost, no tunnel).
-LatticeSearchOptions NominalOptions(const PlannerConfig& c, const PlanningMap& map) {
+}  // namespace
+
+LatticeSearchOptions LatticeOptionsFromConfig(const PlannerConfig& c, const PlanningMap& map) {
   const bool jrk = c.control == "jrk";
   LatticeSearchOptions opt;
   opt.dim = map.dim();
@@ -163,10 +165,38 @@ LatticeSearchOptions NominalOptions(const PlannerConfig& c, const PlanningMap& m
   return opt;
 }
 
+namespace {
+
+// The lattice search of the nominal plan (no collision cost, no tunnel), with the request's
+// goal-at-rest and stop-check options.
+LatticeSearchOptions NominalOptions(const PlannerConfig& c, const PlanningMap& map,
+                                    const PlanRequest& request) {
+  LatticeSearchOptions opt = LatticeOptionsFromConfig(c, map);
+  if (request.goal_at_rest) {
+    opt.goal_at_rest = true;
+    LatticeRestTolerances(opt.axis_controls, opt.dt, opt.order, &opt.rest_speed, &opt.rest_acc);
+  }
+  if (request.stop_check_s > 0.0) {
+    opt.known_free = request.known_free;
+    opt.stop_check_s = request.stop_check_s;
+    opt.latency_s = request.latency_s;
+    opt.a_brake = request.a_brake;
+  }
+  return opt;
+}
+
+// The request's stop check over [0, stop_check_s] (true if off).
+bool StopCheckPasses(const PlanRequest& request, const PlanningMap& map, const Trajectory& traj) {
+  if (!(request.stop_check_s > 0.0)) return true;
+  return TrajectoryStopsInKnownFree(traj, 0.0, request.stop_check_s, request.latency_s,
+                                    request.a_brake, map.inflated, *request.known_free, nullptr);
+}
+
 // config.smoothing through the primitives' end points with their times, if the result passes
 // CheckTrajectory on the same map and limits; false (trajectory untouched) otherwise.
-bool SmoothIfValid(const PlannerConfig& c, const PlanningMap& map, const PrimitiveState& start,
-                   const std::vector<Primitive>& primitives, Trajectory* trajectory) {
+bool SmoothIfValid(const PlannerConfig& c, const PlanningMap& map, const PlanRequest& request,
+                   const PrimitiveState& start, const std::vector<Primitive>& primitives,
+                   Trajectory* trajectory) {
   std::vector<Eigen::Vector3d> waypoints;
   std::vector<double> times;
   waypoints.push_back(primitives.front().start.p);
@@ -180,6 +210,7 @@ bool SmoothIfValid(const PlannerConfig& c, const PlanningMap& map, const Primiti
   const Trajectory smooth =
       SmoothThroughWaypoints(waypoints, times, s0, SmoothingOrderFromString(c.smoothing));
   if (!CheckTrajectory(smooth, map, c.v_max, c.a_max, nullptr)) return false;
+  if (!StopCheckPasses(request, map, smooth)) return false;
   *trajectory = smooth;
   return true;
 }
@@ -197,13 +228,17 @@ PlanResult SearchPlanner::Plan(const PlanRequest& request, const PlanningMap& ma
   const PlannerConfig& c = config_;
   const int dim = map.dim();
   if (dim != 2 && dim != 3) return finish(PlanStatus::kInvalidStart);
+  CheckStopRequest(request, map);
   const PrimitiveState start = SearchStart(request, dim, c.control == "jrk");
   const PlanStatus ends = CheckEnds(c, map, start, request.goal_p);
   if (ends != PlanStatus::kSuccess) return finish(ends);
 
-  const LatticeSearchOptions opt = NominalOptions(c, map);
+  const LatticeSearchOptions opt = NominalOptions(c, map, request);
   LatticeSearchResult nominal = search_.Search(start, request.goal_p, map.inflated, opt);
   out.expanded = nominal.expanded;
+  if (nominal.status == PlanStatus::kNoPath && nominal.stop_rejected > 0) {
+    return finish(PlanStatus::kOutrunsKnownFree);
+  }
   if (nominal.status != PlanStatus::kSuccess) return finish(nominal.status);
   std::vector<Primitive> primitives = std::move(nominal.primitives);
   out.cost = nominal.cost;
@@ -215,13 +250,42 @@ PlanResult SearchPlanner::Plan(const PlanRequest& request, const PlanningMap& ma
 
   out.trajectory = TrajectoryFromPrimitives(primitives, start.p);
   const bool smoothed = c.smoothing != "none" && !primitives.empty() &&
-                        SmoothIfValid(c, map, start, primitives, &out.trajectory);
+                        SmoothIfValid(c, map, request, start, primitives, &out.trajectory);
+  if (request.goal_at_rest) {
+    Eigen::Vector3d goal = request.goal_p;
+    if (dim == 2) goal.z() = start.p.z();
+    if (!AppendRestTail(request, map, goal, &out)) return finish(PlanStatus::kRestTailBlocked);
+  }
+  // The search checked its own sample states; this is the check the loop applies.
+  if (!StopCheckPasses(request, map, out.trajectory)) {
+    return finish(PlanStatus::kOutrunsKnownFree);
+  }
   // Jc with the search's own sampling of primitives (one per half cell for a smoothed plan).
   const int samples = smoothed ? 0 : LatticeSamplesPerPrimitive(c.v_max, c.dt, map.resolution());
   out.collision_cost = TrajectoryCollisionCost(out.trajectory, map, c.collision_cost, samples);
   out.min_clearance_m =
       CheckTrajectoryDetailed(out.trajectory, map, c.v_max, c.a_max).min_clearance_m;
   return finish(PlanStatus::kSuccess);
+}
+
+bool SearchPlanner::AppendRestTail(const PlanRequest& request, const PlanningMap& map,
+                                   const Eigen::Vector3d& goal, PlanResult* out) const {
+  const PlannerConfig& c = config_;
+  const TrajectorySample end = out->trajectory.Sample(out->trajectory.duration());
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    // (2-D: the end state and the goal share the start height, so the quintic stays there.)
+    const Trajectory tail = attempt == 0 ? MakeSettleTrajectory(end, goal, c.v_max, c.a_max)
+                                         : MakeBrakingTrajectory(end, c.a_max);
+    if (!CheckTrajectory(tail, map, c.v_max, c.a_max, nullptr)) continue;
+    Trajectory full = out->trajectory;
+    AppendTrajectory(&full, tail);
+    if (!StopCheckPasses(request, map, full)) continue;
+    out->trajectory = std::move(full);
+    out->cost +=
+        IntegralSquaredDerivative(tail, c.control == "jrk" ? 3 : 2) + c.rho * tail.duration();
+    return true;
+  }
+  return false;
 }
 
 void SearchPlanner::RefineInTunnel(const PrimitiveState& start, const Eigen::Vector3d& goal,

@@ -11,6 +11,16 @@
 //   inflated-map distance d. If the re-plan fails (budget) the nominal plan is returned.
 // PlanResult.collision_cost is always Jc of the returned trajectory (global potential, same
 // sampling as the search), min_clearance_m the sampled raw-map clearance.
+// PlanRequest::goal_at_rest: both searches (and the tunnel re-plan) end at a lattice state at
+//   rest in the goal box; a quintic to exact rest is appended, MakeSettleTrajectory to the goal
+//   (2-D: at the start height) or else MakeBrakingTrajectory, the first one that passes
+//   CheckTrajectory on the same map and limits (and the stop check, if on); neither:
+//   kRestTailBlocked. PlanResult.cost then includes the tail's Jq + rho T.
+// PlanRequest::stop_check_s > 0: the searches apply the stop check (planner/lattice_search.h);
+//   smoothing is kept only if it passes it too, and the returned trajectory is post-checked
+//   with TrajectoryStopsInKnownFree over [0, stop_check_s]. A search that fails with successors
+//   rejected by the check, or a failed post-check, gives kOutrunsKnownFree. The start itself is
+//   not rejected for being too fast (the loop then uses PlanStop, planner/safe_stop.h).
 #include <chrono>
 #include <cstdint>
 #include <vector>
@@ -36,10 +46,19 @@ class SearchPlanner : public Planner {
                       const PlanningMap& map, const LatticeSearchOptions& nominal,
                       std::chrono::steady_clock::time_point t_begin,
                       std::vector<Primitive>* primitives, PlanResult* out);
+  // goal_at_rest: appends the checked quintic to exact rest to out->trajectory and its cost to
+  // out->cost; false (nothing appended) if no tail passes.
+  bool AppendRestTail(const PlanRequest& request, const PlanningMap& map,
+                      const Eigen::Vector3d& goal, PlanResult* out) const;
 
   PlannerConfig config_;
   LatticeSearch search_;  // reused workspace
 };
+
+/// The lattice search's options from the config and the map (no tunnel, no collision cost,
+/// goal anywhere in the box, no stop check): the nominal search of the search variants, and
+/// the base of PlanStop's.
+LatticeSearchOptions LatticeOptionsFromConfig(const PlannerConfig& config, const PlanningMap& map);
 
 /// The trajectory of a primitive sequence (one segment per primitive); a single zero-length
 /// segment at `start` if `primitives` is empty.

@@ -73,9 +73,13 @@ PolySegment QuinticToRest(const TrajectorySample& s, const Eigen::Vector3d& p1, 
 }
 }  // namespace
 
-Trajectory MakeBrakingTrajectory(const TrajectorySample& s, double a_max) {
+double BrakingDuration(const TrajectorySample& s, double a_max) {
   const double speed = s.v.cwiseAbs().maxCoeff();
-  const double T = std::max(0.3, 2.0 * speed / a_max + s.a.cwiseAbs().maxCoeff() / a_max);
+  return std::max(0.3, 2.0 * speed / a_max + s.a.cwiseAbs().maxCoeff() / a_max);
+}
+
+Trajectory MakeBrakingTrajectory(const TrajectorySample& s, double a_max) {
+  const double T = BrakingDuration(s, a_max);
   const Eigen::Vector3d p1 = s.p + 0.5 * s.v * T + s.a * T * T / 12.0;
   Trajectory t;
   t.Append(QuinticToRest(s, p1, T));

@@ -52,6 +52,8 @@ Eigen::Vector3d EvaluateSegment(const PolySegment& s, double t, int order);
 // a_max (m/s^2, > 0), stopping about where constant deceleration would; one quintic per axis,
 // duration max(0.3 s, (2 |v|_inf + |a|_inf) / a_max). Yaw: s.yaw.
 Trajectory MakeBrakingTrajectory(const TrajectorySample& s, double a_max);
+// The duration of MakeBrakingTrajectory(s, a_max): max(0.3 s, (2 |v|_inf + |a|_inf) / a_max).
+double BrakingDuration(const TrajectorySample& s, double a_max);
 // A quintic from `s` to rest at `goal` (zero velocity and acceleration), duration from the
 // distance, speed, v_max (m/s) and a_max (m/s^2): from rest it stays within both. Yaw: s.yaw.
 Trajectory MakeSettleTrajectory(const TrajectorySample& s, const Eigen::Vector3d& goal,

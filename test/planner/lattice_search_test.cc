@@ -7,9 +7,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <queue>
 #include <random>
+#include <string>
 
 namespace quadloop::planner {
 namespace {
@@ -26,9 +28,12 @@ StateKey KeyOf(const PrimitiveState& s) {
   return k;
 }
 
-// Plain Dijkstra: returns the optimal cost (or +inf), counting the goal test at pop time.
+// Plain Dijkstra: returns the optimal cost (or +inf), counting the goal test at pop time. With
+// rest_speed >= 0 the goal also needs per-axis |v_i| <= rest_speed (and |a_i| <= rest_acc under
+// jrk control).
 double BruteForceDijkstra(const PrimitiveState& start, const Eigen::Vector3d& goal,
-                          const OccupancyGrid& grid, const LatticeSearchOptions& opt) {
+                          const OccupancyGrid& grid, const LatticeSearchOptions& opt,
+                          double rest_speed = -1.0, double rest_acc = -1.0) {
   const std::vector<Eigen::Vector3d> controls = [&] {
     std::vector<Eigen::Vector3d> out;
     const int nc = static_cast<int>(opt.axis_controls.size());
@@ -60,7 +65,12 @@ double BruteForceDijkstra(const PrimitiveState& start, const Eigen::Vector3d& go
     if (closed[key] || g > best[key]) continue;
     closed[key] = true;
     const PrimitiveState s = states[key];
-    if (InGoalBox(hp, s.p.data())) return g;
+    bool at_rest = true;
+    for (int i = 0; i < opt.dim && rest_speed >= 0.0; ++i) {
+      at_rest = at_rest && std::abs(s.v[i]) <= rest_speed &&
+                (opt.order == ControlOrder::kAcc || std::abs(s.a[i]) <= rest_acc);
+    }
+    if (InGoalBox(hp, s.p.data()) && at_rest) return g;
     for (const Eigen::Vector3d& u : controls) {
       Primitive pr;
       pr.start = s;
@@ -256,6 +266,91 @@ TEST(LatticeSearchTest, ReusedWorkspaceEqualsFreshOne) {
     if (a.status == PlanStatus::kSuccess) ++solved;
   }
   EXPECT_GE(solved, 6);
+}
+
+// Rest tolerances: half the lattice's velocity (acc) or acceleration and velocity (jrk) step.
+TEST(LatticeSearchTest, RestTolerancesAreHalfTheLatticeStep) {
+  double v_tol = 0.0, a_tol = 0.0;
+  LatticeRestTolerances(AxisControlValues(2.0, 2, 1e9), 0.5, ControlOrder::kAcc, &v_tol, &a_tol);
+  EXPECT_NEAR(v_tol, 0.5 * 1.0 * 0.5, 1e-8);  // du = 1 m/s^2, dt = 0.5 s
+  EXPECT_EQ(a_tol, 0.0);
+  LatticeRestTolerances(AxisControlValues(2.0, 1, 1e9), 0.4, ControlOrder::kJrk, &v_tol, &a_tol);
+  EXPECT_NEAR(v_tol, 0.5 * 2.0 * 0.4 * 0.4, 1e-8);
+  EXPECT_NEAR(a_tol, 0.5 * 2.0 * 0.4, 1e-8);
+}
+
+// goal_at_rest: the A* optimum equals a brute-force Dijkstra with the same goal predicate (box
+// and per-axis rest), the end state is at rest, and the goal at rest costs more than the goal
+// at any velocity (so the option does something). The start x = 0.3, v = 0.7 is no binary
+// fraction: rounding at cell boundaries and at the tolerance matters.
+TEST(LatticeSearchTest, GoalAtRestAStarEqualsBruteForceDijkstra) {
+  const std::vector<Case> cases = {{2, ControlOrder::kAcc, true, true},
+                                   {2, ControlOrder::kAcc, false, false},
+                                   {2, ControlOrder::kJrk, true, true},
+                                   {3, ControlOrder::kAcc, true, true}};
+  int solved = 0, total = 0, dearer = 0;
+  for (const Case& cs : cases) {
+    for (std::uint64_t seed = 1; seed <= (cs.dim == 2 ? 4u : 1u); ++seed) {
+      const Eigen::Vector3d start(0.3, 0.5, cs.dim == 3 ? 0.5 : 0.0);
+      const Eigen::Vector3d goal(cs.dim == 2 ? 3.0 : 1.8, cs.dim == 2 ? 2.9 : 1.6,
+                                 cs.dim == 3 ? 1.0 : 0.0);
+      const Eigen::Vector3i size =
+          cs.dim == 2 ? Eigen::Vector3i(20, 20, 1) : Eigen::Vector3i(12, 12, 8);
+      const OccupancyGrid grid = RandomGrid(cs.dim, size, 0.2, 0.12, 40 + seed, start, goal);
+      LatticeSearchOptions opt;
+      opt.dim = cs.dim;
+      opt.order = cs.order;
+      opt.axis_controls = AxisControlValues(1.0, 1, 1e9);
+      opt.dt = 0.5;
+      opt.v_max = cs.dim == 2 ? 1.5 : 1.0;
+      opt.a_max = 1.0;
+      opt.rho = 5.0;
+      opt.goal_tolerance = 0.3;
+      opt.heuristic = cs.lqmt ? HeuristicKind::kLqmtSteps : HeuristicKind::kCheap;
+      opt.sweep = cs.sweep;
+      opt.max_expansions = 10000000;
+      opt.max_time_ms = 1e7;
+      PrimitiveState st;
+      st.p = start;
+      st.v = Eigen::Vector3d(0.7, 0.0, 0.0);
+      LatticeSearch search;
+      const LatticeSearchResult any = search.Search(st, goal, grid, opt);
+      opt.goal_at_rest = true;
+      LatticeRestTolerances(opt.axis_controls, opt.dt, opt.order, &opt.rest_speed, &opt.rest_acc);
+      const LatticeSearchResult r = search.Search(st, goal, grid, opt);
+      const double ref = BruteForceDijkstra(st, goal, grid, opt, opt.rest_speed, opt.rest_acc);
+      ++total;
+      const std::string what = "dim " + std::to_string(cs.dim) + " seed " + std::to_string(seed);
+      if (std::isinf(ref)) {
+        EXPECT_EQ(r.status, PlanStatus::kNoPath) << what;
+        continue;
+      }
+      ++solved;
+      ASSERT_EQ(r.status, PlanStatus::kSuccess) << what;
+      EXPECT_NEAR(r.cost, ref, 1e-9) << what;
+      ASSERT_EQ(any.status, PlanStatus::kSuccess) << what;
+      EXPECT_LE(any.cost, r.cost + 1e-12) << what;
+      if (r.cost > any.cost + 1e-9) ++dearer;
+      // The primitives chain from the start to a state at rest in the box.
+      PrimitiveState s = st;
+      for (const Primitive& pr : r.primitives) {
+        EXPECT_LT((pr.start.p - s.p).norm(), 1e-9);
+        EXPECT_LT((pr.start.v - s.v).norm(), 1e-9);
+        s = pr.Evaluate(pr.dt);
+      }
+      for (int i = 0; i < cs.dim; ++i) {
+        EXPECT_LE(std::abs(s.p[i] - goal[i]), opt.goal_tolerance + 1e-9) << what;
+        EXPECT_LE(std::abs(s.v[i]), opt.rest_speed) << what << " axis " << i;
+        if (cs.order == ControlOrder::kJrk) {
+          EXPECT_LE(std::abs(s.a[i]), opt.rest_acc) << what;
+        }
+      }
+    }
+  }
+  std::printf("goal at rest: %d of %d solved, %d dearer than at any velocity\n", solved, total,
+              dearer);
+  EXPECT_GE(solved, total / 2);
+  EXPECT_GE(dearer, solved / 2);
 }
 
 }  // namespace
