@@ -22,6 +22,10 @@ class Controller {
   // One control update (called at rate_hz). Returns rotor thrusts in N, contract rotor order,
   // each within [thrust_min_N, thrust_max_N].
   virtual Eigen::Vector4d Update(const VehicleState& state, const Reference& ref) = 0;
+  // True iff the last Update() could not give what its control law asked for: a limit of the
+  // position loop (tilt or collective) was active, or the mixer had to give something up. False
+  // before the first Update().
+  virtual bool saturated() const = 0;
 };
 
 // Everything the last Update() computed, for logs and tests.
@@ -47,6 +51,8 @@ class TrackingController : public Controller {
   TrackingController(const ControllerConfig& config, const VehicleParams& params);
 
   Eigen::Vector4d Update(const VehicleState& state, const Reference& ref) override;
+  // PositionOutput::limited or MixerReport::saturated of the last Update().
+  bool saturated() const override { return last_.position.limited || last_.mixer.saturated; }
 
   const TrackingDiagnostics& last() const { return last_; }
   const ControllerConfig& config() const { return config_; }

@@ -95,18 +95,23 @@ sim::SweepConfig LoadSweepWithTrials(const std::string& path, int trials) {
 void PrintSummary(const std::string& dir) {
   std::ifstream in(dir + "/summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);
-  std::printf("%-24s %-10s %6s %8s %17s %7s %8s %9s %9s\n", "variant", "level", "trials", "crash",
-              "crash 95% CI", "goal", "t_goal_s", "te_rms_m", "clr_p5_m");
+  // Crashes by cause: counts of fallback, reference_unsafe, overpowered, tracking.
+  std::printf("%-24s %-10s %6s %8s %17s %7s %8s %9s %9s   %s\n", "variant", "level", "trials",
+              "crash", "crash 95% CI", "goal", "t_goal_s", "te_rms_m", "clr_p5_m",
+              "crashes: fallback ref_unsafe overpowered tracking");
   const auto num = [](const nlohmann::json& j) {
     return j.is_number() ? j.get<double>() : std::nan("");
   };
   for (const auto& c : s["cells"]) {
-    std::printf("%-24s %-10s %6lld %8.3f   [%5.3f, %5.3f] %7.3f %8.2f %9.3f %9.3f\n",
+    std::printf("%-24s %-10s %6lld %8.3f   [%5.3f, %5.3f] %7.3f %8.2f %9.3f %9.3f",
                 c["variant"].get<std::string>().c_str(), c["level"].get<std::string>().c_str(),
                 c["trials"].get<long long>(), num(c["crash_rate"]),
                 c["crash_rate_ci95"][0].get<double>(), c["crash_rate_ci95"][1].get<double>(),
                 num(c["goal_rate"]), num(c["time_to_goal_mean_s"]), num(c["tracking_rms_mean_m"]),
                 num(c["min_clearance_m"]["p5"]));
+    std::printf("   %8s %8lld %10lld %11lld %8lld\n", "", c.value("crash_fallback", 0LL),
+                c.value("crash_reference_unsafe", 0LL), c.value("crash_overpowered", 0LL),
+                c.value("crash_tracking", 0LL));
   }
 }
 

@@ -72,12 +72,14 @@ void RegisterRunCommand(CLI::App& app) {
     j["config"] = sim::ScenarioToJson(flown);
     sim::WriteFileAtomic(opts->out + "/summary.json", j.dump(2) + "\n");
     std::printf(
-        "%s after %.2f s (sim) in %.2f s (wall, %.0fx real time): path %.1f m, min clearance "
+        "%s%s%s after %.2f s (sim) in %.2f s (wall, %.0fx real time): path %.1f m, min clearance "
         "%.2f m, tracking error rms %.3f m max %.3f m (funnel bound %.3f m), %d re-plans, %d "
         "failed -> %s/summary.json\n",
-        sim::ToString(s.outcome), s.sim_time_s, s.timing.wall_time_s, s.timing.real_time_factor,
-        s.path_length_m, s.min_clearance_m, s.tracking_error_rms_m, s.tracking_error_max_m,
-        s.funnel_bound_m, s.replans, s.plan_failures, opts->out.c_str());
+        sim::ToString(s.outcome), s.outcome == sim::Outcome::kCrash ? " cause " : "",
+        s.outcome == sim::Outcome::kCrash ? sim::ToString(s.crash_cause) : "", s.sim_time_s,
+        s.timing.wall_time_s, s.timing.real_time_factor, s.path_length_m, s.min_clearance_m,
+        s.tracking_error_rms_m, s.tracking_error_max_m, s.funnel_bound_m, s.replans,
+        s.plan_failures, opts->out.c_str());
     if (video) {
       std::printf("video: %d frames%s%s%s%s\n", video->frames(), opts->video.empty() ? "" : " -> ",
                   opts->video.c_str(), opts->frames.empty() ? "" : " -> ", opts->frames.c_str());

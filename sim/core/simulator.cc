@@ -32,6 +32,13 @@ bool ReadNumeric(const mjModel* m, const char* name, int n, double* out, const s
   return true;
 }
 
+// MJCF's name of a geom type (mjtGeom order).
+std::string GeomTypeName(int type) {
+  static const char* kNames[] = {"plane",     "hfield",   "sphere", "capsule",
+                                 "ellipsoid", "cylinder", "box",    "mesh"};
+  return type >= 0 && type < 8 ? kNames[type] : std::to_string(type);
+}
+
 const char* kWorldNumerics[3] = {"quadloop_start", "quadloop_goal", "quadloop_bounds"};
 
 // 1-based line of offset `pos` in `text`.
@@ -238,6 +245,7 @@ Simulator::Simulator(const ScenarioConfig& config) : config_(config) {
   FindRotors(model_path);
   // Mass, inertia and rotor layout come from the model, not the config (one source of truth).
   ExtractVehicleParams(model_path);
+  ReadHullRadius(model_path);
   // Start at the mission start at rest, rotors at hover; Reset also makes the wind.
   Reset(start_,
         config.IsGiven("mission.start_velocity") ? config.mission.start_velocity
@@ -404,6 +412,62 @@ void Simulator::ReadRotors(const Eigen::Vector3d& com_W, const std::string& mode
     } else if (lo != vehicle_.thrust_min_N || hi != vehicle_.thrust_max_N) {
       throw WorldError("model " + model_path + ": rotors must share one thrust range");
     }
+  }
+}
+
+// Each collision geom's largest horizontal distance from the body origin, from its pose in the
+// data of ExtractVehicleParams (model at rest, identity attitude): exact for spheres, capsules and
+// boxes (the farthest point of a convex shape is an end sphere or a corner); for a cylinder the
+// distance of its farther end centre plus the radius, exact for an upright one and an upper
+// bound for a tilted one.
+void Simulator::ReadHullRadius(const std::string& model_path) {
+  const Eigen::Vector2d origin(data_->xpos[3 * vehicle_body_], data_->xpos[3 * vehicle_body_ + 1]);
+  hull_radius_m_ = 0.0;
+  bool any = false;
+  for (int g = 0; g < model_->ngeom; ++g) {
+    if (!IsVehicleGeom(g) || (model_->geom_contype[g] == 0 && model_->geom_conaffinity[g] == 0)) {
+      continue;
+    }
+    const Eigen::Vector3d c(data_->geom_xpos + 3 * g);
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(data_->geom_xmat +
+                                                                           9 * g);
+    const mjtNum* size = model_->geom_size + 3 * g;
+    const auto horizontal = [&](const Eigen::Vector3d& p) { return (p.head<2>() - origin).norm(); };
+    double extent = 0.0;
+    switch (model_->geom_type[g]) {
+      case mjGEOM_SPHERE:
+        extent = horizontal(c) + size[0];
+        break;
+      case mjGEOM_CAPSULE:
+      case mjGEOM_CYLINDER: {
+        const Eigen::Vector3d half = size[1] * R.col(2);
+        extent = std::max(horizontal(c + half), horizontal(c - half)) + size[0];
+        break;
+      }
+      case mjGEOM_BOX:
+        for (int corner = 0; corner < 8; ++corner) {
+          const Eigen::Vector3d local((corner & 1 ? 1 : -1) * size[0],
+                                      (corner & 2 ? 1 : -1) * size[1],
+                                      (corner & 4 ? 1 : -1) * size[2]);
+          extent = std::max(extent, horizontal(c + R * local));
+        }
+        break;
+      default: {
+        const char* name = mj_id2name(model_.get(), mjOBJ_GEOM, g);
+        throw WorldError("model " + model_path + ": collision geom " +
+                         (name ? std::string("'") + name + "'" : "#" + std::to_string(g)) +
+                         " of type " + GeomTypeName(model_->geom_type[g]) +
+                         ": allowed sphere, capsule, cylinder or box for the vehicle's hull "
+                         "radius (or contype=conaffinity=0 for a visual-only geom)");
+      }
+    }
+    hull_radius_m_ = std::max(hull_radius_m_, extent);
+    any = true;
+  }
+  if (!any) {
+    throw WorldError("model " + model_path +
+                     ": the vehicle has no collision geom (contype or conaffinity != 0): allowed a "
+                     "vehicle that can touch the world");
   }
 }
 

@@ -96,6 +96,10 @@ class Simulator {
   int lidar_site() const { return lidar_site_; }
   /// True if geom `g` belongs to the vehicle.
   bool IsVehicleGeom(int g) const;
+  /// Largest horizontal distance from the vehicle body's origin to a point of its collision
+  /// geometry (geoms with contype or conaffinity != 0), at the model's attitude, m: the radius of
+  /// the vehicle's hull (0.35 m for models/pelican.xml).
+  double hull_radius_m() const { return hull_radius_m_; }
 
  private:
   // Which of quadloop_start / quadloop_goal the world gave (for whose fault a bad one is).
@@ -117,6 +121,7 @@ class Simulator {
   void ExtractVehicleParams(const std::string& model_path);
   Eigen::Matrix3d InertiaAbout(const Eigen::Vector3d& com_W) const;
   void ReadRotors(const Eigen::Vector3d& com_W, const std::string& model_path);
+  void ReadHullRadius(const std::string& model_path);
 
   void CheckOutcome();
   void Latch(Outcome outcome, const std::string& detail);
@@ -129,6 +134,7 @@ class Simulator {
   Eigen::Vector3d start_, goal_;
   int vehicle_body_ = -1;
   int lidar_site_ = -1;
+  double hull_radius_m_ = 0.0;
   int qpos_adr_ = 0;
   int qvel_adr_ = 0;
   std::array<int, 4> rotor_actuator_{};

@@ -367,6 +367,7 @@ void ClosedLoop::ScheduleBrake(const Cycle& cycle) {
   Scheduled brake;
   brake.traj = planner::MakeBrakingTrajectory(cycle.start, a_brake_);
   brake.t0 = cycle.t_s;
+  brake.fallback = true;
   queue_.push_back(std::move(brake));
 }
 
@@ -424,6 +425,8 @@ ClosedLoop::RunState ClosedLoop::BeginRun() {
   flown_.clear();
   flown_.push_back(run.last_p);
   run.hover_N = sim_->vehicle().mass_kg * sim_->vehicle().gravity / 4.0;
+  // Crash-cause samples at the controller updates' actual rate (a whole number of steps each).
+  crash_tracker_.Reset(1.0 / (run.steps_per_control * run.dt));
   return run;
 }
 
@@ -496,6 +499,10 @@ void ClosedLoop::RecordRow(double t, const controller::VehicleState& truth, RunS
     summary.min_clearance_m = std::min(summary.min_clearance_m, row.clearance_m);
     summary.min_ref_clearance_m = std::min(summary.min_ref_clearance_m, row.ref_clearance_m);
   }
+  // Crash-cause evidence of this update (reference clearance unknown without LoopParts::clearance).
+  crash_tracker_.Add(
+      t, parts_.clearance ? row.ref_clearance_m : std::numeric_limits<double>::infinity(),
+      parts_.control && controller_->saturated(), active_.fallback);
   if (on_row && run->control_steps % config_.loop.log_every == 0) {
     row.t = t;
     row.state = truth;
@@ -548,6 +555,12 @@ FlightSummary ClosedLoop::Finish(RunState* run) const {
   summary.funnel_bound_m = funnel_bound_.norm();
   if (summary.replans > 0) summary.timing.planning_ms_mean /= summary.replans;
   if (!parts_.clearance) summary.min_clearance_m = summary.min_ref_clearance_m = 0.0;
+  if (summary.outcome == Outcome::kCrash) {
+    const CrashEvidence evidence = crash_tracker_.Classify(sim_->hull_radius_m());
+    summary.crash_cause = evidence.cause;
+    summary.crash_ref_clearance_m = evidence.ref_clearance_min_m;
+    summary.crash_saturated_fraction = evidence.saturated_fraction;
+  }
   return std::move(summary);
 }
 

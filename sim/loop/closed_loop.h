@@ -19,6 +19,7 @@
 // t_s is dropped. A failed plan keeps the current trajectory while it is collision-free in the
 // latest map, else switches to a braking trajectory to rest.
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -31,6 +32,7 @@
 #include "planner/planner.h"
 #include "planner/planning_map.h"
 #include "sim/core/simulator.h"
+#include "sim/loop/crash_cause.h"
 #include "sim/scenario/scenario.h"
 
 namespace quadloop::sim {
@@ -80,6 +82,11 @@ struct FlightTiming {
 struct FlightSummary {
   Outcome outcome = Outcome::kRunning;
   std::string outcome_detail;
+  // Why a crash happened (crash_cause.h); kNone unless the outcome is kCrash.
+  CrashCause crash_cause = CrashCause::kNone;
+  double crash_ref_clearance_m = std::nan("");     // m, min in the last kReferenceWindowS; +inf:
+                                                   // clearance off (LoopParts); NaN: no crash
+  double crash_saturated_fraction = std::nan("");  // in the last kSaturationWindowS; NaN: no crash
   double sim_time_s = 0.0;
   double path_length_m = 0.0;
   double min_clearance_m = 0.0;      // vehicle centre to obstacles, min over the flight
@@ -188,6 +195,7 @@ class ClosedLoop {
     planner::Trajectory traj;
     double t0 = 0.0;
     bool ends_at_goal = false;  // it comes to rest at the mission goal
+    bool fallback = false;      // a brake or stop after a failed plan (crash cause "fallback")
   };
   const Scheduled& Latest() const { return queue_.empty() ? active_ : queue_.back(); }
   bool CollisionFree(const Scheduled& s, double from_t, const planner::PlanningMap& map) const;
@@ -201,6 +209,9 @@ class ClosedLoop {
   std::string last_status_ = "none";
   Eigen::Vector3d goal_{Eigen::Vector3d::Zero()};
   double a_brake_ = 1.0;
+
+  // Crash-cause evidence: one sample per controller update (RecordRow), classified in Finish.
+  CrashCauseTracker crash_tracker_;
 };
 
 /// The effective scenario of `config`, with nothing left to the world or the working directory:

@@ -1,6 +1,7 @@
 #include "sim/loop/flight_io.h"
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -23,6 +24,15 @@ nlohmann::ordered_json SummaryToJson(const FlightSummary& s) {
   nlohmann::ordered_json j;
   j["outcome"] = ToString(s.outcome);
   j["outcome_detail"] = s.outcome_detail;
+  // Why a crash happened and its evidence (sim/loop/crash_cause.h); "none" and nulls otherwise,
+  // and a null clearance where clearances were not computed.
+  j["crash_cause"] = ToString(s.crash_cause);
+  j["crash_ref_clearance_m"] = std::isfinite(s.crash_ref_clearance_m)
+                                   ? nlohmann::ordered_json(s.crash_ref_clearance_m)
+                                   : nlohmann::ordered_json(nullptr);
+  j["crash_saturated_fraction"] = std::isfinite(s.crash_saturated_fraction)
+                                      ? nlohmann::ordered_json(s.crash_saturated_fraction)
+                                      : nlohmann::ordered_json(nullptr);
   j["sim_time_s"] = s.sim_time_s;
   j["path_length_m"] = s.path_length_m;
   j["min_clearance_m"] = s.min_clearance_m;

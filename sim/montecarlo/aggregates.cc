@@ -1,6 +1,7 @@
 #include "sim/montecarlo/aggregates.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -8,6 +9,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "sim/loop/crash_cause.h"
 #include "sim/loop/flight_io.h"
 #include "sim/montecarlo/batch_files.h"
 #include "sim/montecarlo/trial.h"
@@ -56,6 +58,8 @@ struct CellTrials {
   std::string variant, level;
   std::int64_t n = 0, errors = 0, crashes = 0, goals = 0;  // n: trials with a flight outcome
   std::map<std::string, std::int64_t> outcomes;
+  std::array<std::int64_t, kCrashCauses.size()> crashes_by_cause{};  // in kCrashCauses' order
+  std::int64_t crashes_unclassified = 0;  // crash lines without a known crash_cause (older lines)
   std::vector<double> time_to_goal, rms, max_err, min_clear, funnel_bound;
   std::vector<std::vector<double>> bin_te, bin_rc;  // per funnel bin, over trials
 };
@@ -64,10 +68,26 @@ struct CellTrials {
 struct CellRates {
   double crash_rate = kNaN, goal_rate = kNaN;
   std::pair<double, double> crash_ci, goal_ci;
+  std::array<double, kCrashCauses.size()> cause_rate{};  // in kCrashCauses' order
+  std::array<std::pair<double, double>, kCrashCauses.size()> cause_ci{};
   double time_to_goal_mean = kNaN, rms_mean = kNaN, max_p95 = kNaN;
   double clear_min = kNaN, clear_p5 = kNaN, clear_p50 = kNaN, clear_p95 = kNaN;
   double funnel_bound = kNaN;  // the largest over trials
 };
+
+// The crash cause of crash line `t` into `c`'s counts.
+void CountCause(const nlohmann::json& t, CellTrials* c) {
+  CrashCause cause = CrashCause::kNone;
+  const auto it = t.find("crash_cause");
+  if (it != t.end() && it->is_string()) ParseCrashCause(it->get<std::string>(), &cause);
+  for (size_t k = 0; k < kCrashCauses.size(); ++k) {
+    if (cause == kCrashCauses[k]) {
+      ++c->crashes_by_cause[k];
+      return;
+    }
+  }
+  ++c->crashes_unclassified;
+}
 
 // One CellTrials per cell of sweep.json, in its order; trials of other cells are ignored.
 std::vector<CellTrials> GroupByCell(const nlohmann::json& sweep,
@@ -95,6 +115,7 @@ std::vector<CellTrials> GroupByCell(const nlohmann::json& sweep,
     }
     ++c.n;
     c.crashes += outcome == "crash";
+    if (outcome == "crash") CountCause(t, &c);
     if (outcome == "goal") {
       ++c.goals;
       c.time_to_goal.push_back(ToDouble(t["sim_time_s"]));
@@ -121,6 +142,10 @@ CellRates Rates(const CellTrials& c) {
   r.crash_ci = WilsonInterval(c.crashes, c.n);
   r.goal_ci = WilsonInterval(c.goals, c.n);
   r.crash_rate = c.n ? c.crashes / n : kNaN;
+  for (size_t k = 0; k < kCrashCauses.size(); ++k) {
+    r.cause_rate[k] = c.n ? c.crashes_by_cause[k] / n : kNaN;
+    r.cause_ci[k] = WilsonInterval(c.crashes_by_cause[k], c.n);
+  }
   r.goal_rate = c.n ? c.goals / n : kNaN;
   r.time_to_goal_mean = Mean(c.time_to_goal);
   r.rms_mean = Mean(c.rms);
@@ -145,6 +170,13 @@ ojson CellJson(const CellTrials& c, const CellRates& r) {
   j["crashes"] = c.crashes;
   j["crash_rate"] = NumberOrNull(r.crash_rate);
   j["crash_rate_ci95"] = {r.crash_ci.first, r.crash_ci.second};
+  for (size_t k = 0; k < kCrashCauses.size(); ++k) {
+    const std::string key = std::string("crash_") + ToString(kCrashCauses[k]);
+    j[key] = c.crashes_by_cause[k];
+    j[key + "_rate"] = NumberOrNull(r.cause_rate[k]);
+    j[key + "_rate_ci95"] = {r.cause_ci[k].first, r.cause_ci[k].second};
+  }
+  j["crash_unclassified"] = c.crashes_unclassified;
   j["goals"] = c.goals;
   j["goal_rate"] = NumberOrNull(r.goal_rate);
   j["goal_rate_ci95"] = {r.goal_ci.first, r.goal_ci.second};
@@ -170,6 +202,13 @@ ojson SummaryJson(const nlohmann::json& sweep, size_t trials_recorded,
       {"crash_rate",
        "crashes / trials with a flight outcome (errors excluded); Wilson 95 % "
        "score interval, no continuity correction"},
+      {"crash_<cause>_rate",
+       "crashes of that cause / trials with a flight outcome, Wilson 95 % interval; causes "
+       "(sim/loop/crash_cause.h, first that applies): fallback (brake/stop after a failed plan "
+       "active at contact), reference_unsafe (reference within the hull radius of the true "
+       "geometry in the last 1 s), overpowered (controller at its tilt/thrust limit in >= half "
+       "of the updates of the last 0.5 s), tracking (otherwise)"},
+      {"crash_unclassified", "crash lines without a crash_cause (recorded by an older version)"},
       {"time_to_goal_mean_s", "mean sim time of the trials that reached the goal"},
       {"tracking_rms_mean_m", "mean over trials of each trial's tracking-error RMS"},
       {"tracking_max_p95_m", "95th percentile over trials of each trial's maximum tracking error"},
@@ -187,7 +226,12 @@ std::string SummaryCsv(const std::vector<CellTrials>& cells, const std::vector<C
       "variant,level,trials,errors,crashes,crash_rate,crash_rate_lo95,crash_rate_hi95,goals,"
       "goal_rate,goal_rate_lo95,goal_rate_hi95,time_to_goal_mean_s,tracking_rms_mean_m,"
       "tracking_max_p95_m,min_clearance_min_m,min_clearance_p5_m,min_clearance_p50_m,"
-      "min_clearance_p95_m,funnel_bound_m,outcomes\n";
+      "min_clearance_p95_m,funnel_bound_m,outcomes";
+  for (CrashCause cause : kCrashCauses) {
+    const std::string key = std::string("crash_") + ToString(cause);
+    csv += "," + key + "," + key + "_rate," + key + "_rate_lo95," + key + "_rate_hi95";
+  }
+  csv += ",crash_unclassified\n";
   for (size_t i = 0; i < cells.size(); ++i) {
     const CellTrials& c = cells[i];
     const CellRates& r = rates[i];
@@ -201,7 +245,12 @@ std::string SummaryCsv(const std::vector<CellTrials>& cells, const std::vector<C
            "," + Fmt(r.goal_ci.first) + "," + Fmt(r.goal_ci.second) + "," +
            Fmt(r.time_to_goal_mean) + "," + Fmt(r.rms_mean) + "," + Fmt(r.max_p95) + "," +
            Fmt(r.clear_min) + "," + Fmt(r.clear_p5) + "," + Fmt(r.clear_p50) + "," +
-           Fmt(r.clear_p95) + "," + Fmt(r.funnel_bound) + "," + outcomes + "\n";
+           Fmt(r.clear_p95) + "," + Fmt(r.funnel_bound) + "," + outcomes;
+    for (size_t k = 0; k < kCrashCauses.size(); ++k) {
+      csv += "," + std::to_string(c.crashes_by_cause[k]) + "," + Fmt(r.cause_rate[k]) + "," +
+             Fmt(r.cause_ci[k].first) + "," + Fmt(r.cause_ci[k].second);
+    }
+    csv += "," + std::to_string(c.crashes_unclassified) + "\n";
   }
   return csv;
 }

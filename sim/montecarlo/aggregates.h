@@ -1,7 +1,8 @@
 #pragma once
 // The aggregates of a batch, always recomputed from its trials.jsonl: per cell the crash and goal
-// rates with Wilson intervals, tracking and clearance statistics (summary.json, summary.csv),
-// the funnel quantiles per progress bin (funnels.csv), and the plots (tools/plot_montecarlo.py).
+// rates and the crash rate of each cause (sim/loop/crash_cause.h) with Wilson intervals, tracking
+// and clearance statistics (summary.json, summary.csv), the funnel quantiles per progress bin
+// (funnels.csv), and the plots (tools/plot_montecarlo.py).
 #include <cstdint>
 #include <string>
 #include <utility>

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "sim/core/seed.h"
+#include "sim/loop/crash_cause.h"
 #include "sim/loop/flight_io.h"
 #include "sim/scenario/config.h"
 #include "sim/scenario/errors.h"
@@ -28,6 +29,23 @@ bool ParseTrialLine(const std::string& line, nlohmann::json* j) {
     return j->is_object() && j->contains("index");
   } catch (const nlohmann::json::exception&) {
     return false;
+  }
+}
+
+// A trial line's crash_cause, where it has one (lines of older versions do not): a known cause,
+// "none" exactly when the outcome is not a crash.
+void CheckCrashCause(const nlohmann::json& j, const std::string& path, int line_no) {
+  const auto it = j.find("crash_cause");
+  if (it == j.end()) return;
+  CrashCause cause = CrashCause::kNone;
+  const std::string where = path + ":" + std::to_string(line_no) + ": crash_cause " + it->dump();
+  if (!it->is_string() || !ParseCrashCause(it->get<std::string>(), &cause)) {
+    throw UserError(where + ": allowed none, fallback, reference_unsafe, overpowered or tracking");
+  }
+  const bool crash = j.value("outcome", "") == "crash";
+  if (crash != (cause != CrashCause::kNone)) {
+    throw UserError(where + " with outcome " + j.value("outcome", "") +
+                    ": allowed none exactly when the outcome is not a crash");
   }
 }
 
@@ -183,7 +201,10 @@ std::vector<nlohmann::json> ReadTrialsFile(const std::string& path, bool repair)
       }
       break;
     }
-    if (!line.empty()) out.push_back(std::move(j));
+    if (!line.empty()) {
+      CheckCrashCause(j, path, line_no);
+      out.push_back(std::move(j));
+    }
     good_end = nl + 1;
     pos = nl + 1;
   }

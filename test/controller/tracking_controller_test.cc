@@ -143,6 +143,40 @@ TEST(TrackingControllerTest, InfeasibleReferencesStayInRangeAndUpright) {
   EXPECT_LE(cmd.maxCoeff(), p.thrust_max_N);
 }
 
+// saturated() reports the last update only: a far reference clips the tilt, a large attitude
+// error alone makes the mixer give up roll/pitch, and hover is inside every limit.
+TEST(TrackingControllerTest, SaturatedReportsTheLimitsOfTheLastUpdate) {
+  TrackingController ctl(ControllerConfig{}, PelicanParams());
+  EXPECT_FALSE(ctl.saturated());  // no update yet
+  VehicleState s;
+  s.p_W = Eigen::Vector3d(1, 2, 3);
+  Reference hover;
+  hover.p_W = s.p_W;
+  ctl.Update(s, hover);
+  EXPECT_FALSE(ctl.last().position.limited);
+  EXPECT_FALSE(ctl.last().mixer.saturated);
+  EXPECT_FALSE(ctl.saturated());
+
+  // 100 m away: Kp e_p asks for far more than the tilt limit allows.
+  Reference far = hover;
+  far.p_W.x() += 100.0;
+  ctl.Update(s, far);
+  EXPECT_TRUE(ctl.last().position.limited);
+  EXPECT_TRUE(ctl.saturated());
+  ctl.Update(s, hover);
+  EXPECT_FALSE(ctl.saturated()) << "not latched: the last update was inside the limits";
+
+  // Rolled 90 degrees at the hover reference: the position loop asks for an unclipped force, but
+  // the moment to right the vehicle exceeds what the rotors can give around the collective.
+  constexpr double kHalfPi = 1.57079632679489662;
+  VehicleState rolled = s;
+  rolled.q_WB = Eigen::Quaterniond(Eigen::AngleAxisd(kHalfPi, Eigen::Vector3d::UnitX()));
+  ctl.Update(rolled, hover);
+  EXPECT_FALSE(ctl.last().position.limited);
+  EXPECT_TRUE(ctl.last().mixer.saturated);
+  EXPECT_TRUE(ctl.saturated());
+}
+
 TEST(TrackingControllerTest, RejectsBadVehicleOrConfig) {
   VehicleParams p = PelicanParams();
   p.mass_kg = 0.0;

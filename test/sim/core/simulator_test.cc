@@ -3,7 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
 
 #include "sim/core/drag.h"
 #include "test/sim/mujoco_warnings.h"
@@ -187,6 +192,89 @@ TEST(SimulatorTest, ResetReproducesARunUnderTurbulence) {
   const Eigen::Vector3d b = fly();
   EXPECT_EQ(a, b);
   EXPECT_GT((a - Eigen::Vector3d(0, 0, 1.5)).norm(), 1e-6) << "turbulence moved the vehicle";
+}
+
+// The shipped Pelican: its hull is an upright cylinder of radius 0.35 m centred on the body
+// origin; the lidar case, a 0.06 m box 0.08 m above it, reaches 0.03 * sqrt(2) = 0.042 m
+// horizontally, inside the hull. The visual-only props (contype 0) do not count.
+TEST(SimulatorTest, HullRadiusOfTheShippedModel) {
+  Simulator sim(EmptyWorld());
+  const double hull = 0.35, lidar_case = 0.03 * std::sqrt(2.0);
+  EXPECT_NEAR(sim.hull_radius_m(), std::max(hull, lidar_case), 1e-12);
+}
+
+// The Pelican with its collision geoms replaced (text of models/pelican.xml, edited).
+std::string VehicleWithGeoms(const std::string& dir, const std::string& name,
+                             const std::string& hull_geoms, const std::string& lidar_geom) {
+  std::ifstream in(std::string(QUADLOOP_SOURCE_DIR) + "/models/pelican.xml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string text = ss.str();
+  const auto replace = [&text](const std::string& from, const std::string& to) {
+    const size_t at = text.find(from);
+    if (at == std::string::npos) {
+      ADD_FAILURE() << "not in pelican.xml: " << from;
+      return;
+    }
+    const size_t end = text.find("/>", at) + 2;
+    text.replace(at, end - at, to);
+  };
+  replace("<geom name=\"pelican_hull\"", hull_geoms);
+  replace("<geom name=\"lidar_case\"", lidar_geom);
+  return WriteFile(std::filesystem::path(dir) / name, text);
+}
+
+// Each geom type the hull radius handles, offset and turned, plus a large visual-only geom that
+// does not count; every expected extent is worked out by hand.
+TEST(SimulatorTest, HullRadiusOfInlineCollisionGeoms) {
+  const auto dir = TempDir("hull_radius").string();
+  // A box of half sizes 0.3 x 0.1 turned 45 degrees about z at x = 0.05: its corner (0.3, -0.1)
+  // goes to (0.3 c + 0.1 s, 0.3 s - 0.1 c) = (0.28284, 0.14142), + 0.05 in x: |(0.33284,
+  // 0.14142)| = 0.36164, the largest of the four (the others: 0.34153, 0.29725, 0.27243).
+  const double c45 = std::sqrt(0.5);
+  const double box = std::hypot(0.05 + 0.3 * c45 + 0.1 * c45, 0.3 * c45 - 0.1 * c45);
+  const std::string boxes =
+      "<geom name=\"hull_box\" class=\"pelican_collision\" type=\"box\" size=\"0.3 0.1 0.04\" "
+      "pos=\"0.05 0 0\" euler=\"0 0 0.7853981633974483\" mass=\"0\"/>"
+      "<geom name=\"ghost\" class=\"pelican_visual\" type=\"sphere\" size=\"1.0\"/>";
+  // A sphere of radius 0.05 at y = -0.3 on the lidar body: 0.35.
+  const std::string sphere =
+      "<geom name=\"lidar_ball\" class=\"pelican_collision\" type=\"sphere\" size=\"0.05\" "
+      "pos=\"0 -0.3 0\" mass=\"0\"/>";
+  Simulator a(EmptyWorld({"model=\"" + VehicleWithGeoms(dir, "a.xml", boxes, sphere) + "\""}));
+  EXPECT_NEAR(box, 0.361641, 1e-6);
+  EXPECT_NEAR(a.hull_radius_m(), box, 1e-9);
+
+  // A capsule lying along y (half length 0.3, radius 0.08) at x = 0.1: its end sphere at
+  // (0.1, 0.3) reaches |(0.1, 0.3)| + 0.08 = 0.39623, beyond the box.
+  const std::string capsule =
+      "<geom name=\"rod\" class=\"pelican_collision\" type=\"capsule\" size=\"0.08 0.3\" "
+      "pos=\"0.1 0 0\" zaxis=\"0 1 0\" mass=\"0\"/>";
+  Simulator b(
+      EmptyWorld({"model=\"" + VehicleWithGeoms(dir, "b.xml", boxes + capsule, sphere) + "\""}));
+  EXPECT_NEAR(b.hull_radius_m(), std::hypot(0.1, 0.3) + 0.08, 1e-9);
+
+  // An upright cylinder of radius 0.5 at (0.1, 0.1) on the lidar body: 0.14142 + 0.5.
+  const std::string cylinder =
+      "<geom name=\"drum\" class=\"pelican_collision\" type=\"cylinder\" size=\"0.5 0.02\" "
+      "pos=\"0.1 0.1 0\" mass=\"0\"/>";
+  Simulator c(EmptyWorld({"model=\"" + VehicleWithGeoms(dir, "c.xml", boxes, cylinder) + "\""}));
+  EXPECT_NEAR(c.hull_radius_m(), std::hypot(0.1, 0.1) + 0.5, 1e-9);
+
+  // A geom type it does not handle: an error naming the model, the geom and its type.
+  const std::string ellipsoid =
+      "<geom name=\"egg\" class=\"pelican_collision\" type=\"ellipsoid\" size=\"0.3 0.2 0.1\" "
+      "mass=\"0\"/>";
+  const std::string bad = VehicleWithGeoms(dir, "d.xml", ellipsoid, sphere);
+  try {
+    Simulator d(EmptyWorld({"model=\"" + bad + "\""}));
+    ADD_FAILURE() << "no error for an ellipsoid hull";
+  } catch (const WorldError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(bad), std::string::npos) << msg;
+    EXPECT_NE(msg.find("'egg'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("ellipsoid"), std::string::npos) << msg;
+  }
 }
 
 TEST(SimulatorTest, MissionDefaultsComeFromTheWorld) {
