@@ -3,12 +3,14 @@
 matplotlib; `quadloop montecarlo` and `quadloop plot DIR` call it):
 
   montecarlo_paths.png       top-down map per variant: every flown path (decimated xy from
-                             trials.jsonl), coloured by wind level, crashes marked with a red x.
+                             trials.jsonl), coloured by wind level, crashes marked in red,
+                             the marker's shape giving the crash cause.
   montecarlo_funnels.png     per variant (side by side) and level: the tracking-error funnel
                              along the route (band p50..p99 over trials of the per-bin maximum
                              error) against the mean reference clearance there and the computed
                              funnel bound; where the band reaches the clearance, flights crash.
-  montecarlo_crash_rate.png  crash rate against wind level per variant, Wilson 95 % intervals.
+  montecarlo_crash_rate.png  crash rate per (variant, wind level) as bars stacked by crash cause
+                             (sim/loop/crash_cause.h), with the Wilson 95 % interval of the total.
 
 Reads sweep.json, trials.jsonl, summary.json and funnels.csv (aggregates: `quadloop plot DIR`
 recomputes them first)."""
@@ -20,11 +22,23 @@ import sys
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.transforms as mtransforms  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from world_geoms import draw_geoms, read_geoms  # noqa: E402
 
 HULL_RADIUS_M = 0.35  # vehicle collision radius: contact below this clearance
+
+# Crash causes in their order of precedence (sim/loop/crash_cause.h), with their plot colours;
+# "unclassified": crash lines of older versions, which carry no crash_cause.
+CAUSES = ["fallback", "reference_unsafe", "overpowered", "tracking"]
+CAUSE_COLOR = {"fallback": "tab:purple", "reference_unsafe": "tab:red",
+               "overpowered": "tab:orange", "tracking": "tab:blue", "unclassified": "0.6"}
+# Crash markers of the path maps (red; the paths are coloured by level).
+CAUSE_MARKER = {"fallback": "s", "reference_unsafe": "x", "overpowered": "^", "tracking": "o",
+                "unclassified": "+"}
 
 
 def read_trials(path):
@@ -69,14 +83,18 @@ def main(out_dir):
             ax.plot(xs, ys, lw=0.5, alpha=0.35, color=level_color.get(t["level"], "k"))
             if t["outcome"] == "crash" and t.get("final_xy"):
                 crashes += 1
-                ax.plot(*t["final_xy"], "x", color="red", ms=6, mew=1.5, zorder=5)
+                cause = t.get("crash_cause", "unclassified")
+                ax.plot(*t["final_xy"], CAUSE_MARKER.get(cause, "+"), color="red", mfc="none",
+                        ms=6, mew=1.5, zorder=5)
         for lv in levels:
             ax.plot([], [], color=level_color[lv], label=lv)
-        ax.plot([], [], "x", color="red", label="crash")
+        for cause in CAUSES:
+            ax.plot([], [], CAUSE_MARKER[cause], color="red", mfc="none", mew=1.5,
+                    label=f"crash: {cause}")
         ax.set_aspect("equal")
         ax.set_ylabel("y (m)")
         ax.set_title(f"{v}: {n} flights, {crashes} crashes", fontsize=10)
-        ax.legend(loc="upper left", fontsize=7, ncol=len(levels) + 1)
+        ax.legend(loc="upper left", fontsize=7, ncol=len(levels) + len(CAUSES))
     axes[-1, 0].set_xlabel("x (m)")
     fig.tight_layout()
     fig.savefig(os.path.join(out_dir, "montecarlo_paths.png"), dpi=110)
@@ -116,30 +134,53 @@ def main(out_dir):
     fig.savefig(os.path.join(out_dir, "montecarlo_funnels.png"), dpi=110)
     plt.close(fig)
 
-    # (3) Crash rate against wind level.
-    fig, ax = plt.subplots(figsize=(7, 4))
+    # (3) Crash rate per (variant, level): bars stacked by cause, Wilson interval of the total.
     cells = {(c["variant"], c["level"]): c for c in summary["cells"]}
-    width = 0.8 / max(1, len(variants))
-    for k, v in enumerate(variants):
-        xs, ys, lo, hi = [], [], [], []
-        for i, lv in enumerate(levels):
+    nv = max(1, len(variants))
+    width = 0.8 / nv
+    fig, ax = plt.subplots(figsize=(max(7.0, 1.0 + 0.9 * nv * len(levels)), 4.4))
+    ticks, tick_labels = [], []
+    for i, lv in enumerate(levels):
+        for k, v in enumerate(variants):
             c = cells.get((v, lv))
+            x = i + (k - (nv - 1) / 2) * width
+            ticks.append(x)
+            tick_labels.append(v)
             if not c or c["trials"] == 0:
                 continue
-            xs.append(i + (k - (len(variants) - 1) / 2) * width)
-            ys.append(c["crash_rate"])
-            lo.append(max(0.0, c["crash_rate"] - c["crash_rate_ci95"][0]))
-            hi.append(max(0.0, c["crash_rate_ci95"][1] - c["crash_rate"]))
-        ax.errorbar(xs, ys, yerr=[lo, hi], fmt="o-", capsize=3, label=v, color=colors[k % 10])
-    ax.set_xticks(range(len(levels)))
-    ax.set_xticklabels(levels)
-    ax.set_xlabel("wind level")
-    ax.set_ylabel("crash rate (Wilson 95 % interval)")
+            n = c["trials"]
+            bottom = 0.0
+            for cause in CAUSES:
+                # Counts over trials (the rate keys are null for an empty cell).
+                h = c.get(f"crash_{cause}", 0) / n
+                ax.bar(x, h, width * 0.9, bottom=bottom, color=CAUSE_COLOR[cause], lw=0)
+                bottom += h
+            rest = c["crash_rate"] - bottom  # crashes without a cause (older lines)
+            if rest > 1e-12:
+                ax.bar(x, rest, width * 0.9, bottom=bottom, color=CAUSE_COLOR["unclassified"],
+                       lw=0)
+            lo, hi = c["crash_rate_ci95"]
+            ax.errorbar(x, c["crash_rate"], yerr=[[c["crash_rate"] - lo], [hi - c["crash_rate"]]],
+                        fmt="_", color="k", ms=10, capsize=3, lw=1)
+        ax.text(i, 1.0, lv, ha="center", va="bottom", fontsize=9, fontweight="bold",
+                transform=mtransforms.blended_transform_factory(ax.transData, ax.transAxes))
+        if i > 0:
+            ax.axvline(i - 0.5, color="0.8", lw=0.8)
+    ax.set_xticks(ticks)
+    ax.set_xticklabels(tick_labels, rotation=25, ha="right", fontsize=7)
+    ax.set_xlim(-0.5, len(levels) - 0.5)
+    ax.set_ylabel("crash rate (total: Wilson 95 % interval)")
     n = max((c["trials"] for c in summary["cells"]), default=0)
-    ax.set_title(f"crash rate per planner, up to {n} trials per cell", fontsize=10)
-    ax.set_ylim(-0.02, 1.02)
-    ax.legend(fontsize=8)
-    ax.grid(alpha=0.3)
+    ax.set_title(f"crash rate per planner and wind level by cause, up to {n} trials per cell",
+                 fontsize=10, pad=18)
+    ax.set_ylim(0.0, 1.02)
+    handles = [Patch(color=CAUSE_COLOR[cause], label=cause) for cause in CAUSES]
+    if any(c["crashes"] > sum(c.get(f"crash_{x}", 0) for x in CAUSES) for c in summary["cells"]):
+        handles.append(Patch(color=CAUSE_COLOR["unclassified"], label="unclassified (older lines)"))
+    handles.append(Line2D([], [], color="k", marker="_", ms=10, lw=1,
+                          label="total, Wilson 95 % interval"))
+    ax.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
+    ax.grid(alpha=0.3, axis="y")
     fig.tight_layout()
     fig.savefig(os.path.join(out_dir, "montecarlo_crash_rate.png"), dpi=110)
     plt.close(fig)

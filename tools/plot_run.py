@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Plots of one `quadloop run` output directory: run_topdown.png (world, flown path coloured by
-speed, reference, re-plan targets, crash) and run_tracking.png (tracking error against the
+speed, reference, re-plan targets, crash with its cause) and run_tracking.png (tracking error against the
 computed funnel bound; clearances of the vehicle and of the reference). Run with /usr/bin/python3
 (Debian's matplotlib)."""
 import csv
@@ -39,13 +39,18 @@ def main(out_dir):
         ax.plot(plans["target_x"], plans["target_y"], "x", color="tab:orange", ms=4,
                 label="planner targets")
     ax.plot(log["px"][0], log["py"][0], "o", color="tab:green", label="start")
+    # The crash cause (sim/loop/crash_cause.h; absent in summaries of older versions).
+    cause = summary.get("crash_cause", "unclassified")
+    outcome = summary["outcome"] + (f" ({cause})" if summary["outcome"] == "crash" else "")
     if summary["outcome"] == "crash":
-        ax.plot(log["px"][-1], log["py"][-1], "X", color="red", ms=12, label="crash")
+        ax.plot(log["px"][-1], log["py"][-1], "X", color="red", ms=12, label=f"crash: {cause}")
+        ax.annotate(cause, (log["px"][-1], log["py"][-1]), xytext=(8, 8),
+                    textcoords="offset points", color="red", fontsize=9)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(f"{cfg['planner']['variant']} in {os.path.basename(cfg['world'])}: "
-                 f"{summary['outcome']} after {summary['sim_time_s']:.1f} s, "
+                 f"{outcome} after {summary['sim_time_s']:.1f} s, "
                  f"min clearance {summary['min_clearance_m']:.2f} m")
     fig.colorbar(sc, ax=ax, label="speed (m/s)", fraction=0.02)
     ax.legend(loc="upper left", fontsize=7, ncol=5)

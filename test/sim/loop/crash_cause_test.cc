@@ -87,21 +87,20 @@ TEST(CrashCauseTest, OverpoweredThresholdIsAtLeastHalfOfTheWindow) {
 
 TEST(CrashCauseTest, ReferenceInsideTheHullRadiusIsReferenceUnsafe) {
   // The reference passes 0.1 m from a wall 0.4 s before contact.
-  const CrashEvidence e =
-      Fly(1500, [](int k, double* clr, bool*, bool*) { *clr = k == 1300 ? 0.1 : kClear; })
-          .Classify(kHull);
+  const CrashEvidence e = Fly(1500, [](int k, double* clr, bool*, bool*) {
+                            *clr = k == 1300 ? 0.1 : kClear;
+                          }).Classify(kHull);
   EXPECT_EQ(e.cause, CrashCause::kReferenceUnsafe);
   EXPECT_DOUBLE_EQ(e.ref_clearance_min_m, 0.1);
   // Exactly at the hull radius is not inside it.
-  const CrashEvidence at =
-      Fly(1500, [](int k, double* clr, bool*, bool*) { *clr = k == 1300 ? kHull : kClear; })
-          .Classify(kHull);
+  const CrashEvidence at = Fly(1500, [](int k, double* clr, bool*, bool*) {
+                             *clr = k == 1300 ? kHull : kClear;
+                           }).Classify(kHull);
   EXPECT_EQ(at.cause, CrashCause::kTracking);
   // Unknown clearance (+inf: clearances off) never makes a reference unsafe.
-  const CrashEvidence unknown =
-      Fly(1500, [](int, double* clr, bool*, bool*) {
-        *clr = std::numeric_limits<double>::infinity();
-      }).Classify(kHull);
+  const CrashEvidence unknown = Fly(1500, [](int, double* clr, bool*, bool*) {
+                                  *clr = std::numeric_limits<double>::infinity();
+                                }).Classify(kHull);
   EXPECT_EQ(unknown.cause, CrashCause::kTracking);
   EXPECT_TRUE(std::isinf(unknown.ref_clearance_min_m));
 }
@@ -112,9 +111,9 @@ TEST(CrashCauseTest, FallbackAtContactIsFallback) {
   EXPECT_EQ(e.cause, CrashCause::kFallback);
   EXPECT_TRUE(e.fallback);
   // A brake that ended before contact (a new plan took over) is not the cause.
-  const CrashEvidence over =
-      Fly(1500, [](int k, double*, bool*, bool* fb) { *fb = k >= 1400 && k < 1499; })
-          .Classify(kHull);
+  const CrashEvidence over = Fly(1500, [](int k, double*, bool*, bool* fb) {
+                               *fb = k >= 1400 && k < 1499;
+                             }).Classify(kHull);
   EXPECT_EQ(over.cause, CrashCause::kTracking);
   EXPECT_FALSE(over.fallback);
 }
@@ -149,7 +148,7 @@ TEST(CrashCauseTest, PrecedenceOfTheCauses) {
 
 // The windows include their start edge, and nothing older.
 TEST(CrashCauseTest, WindowEdges) {
-  constexpr int kLast = 1499;  // contact at 2.998 s
+  constexpr int kLast = 1499;                                                  // contact at 2.998 s
   const int ref_edge = kLast - static_cast<int>(kReferenceWindowS * kRateHz);  // age exactly 1 s
   const auto unsafe_at = [](int at) {
     return Fly(kLast + 1, [at](int k, double* clr, bool*, bool*) { *clr = k == at ? 0.0 : kClear; })
@@ -161,14 +160,14 @@ TEST(CrashCauseTest, WindowEdges) {
 
   // Saturated in everything older than the saturation window: fraction 0; the edge counts.
   const int sat_edge = kLast - static_cast<int>(kSaturationWindowS * kRateHz);
-  const CrashEvidence old =
-      Fly(kLast + 1, [sat_edge](int k, double*, bool* sat, bool*) { *sat = k < sat_edge; })
-          .Classify(kHull);
+  const CrashEvidence old = Fly(kLast + 1, [sat_edge](int k, double*, bool* sat, bool*) {
+                              *sat = k < sat_edge;
+                            }).Classify(kHull);
   EXPECT_EQ(old.saturated_fraction, 0.0);
   EXPECT_EQ(old.cause, CrashCause::kTracking);
-  const CrashEvidence edge =
-      Fly(kLast + 1, [sat_edge](int k, double*, bool* sat, bool*) { *sat = k <= sat_edge; })
-          .Classify(kHull);
+  const CrashEvidence edge = Fly(kLast + 1, [sat_edge](int k, double*, bool* sat, bool*) {
+                               *sat = k <= sat_edge;
+                             }).Classify(kHull);
   EXPECT_DOUBLE_EQ(edge.saturated_fraction, 1.0 / 251.0);
 }
 

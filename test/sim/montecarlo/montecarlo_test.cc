@@ -194,6 +194,9 @@ TEST_F(Batch, RecordsEveryTrialWithFunnelAndPath) {
     EXPECT_EQ(t["funnel_ref_clearance_min_m"].size(), static_cast<size_t>(kFunnelBins));
     EXPECT_TRUE(t["funnel_tracking_max_m"][0].is_number());  // the start bin is always visited
     EXPECT_GT(t["path_xy"].size(), 5u);
+    // Every flight names its crash cause: "none" exactly when it did not crash.
+    ASSERT_TRUE(t.contains("crash_cause"));
+    EXPECT_EQ(t["outcome"] == "crash", t["crash_cause"] != "none") << t["crash_cause"];
     // What the machine measured is in the timing object, and only there.
     ASSERT_TRUE(t.contains(kTimingKey));
     for (const char* k : {"wall_time_s", "real_time_factor", "planning_ms_mean", "planning_ms_max",
