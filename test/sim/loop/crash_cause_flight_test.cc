@@ -23,11 +23,11 @@ constexpr double kHull = 0.35;  // m, models/pelican.xml (Simulator::hull_radius
 ScenarioConfig BlindFlight(const std::string& name, const std::string& geoms,
                            std::vector<std::string> sets = {}) {
   const auto dir = test::TempDir(name);
-  const std::string world =
-      test::WriteFile(dir / "world.xml", test::WorldXml("<geom type=\"plane\" size=\"30 30 .1\"/>" +
-                                                        geoms));
-  sets.insert(sets.end(), {"world=\"" + world + "\"", "mission.start=[0,0,1.5]",
-                           "mission.goal=[10,0,1.5]", "mission.max_time=20", "lidar.enabled=false"});
+  const std::string world = test::WriteFile(
+      dir / "world.xml", test::WorldXml("<geom type=\"plane\" size=\"30 30 .1\"/>" + geoms));
+  sets.insert(sets.end(),
+              {"world=\"" + world + "\"", "mission.start=[0,0,1.5]", "mission.goal=[10,0,1.5]",
+               "mission.max_time=20", "lidar.enabled=false"});
   return LoadScenario(DefaultConfigPath(), sets);
 }
 
@@ -94,8 +94,9 @@ TEST(CrashCauseFlightTest, SteadyCrosswindWithinTheLimitsIsTracking) {
 
   // Without the wind the same flight reaches the goal: the wall alone is no danger.
   const FlightSummary calm =
-      ClosedLoop(BlindFlight("cause_calm",
-                             "<geom name=\"wall\" type=\"box\" pos=\"8 -0.5 1.5\" size=\"4 .05 3\"/>"))
+      ClosedLoop(
+          BlindFlight("cause_calm",
+                      "<geom name=\"wall\" type=\"box\" pos=\"8 -0.5 1.5\" size=\"4 .05 3\"/>"))
           .Run();
   EXPECT_EQ(calm.outcome, Outcome::kGoal) << ToString(calm.outcome) << ": " << calm.outcome_detail;
   EXPECT_EQ(calm.crash_cause, CrashCause::kNone);
@@ -104,6 +105,38 @@ TEST(CrashCauseFlightTest, SteadyCrosswindWithinTheLimitsIsTracking) {
   EXPECT_EQ(j["crash_cause"], "none");
   EXPECT_TRUE(j["crash_ref_clearance_m"].is_null());
   EXPECT_TRUE(j["crash_saturated_fraction"].is_null());
+}
+
+// Corridor flights in moderate turbulence (the seeds of trial 1 of config/montecarlo_*.yaml, seed
+// 1, where the search planners braked into an obstacle at the time of writing): whether a brake
+// was the reference at contact is read back from the plan records (the last "replace" or
+// "brake" that had taken over by then), and a crash is `fallback` exactly when it was.
+TEST(CrashCauseFlightTest, CrashOnABrakeAfterAFailedPlanIsFallback) {
+  int crashes_on_a_brake = 0;
+  for (const char* variant : {"search", "search_collision_cost"}) {
+    const ScenarioConfig config =
+        LoadScenario(DefaultConfigPath(),
+                     {std::string("planner.variant=") + variant, "planner.max_time_ms=60000",
+                      "wind.model=dryden", "wind.preset=moderate", "wind.mean=[0,2,0]",
+                      "seed=13757245211066428519"});
+    const double delay = config.loop.horizon_periods / config.loop.replan_hz;
+    std::vector<PlanRecord> plans;
+    const FlightSummary s =
+        ClosedLoop(config).Run({}, [&plans](const PlanRecord& r) { plans.push_back(r); });
+    if (s.outcome != Outcome::kCrash) continue;
+    bool brake_active = false;
+    for (const PlanRecord& r : plans) {
+      if (r.time + delay > s.sim_time_s + 1e-9) break;
+      if (r.action == "replace") brake_active = false;
+      if (r.action == "brake") brake_active = true;
+    }
+    EXPECT_EQ(s.crash_cause == CrashCause::kFallback, brake_active)
+        << variant << ": " << ToString(s.crash_cause) << " at " << s.sim_time_s << " s";
+    crashes_on_a_brake += brake_active ? 1 : 0;
+  }
+  if (crashes_on_a_brake == 0) {
+    GTEST_SKIP() << "no flight crashed on a brake (the planners changed): pick other seeds";
+  }
 }
 
 }  // namespace

@@ -64,11 +64,16 @@ std::vector<std::string> Fields(const std::string& line) {
 
 TEST(CrashCauseAggregates, CountsRatesAndWilsonIntervalsPerCause) {
   // 10 flights: 3 reference_unsafe, 2 overpowered, 1 tracking, 1 crash of an older line, 3 goals.
-  const fs::path dir = WriteBatch(
-      "cause_aggregates",
-      {{"crash", "reference_unsafe"}, {"goal", "none"}, {"crash", "overpowered"},
-       {"crash", "reference_unsafe"}, {"crash", "tracking"}, {"goal", "none"},
-       {"crash", "overpowered"}, {"crash", ""}, {"crash", "reference_unsafe"}, {"goal", "none"}});
+  const fs::path dir = WriteBatch("cause_aggregates", {{"crash", "reference_unsafe"},
+                                                       {"goal", "none"},
+                                                       {"crash", "overpowered"},
+                                                       {"crash", "reference_unsafe"},
+                                                       {"crash", "tracking"},
+                                                       {"goal", "none"},
+                                                       {"crash", "overpowered"},
+                                                       {"crash", ""},
+                                                       {"crash", "reference_unsafe"},
+                                                       {"goal", "none"}});
   WriteAggregates(dir.string());
   std::ifstream in(dir / "summary.json");
   const nlohmann::json cell = nlohmann::json::parse(in)["cells"][0];
