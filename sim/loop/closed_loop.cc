@@ -90,7 +90,6 @@ ClosedLoop::ClosedLoop(const ScenarioConfig& config, LoopParts parts)
                                              start);
   geometry_ = std::make_unique<WorldGeometry>(*sim_);
   a_brake_ = config_.planner.a_max;
-  hull_radius_ = 0.35;
 
   // Funnel bound: drag on |wind| + vehicle speed, through the PD error dynamics
   // (controller/funnel.h).
@@ -370,7 +369,7 @@ planner::PlanResult ClosedLoop::PlanFromReference(const Cycle& cycle, PlanRecord
 void ClosedLoop::EscapeInflation(const Cycle& cycle, planner::PlanResult* result, PlanRecord* rec,
                                  FlightSummary* summary) {
   const Eigen::Vector3d p = cycle.start_ref.p_W;
-  const double hull = std::min(hull_radius_, config_.planner.robot_radius);
+  const double hull = std::min(sim_->hull_radius_m(), config_.planner.robot_radius);
   if (planning_map_.IsFree(p) || planning_map_.Clearance(p) < hull) return;
   try {
     planner::BuildPlanningMap(map_->grid(), hull, config_.planner.unknown_is_occupied,
@@ -557,6 +556,8 @@ ClosedLoop::RunState ClosedLoop::BeginRun() {
   flown_.clear();
   flown_.push_back(run.last_p);
   run.hover_N = sim_->vehicle().mass_kg * sim_->vehicle().gravity / 4.0;
+  // Crash-cause samples at the controller updates' actual rate (a whole number of steps each).
+  crash_tracker_.Reset(1.0 / (run.steps_per_control * run.dt));
   return run;
 }
 
@@ -629,6 +630,10 @@ void ClosedLoop::RecordRow(double t, const controller::VehicleState& truth, RunS
     summary.min_clearance_m = std::min(summary.min_clearance_m, row.clearance_m);
     summary.min_ref_clearance_m = std::min(summary.min_ref_clearance_m, row.ref_clearance_m);
   }
+  // Crash-cause evidence of this update (reference clearance unknown without LoopParts::clearance).
+  crash_tracker_.Add(
+      t, parts_.clearance ? row.ref_clearance_m : std::numeric_limits<double>::infinity(),
+      parts_.control && controller_->saturated(), active_.fallback);
   if (on_row && run->control_steps % config_.loop.log_every == 0) {
     row.t = t;
     row.state = truth;
@@ -696,6 +701,12 @@ FlightSummary ClosedLoop::Finish(RunState* run) const {
     summary.known_free_ahead_min_m = 0.0;
   }
   if (!parts_.clearance) summary.min_clearance_m = summary.min_ref_clearance_m = 0.0;
+  if (summary.outcome == Outcome::kCrash) {
+    const CrashEvidence evidence = crash_tracker_.Classify(sim_->hull_radius_m());
+    summary.crash_cause = evidence.cause;
+    summary.crash_ref_clearance_m = evidence.ref_clearance_min_m;
+    summary.crash_saturated_fraction = evidence.saturated_fraction;
+  }
   return std::move(summary);
 }
 
