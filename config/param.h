@@ -11,7 +11,8 @@
 // Range grammar (Param::range), shown verbatim in messages and in default.yaml:
 //   ""                     numbers: finite; strings, bools: anything
 //   "> a" ">= a" "< a" "<= a"   one bound          "(a, b]" "[a, b]" "[a, b)" "(a, b)"  interval
-//   "x | y | z"            choices (strings or integers)
+//   "x | y | z"            choices (strings or integers); an enum key declares "": its choices
+//                          are its EnumNames table (below)
 //   "each <range>"         every component of a vector ("each" alone: finite)
 //   "even <range>"         an even integer in the range
 //   any of them followed by "(note)" or "; note": text shown with the range, not checked.
@@ -24,6 +25,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace quadloop::config {
@@ -63,6 +65,80 @@ inline std::string FormatValue(bool v) { return v ? "true" : "false"; }
 inline std::string FormatValue(const std::string& v) { return v.empty() ? "\"\"" : v; }
 inline std::string FormatValue(const Eigen::Vector3d& v) {
   return "[" + FormatValue(v.x()) + ", " + FormatValue(v.y()) + ", " + FormatValue(v.z()) + "]";
+}
+
+// Choice keys are enum classes. Next to the enum, in its namespace (found by argument-dependent
+// lookup), one table gives each enumerator the name YAML, JSON and messages use:
+//   enum class Integrator { kEuler, kRk4 };
+//   inline const auto& EnumNames(Integrator) {
+//     static constexpr config::EnumName<Integrator> kNames[] = {{Integrator::kEuler, "euler"},
+//                                                               {Integrator::kRk4, "rk4"}};
+//     return kNames;
+//   }
+// The archives read and write the names; the allowed range is the names joined by " | "
+// (ChoicesText), so an enum key's Param::range stays "" (ParamChecker refuses anything else) and
+// the choices are declared once, in the table.
+
+/// One enumerator of a choice key and its name.
+template <typename E>
+struct EnumName {
+  E value;
+  const char* name;
+};
+
+/// True for an enum with an EnumNames table.
+template <typename T, typename = void>
+struct IsChoice : std::false_type {};
+template <typename T>
+struct IsChoice<T, std::void_t<decltype(EnumNames(std::declval<T>()))>> : std::is_enum<T> {};
+template <typename T>
+inline constexpr bool kIsChoice = IsChoice<T>::value;
+
+/// The name of `value`; nullptr for a value outside the table (a cast, a programmer error).
+template <typename E, typename = std::enable_if_t<kIsChoice<E>>>
+const char* NameOf(E value) {
+  for (const auto& e : EnumNames(value)) {
+    if (e.value == value) return e.name;
+  }
+  return nullptr;
+}
+
+/// The name of `value`, or its number for a value outside the table (for messages).
+template <typename E, typename = std::enable_if_t<kIsChoice<E>>>
+std::string ToString(E value) {
+  const char* name = NameOf(value);
+  return name ? std::string(name) : std::to_string(static_cast<std::underlying_type_t<E>>(value));
+}
+
+/// Every name of E in table order, joined by " | " ("none | constant | gusts | dryden").
+template <typename E, typename = std::enable_if_t<kIsChoice<E>>>
+std::string ChoicesText() {
+  std::string out;
+  for (const auto& e : EnumNames(E{})) out += (out.empty() ? "" : " | ") + std::string(e.name);
+  return out;
+}
+
+/// Strict parse: the enumerator named exactly `text` into *out; false (and *out untouched) if no
+/// name matches.
+template <typename E, typename = std::enable_if_t<kIsChoice<E>>>
+bool FromString(const std::string& text, E* out) {
+  for (const auto& e : EnumNames(E{})) {
+    if (text == e.name) {
+      *out = e.value;
+      return true;
+    }
+  }
+  return false;
+}
+
+/// Strict parse that throws std::invalid_argument "<key>: <text>: allowed <choices>".
+template <typename E, typename = std::enable_if_t<kIsChoice<E>>>
+E ParseChoice(const std::string& key, const std::string& text) {
+  E value{};
+  if (!FromString(text, &value)) {
+    throw std::invalid_argument(BadValueMessage(key, FormatValue(text), ChoicesText<E>()));
+  }
+  return value;
 }
 
 /// A parsed Param::range.
@@ -211,6 +287,15 @@ class ParamChecker {
     Require(r.AdmitsInteger(static_cast<std::int64_t>(v)), path, FormatValue(v), r);
   }
   static void Check(const std::string&, bool, const char* spec) { Range::Parse(spec); }
+  template <typename E, typename = std::enable_if_t<kIsChoice<E>>, typename = void>
+  static void Check(const std::string& path, E v, const char* spec) {
+    if (*spec) {
+      throw std::logic_error("config: " + path +
+                             ": a choice key's range comes from its EnumNames "
+                             "table; declare it \"\"");
+    }
+    if (!NameOf(v)) FailValue(path, ToString(v), ChoicesText<E>());
+  }
   static void Check(const std::string& path, const std::string& v, const char* spec) {
     const Range r = Range::Parse(spec);
     Require(r.AdmitsText(v), path, FormatValue(v), r);

@@ -46,6 +46,7 @@ function(quadloop_add_module_tests dir module libs main)
   endforeach()
 endfunction()
 
+quadloop_add_module_tests(config config Eigen3::Eigen GTest::gtest_main)
 quadloop_add_module_tests(planner planner quadloop::planner GTest::gtest_main)
 quadloop_add_module_tests(controller controller quadloop::controller GTest::gtest_main)
 quadloop_add_module_tests(sim sim quadloop::sim_core quadloop_sim_test_main)

@@ -16,10 +16,12 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "config/param.h"
 #include "sim/app/commands.h"
 #include "sim/core/simulator.h"
 #include "sim/render/render_context.h"
@@ -110,42 +112,55 @@ sim::RenderOverlay BenchOverlay(const sim::Simulator& sim) {
   return o;
 }
 
-nlohmann::ordered_json BenchOne(sim::Simulator* sim, const sim::RenderConfig& config, int frames,
-                                const sim::RenderOverlay& overlay, const fs::path& dir) {
-  nlohmann::ordered_json j;
-  j["width"] = config.width;
-  j["height"] = config.height;
-
-  auto t0 = Clock::now();
-  sim::Renderer renderer(*sim, config);
-  j["setup_ms"] = 1e3 * Seconds(t0);
-  sim::Frame frame;
-  for (int k = 0; k < 5; ++k) renderer.Render(overlay, &frame);  // warm-up (JIT of shaders)
-
-  // Render only: scene update + draw + glFinish.
+// The sum over `frames` of the renderer's own timings (copy state, scene update, draw).
+struct RenderOnly {
   sim::RenderTiming sum;
-  double render_only_s = 0.0;
-  const double render_cpu0 = ProcessCpuSeconds();
+  double wall_s = 0.0;  // draw calls only
+  double cpu_s = 0.0;   // this process over the whole loop
+};
+
+// Render only: scene update + draw + glFinish, the vehicle moved between frames.
+RenderOnly MeasureRenderOnly(sim::Simulator* sim, sim::Renderer* renderer,
+                             const sim::RenderConfig& config, int frames,
+                             const sim::RenderOverlay& overlay) {
+  RenderOnly out;
+  const double cpu0 = ProcessCpuSeconds();
   for (int k = 0; k < frames; ++k) {
     sim->Reset(BenchPosition(*sim, k, config.fps));
-    t0 = Clock::now();
-    renderer.Draw(overlay);
-    render_only_s += Seconds(t0);
-    sum.copy_state_ms += renderer.timing().copy_state_ms;
-    sum.update_scene_ms += renderer.timing().update_scene_ms;
-    sum.render_ms += renderer.timing().render_ms;
+    const auto t0 = Clock::now();
+    renderer->Draw(overlay);
+    out.wall_s += Seconds(t0);
+    out.sum.copy_state_ms += renderer->timing().copy_state_ms;
+    out.sum.update_scene_ms += renderer->timing().update_scene_ms;
+    out.sum.render_ms += renderer->timing().render_ms;
   }
-  const double render_cpu_s = ProcessCpuSeconds() - render_cpu0;
-  // Readback only: the last drawn image, again and again.
+  out.cpu_s = ProcessCpuSeconds() - cpu0;
+  return out;
+}
+
+// Readback only: the last drawn image, again and again; s.
+double MeasureReadback(sim::Renderer* renderer, int frames, sim::Frame* frame) {
   double readback_s = 0.0;
   for (int k = 0; k < frames; ++k) {
-    t0 = Clock::now();
-    renderer.ReadFrame(&frame);
+    const auto t0 = Clock::now();
+    renderer->ReadFrame(frame);
     readback_s += Seconds(t0);
   }
+  return readback_s;
+}
 
-  // Everything: draw + readback + encode (ffmpeg on its own thread/process), until the MP4 is
-  // closed.
+struct Encoded {
+  double wall_s = 0.0;        // draw + readback + encode until the MP4 is closed, resets excluded
+  double cpu_s = 0.0;         // this process
+  double ffmpeg_cpu_s = 0.0;  // the encoder (a child process)
+  long long video_bytes = -1;
+};
+
+// Everything: draw + readback + encode (ffmpeg on its own thread/process), until the MP4 is
+// closed.
+Encoded MeasureEncoded(sim::Simulator* sim, sim::Renderer* renderer,
+                       const sim::RenderConfig& config, int frames,
+                       const sim::RenderOverlay& overlay, const fs::path& dir, sim::Frame* frame) {
   const fs::path video = dir / ("bench_" + std::to_string(config.width) + "x" +
                                 std::to_string(config.height) + ".mp4");
   sim::VideoOptions vo;
@@ -155,7 +170,7 @@ nlohmann::ordered_json BenchOne(sim::Simulator* sim, const sim::RenderConfig& co
   vo.preset = config.video_preset;
   vo.crf = config.video_crf;
   vo.threads = config.video_threads;
-  t0 = Clock::now();
+  const auto t0 = Clock::now();
   double reset_s = 0.0;
   const double cpu0 = ProcessCpuSeconds(), child0 = ChildrenCpuSeconds();
   {
@@ -164,39 +179,82 @@ nlohmann::ordered_json BenchOne(sim::Simulator* sim, const sim::RenderConfig& co
       const auto tr = Clock::now();
       sim->Reset(BenchPosition(*sim, k, config.fps));
       reset_s += Seconds(tr);
-      renderer.Render(overlay, &frame);
-      writer.Write(frame);
+      renderer->Render(overlay, frame);
+      writer.Write(*frame);
     }
     writer.Close();
   }
-  const double total_s = Seconds(t0) - reset_s;
-  const double cpu_s = ProcessCpuSeconds() - cpu0;
-  const double ffmpeg_cpu_s = ChildrenCpuSeconds() - child0;
+  Encoded out;
+  out.wall_s = Seconds(t0) - reset_s;
+  out.cpu_s = ProcessCpuSeconds() - cpu0;
+  out.ffmpeg_cpu_s = ChildrenCpuSeconds() - child0;
   std::error_code ec;
   const auto bytes = fs::file_size(video, ec);
+  if (!ec) out.video_bytes = static_cast<long long>(bytes);
+  return out;
+}
 
-  j["fps"] = frames / total_s;
-  j["fps_render_only"] = frames / render_only_s;
-  j["fps_readback_only"] = frames / readback_s;
-  j["ms_per_frame"] = {{"total", 1e3 * total_s / frames},
-                       {"copy_state", sum.copy_state_ms / frames},
-                       {"update_scene", sum.update_scene_ms / frames},
-                       {"render", sum.render_ms / frames},
-                       {"readback", 1e3 * readback_s / frames}};
+// The measurements of one size as the JSON row `bench render` prints (after width, height and
+// setup_ms).
+void AddRates(const RenderOnly& render_only, double readback_s, const Encoded& encoded, int frames,
+              const sim::Renderer& renderer, nlohmann::ordered_json* j) {
+  (*j)["fps"] = frames / encoded.wall_s;
+  (*j)["fps_render_only"] = frames / render_only.wall_s;
+  (*j)["fps_readback_only"] = frames / readback_s;
+  (*j)["ms_per_frame"] = {{"total", 1e3 * encoded.wall_s / frames},
+                          {"copy_state", render_only.sum.copy_state_ms / frames},
+                          {"update_scene", render_only.sum.update_scene_ms / frames},
+                          {"render", render_only.sum.render_ms / frames},
+                          {"readback", 1e3 * readback_s / frames}};
   // CPU cost per frame, independent of how busy the machine is: this process (renderer,
   // llvmpipe threads, encoder feed) and ffmpeg. The fps a quiet 2-core machine would reach if
   // the work spread perfectly over both cores is 2 / (their sum): an upper estimate.
-  const double cpu_ms = 1e3 * cpu_s / frames, ffmpeg_ms = 1e3 * ffmpeg_cpu_s / frames;
-  j["cpu_ms_per_frame"] = {{"render_only", 1e3 * render_cpu_s / frames},
-                           {"renderer_process", cpu_ms},
-                           {"ffmpeg", ffmpeg_ms}};
-  j["fps_estimate_2_idle_cores"] = 2000.0 / (cpu_ms + ffmpeg_ms);
-  j["overlay_geoms"] = renderer.overlay_geoms();
-  j["overlay_geoms_dropped"] = renderer.overlay_geoms_dropped();
-  j["video_bytes"] = ec ? -1 : static_cast<long long>(bytes);
-  j["gl_renderer"] = renderer.context().gl_renderer();
-  j["backend"] = renderer.context().backend();
+  const double cpu_ms = 1e3 * encoded.cpu_s / frames;
+  const double ffmpeg_ms = 1e3 * encoded.ffmpeg_cpu_s / frames;
+  (*j)["cpu_ms_per_frame"] = {{"render_only", 1e3 * render_only.cpu_s / frames},
+                              {"renderer_process", cpu_ms},
+                              {"ffmpeg", ffmpeg_ms}};
+  (*j)["fps_estimate_2_idle_cores"] = 2000.0 / (cpu_ms + ffmpeg_ms);
+  (*j)["overlay_geoms"] = renderer.overlay_geoms();
+  (*j)["overlay_geoms_dropped"] = renderer.overlay_geoms_dropped();
+  (*j)["video_bytes"] = encoded.video_bytes;
+  (*j)["gl_renderer"] = renderer.context().gl_renderer();
+  (*j)["backend"] = config::ToString(renderer.context().backend());
+}
+
+// One frame size: set up, warm up, then render only, readback only, and everything encoded.
+nlohmann::ordered_json BenchOne(sim::Simulator* sim, const sim::RenderConfig& config, int frames,
+                                const sim::RenderOverlay& overlay, const fs::path& dir) {
+  nlohmann::ordered_json j;
+  j["width"] = config.width;
+  j["height"] = config.height;
+  const auto t0 = Clock::now();
+  sim::Renderer renderer(*sim, config);
+  j["setup_ms"] = 1e3 * Seconds(t0);
+  sim::Frame frame;
+  for (int k = 0; k < 5; ++k) renderer.Render(overlay, &frame);  // warm-up (JIT of shaders)
+
+  const RenderOnly render_only = MeasureRenderOnly(sim, &renderer, config, frames, overlay);
+  const double readback_s = MeasureReadback(&renderer, frames, &frame);
+  const Encoded encoded = MeasureEncoded(sim, &renderer, config, frames, overlay, dir, &frame);
+  AddRates(render_only, readback_s, encoded, frames, renderer, &j);
   return j;
+}
+
+// The render settings of the command line; throws UserError "bench render: <key>: <value>:
+// allowed ..." for a value outside a key's range.
+sim::RenderConfig BenchRenderConfig(const BenchRenderOptions& opts) {
+  sim::RenderConfig config;
+  try {
+    config.backend = config::ParseChoice<sim::RenderBackend>("backend", opts.backend);
+    config.camera = config::ParseChoice<sim::CameraKind>("camera", opts.camera);
+    config.quality = config::ParseChoice<sim::RenderQuality>("quality", opts.quality);
+    if (!opts.preset.empty()) config.video_preset = opts.preset;
+    config.Validate();
+  } catch (const std::invalid_argument& e) {
+    throw sim::UserError(std::string("bench render: ") + e.what());
+  }
+  return config;
 }
 
 }  // namespace
@@ -218,16 +276,7 @@ void RegisterBenchRenderCommand(CLI::App& bench) {
     if (opts->frames < 1) {
       throw sim::UserError("--frames: " + std::to_string(opts->frames) + ": allowed >= 1");
     }
-    sim::RenderConfig config;
-    config.backend = opts->backend;
-    config.quality = opts->quality;
-    config.camera = opts->camera;
-    if (!opts->preset.empty()) config.video_preset = opts->preset;
-    try {
-      config.Validate();
-    } catch (const std::invalid_argument& e) {
-      throw sim::UserError(std::string("bench render: ") + e.what());
-    }
+    sim::RenderConfig config = BenchRenderConfig(*opts);
     const sim::ScenarioConfig scenario = sim::LoadScenario(sim::DefaultConfigPath());
     sim::Simulator sim(scenario);
     const sim::RenderOverlay overlay = BenchOverlay(sim);
@@ -239,8 +288,8 @@ void RegisterBenchRenderCommand(CLI::App& bench) {
     out["benchmark"] = "render";
     out["world"] = scenario.world;
     out["frames"] = opts->frames;
-    out["camera"] = config.camera;
-    out["quality"] = config.quality;
+    out["camera"] = config::ToString(config.camera);
+    out["quality"] = config::ToString(config.quality);
     out["encoder"] = {{"codec", "libx264"},
                       {"preset", config.video_preset},
                       {"crf", config.video_crf},

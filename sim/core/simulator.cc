@@ -280,7 +280,7 @@ void Simulator::FindVehicle(const std::string& model_path, const std::string& wo
 
 void Simulator::ApplyNumerics() {
   model_->opt.timestep = config_.sim.timestep;
-  model_->opt.integrator = config_.sim.integrator == "rk4" ? mjINT_RK4 : mjINT_EULER;
+  model_->opt.integrator = config_.sim.integrator == Integrator::kRk4 ? mjINT_RK4 : mjINT_EULER;
 }
 
 Simulator::WorldNumericsGiven Simulator::ReadWorldNumerics(const std::string& world_path) {

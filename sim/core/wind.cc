@@ -18,7 +18,26 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kLowAltitudeMinFt = 10.0;
 constexpr double kLowAltitudeMaxFt = 1000.0;
 
-bool ModelUsesGusts(const std::string& model) { return model == "gusts" || model == "dryden"; }
+// The components of the air velocity a model adds up (a new WindModelKind belongs here).
+struct WindComponents {
+  bool mean = false;
+  bool gusts = false;
+  bool turbulence = false;
+};
+WindComponents ComponentsOf(WindModelKind model) {
+  switch (model) {
+    case WindModelKind::kNone:
+      return {false, false, false};
+    case WindModelKind::kConstant:
+      return {true, false, false};
+    case WindModelKind::kGusts:
+      return {true, true, false};
+    case WindModelKind::kDryden:
+      return {true, true, true};
+  }
+  QUADLOOP_CHECK(false, "a WindModelKind outside its names (validate the config first)");
+  return {};
+}
 
 // splitmix64: decorrelated seeds for the independent random streams of one model.
 std::uint64_t StreamSeed(std::uint64_t seed, std::uint64_t stream) {
@@ -65,9 +84,9 @@ class StandardWindModel final : public WindModel {
  public:
   StandardWindModel(const WindConfig& config, std::uint64_t seed)
       : config_(config),
-        use_mean_(config.model != "none"),
-        use_gusts_(ModelUsesGusts(config.model)),
-        use_turbulence_(config.model == "dryden"),
+        use_mean_(ComponentsOf(config.model).mean),
+        use_gusts_(ComponentsOf(config.model).gusts),
+        use_turbulence_(ComponentsOf(config.model).turbulence),
         axes_W_(TurbulenceAxes_W(config.mean)),
         turbulence_noise_(StreamSeed(seed, 0)),
         force_noise_(StreamSeed(seed, 1)) {
@@ -134,11 +153,16 @@ class StandardWindModel final : public WindModel {
 
 }  // namespace
 
-double PresetW20Mps(const std::string& preset) {
-  if (preset == "light") return 15.0 * kKnotToMps;
-  if (preset == "moderate") return 30.0 * kKnotToMps;
-  if (preset == "severe") return 45.0 * kKnotToMps;
-  config::FailValue("preset", config::FormatValue(preset), "light | moderate | severe");
+double PresetW20Mps(WindPreset preset) {
+  switch (preset) {
+    case WindPreset::kLight:
+      return 15.0 * kKnotToMps;
+    case WindPreset::kModerate:
+      return 30.0 * kKnotToMps;
+    case WindPreset::kSevere:
+      return 45.0 * kKnotToMps;
+  }
+  config::FailValue("preset", config::ToString(preset), config::ChoicesText<WindPreset>());
 }
 
 DrydenParameters DrydenLowAltitude(const WindConfig& config, double altitude_m) {
@@ -160,14 +184,15 @@ DrydenParameters DrydenLowAltitude(const WindConfig& config, double altitude_m) 
 }
 
 Eigen::Vector3d TurbulenceSigma(const WindConfig& config, double altitude_m) {
-  if (config.model != "dryden") return Eigen::Vector3d::Zero();
+  if (!ComponentsOf(config.model).turbulence) return Eigen::Vector3d::Zero();
   return DrydenLowAltitude(config, altitude_m).sigma_mps;
 }
 
 double MaxAirSpeedBound(const WindConfig& config, double altitude_m) {
-  if (config.model == "none") return 0.0;
+  const WindComponents used = ComponentsOf(config.model);
+  if (!used.mean) return 0.0;
   double gust_bound = 0.0;
-  if (ModelUsesGusts(config.model) && !config.gusts.empty()) {
+  if (used.gusts && !config.gusts.empty()) {
     // Sweep over window edges: the largest sum of |amplitude| over simultaneously active gusts.
     std::vector<std::pair<double, double>> events;  // (time, +|A| at start or -|A| at end)
     for (const GustConfig& g : config.gusts) {

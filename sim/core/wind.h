@@ -53,9 +53,9 @@ namespace quadloop::sim {
 constexpr double kFootToMeter = 0.3048;
 constexpr double kKnotToMps = 1852.0 / 3600.0;
 
-/// W20 of a preset name in m/s (light 15 kt, moderate 30 kt, severe 45 kt); throws
-/// std::invalid_argument for another name.
-double PresetW20Mps(const std::string& preset);
+/// W20 of a preset in m/s (light 15 kt, moderate 30 kt, severe 45 kt); throws
+/// std::invalid_argument for a value outside WindPreset's names.
+double PresetW20Mps(WindPreset preset);
 
 /// Dryden parameters in turbulence axes (u, v, w).
 struct DrydenParameters {
@@ -70,8 +70,8 @@ struct DrydenParameters {
 DrydenParameters DrydenLowAltitude(const WindConfig& config, double altitude_m);
 
 /// Nominal turbulence sigmas [su, sv, sw] (m/s) the model produces at `altitude_m`: zero unless
-/// model == "dryden". The sigmas grow as the altitude drops, so an altitude below 3.048 m (or 0)
-/// gives the worst case over the whole low-altitude range.
+/// model == WindModelKind::kDryden. The sigmas grow as the altitude drops, so an altitude
+/// below 3.048 m (or 0) gives the worst case over the whole low-altitude range.
 Eigen::Vector3d TurbulenceSigma(const WindConfig& config, double altitude_m);
 
 /// Bound on |air velocity| for funnel design, m/s: max over t of |mean| + sum of |amplitude| of

@@ -7,9 +7,11 @@
 
 #include <cstdio>
 #include <mutex>
+#include <optional>
 #include <string>
-#include <vector>
 
+#include "config/check.h"
+#include "config/param.h"
 #include "sim/scenario/errors.h"
 
 namespace quadloop::sim {
@@ -127,7 +129,7 @@ class OsmesaContext final : public RenderContext {
       throw UserError("render backend osmesa: OSMesaCreateContextAttribs failed");
     buffer_.assign(kBufferSide * kBufferSide * 4, 0);
     MakeCurrent();
-    backend_ = "osmesa";
+    backend_ = RenderBackend::kOsmesa;
     QueryGlStrings(reinterpret_cast<void*>(api.get_proc("glGetString")), &gl_renderer_,
                    &gl_version_);
   }
@@ -264,7 +266,7 @@ class EglContext final : public RenderContext {
     egl_.context = api.create_context(egl_.display, config, EGL_NO_CONTEXT, nullptr);
     if (egl_.context == EGL_NO_CONTEXT) Fail("eglCreateContext failed");
     MakeCurrent();
-    backend_ = "egl";
+    backend_ = RenderBackend::kEgl;
     QueryGlStrings(reinterpret_cast<void*>(api.get_proc("glGetString")), &gl_renderer_,
                    &gl_version_);
   }
@@ -291,46 +293,52 @@ class EglContext final : public RenderContext {
 
 // The back end this process renders with: MuJoCo binds GL entry points on first use.
 std::mutex g_backend_mutex;
-std::string g_process_backend;
+std::optional<RenderBackend> g_process_backend;
 
-std::unique_ptr<RenderContext> CreateNamed(const std::string& backend) {
-  if (backend == "osmesa") return std::make_unique<OsmesaContext>();
-  if (backend == "egl") return std::make_unique<EglContext>();
-  throw UserError("render backend: " + backend + ": allowed auto | osmesa | egl");
+std::string Name(RenderBackend backend) { return config::ToString(backend); }
+
+// A context of one real back end (osmesa or egl).
+std::unique_ptr<RenderContext> CreateNamed(RenderBackend backend) {
+  switch (backend) {
+    case RenderBackend::kOsmesa:
+      return std::make_unique<OsmesaContext>();
+    case RenderBackend::kEgl:
+      return std::make_unique<EglContext>();
+    case RenderBackend::kAuto:
+      break;
+  }
+  QUADLOOP_CHECK(false, "CreateNamed needs osmesa or egl");
+  return nullptr;
+}
+
+// auto: the back end this process already renders with, else egl, else osmesa.
+std::unique_ptr<RenderContext> CreateAuto() {
+  if (g_process_backend) return CreateNamed(*g_process_backend);
+  try {
+    return CreateNamed(RenderBackend::kEgl);
+  } catch (const UserError& egl_error) {
+    try {
+      return CreateNamed(RenderBackend::kOsmesa);
+    } catch (const UserError& osmesa_error) {
+      throw UserError("render backend auto: no back end works: " + std::string(egl_error.what()) +
+                      "; " + osmesa_error.what());
+    }
+  }
 }
 
 }  // namespace
 
-const std::vector<std::string>& RenderBackendNames() {
-  static const std::vector<std::string> names = {"auto", "osmesa", "egl"};
-  return names;
-}
-
-std::unique_ptr<RenderContext> CreateRenderContext(const std::string& backend) {
-  if (backend != "auto" && backend != "osmesa" && backend != "egl") {
-    throw UserError("render backend: " + backend + ": allowed auto | osmesa | egl");
-  }
+std::unique_ptr<RenderContext> CreateRenderContext(RenderBackend backend) {
+  QUADLOOP_CHECK(config::NameOf(backend) != nullptr,
+                 "a RenderBackend outside its names (validate the RenderConfig first)");
   std::lock_guard<std::mutex> lock(g_backend_mutex);
   std::unique_ptr<RenderContext> context;
-  if (backend == "auto") {
-    if (!g_process_backend.empty()) {
-      context = CreateNamed(g_process_backend);
-    } else {
-      try {
-        context = CreateNamed("egl");
-      } catch (const UserError& egl_error) {
-        try {
-          context = CreateNamed("osmesa");
-        } catch (const UserError& osmesa_error) {
-          throw UserError("render backend auto: no back end works: " +
-                          std::string(egl_error.what()) + "; " + osmesa_error.what());
-        }
-      }
-    }
+  if (backend == RenderBackend::kAuto) {
+    context = CreateAuto();
   } else {
-    if (!g_process_backend.empty() && g_process_backend != backend) {
-      throw UserError("render backend " + backend + ": this process already renders with " +
-                      g_process_backend +
+    if (g_process_backend && *g_process_backend != backend) {
+      throw UserError("render backend " + Name(backend) + ": this process already renders with " +
+                      Name(*g_process_backend) +
                       " (MuJoCo binds OpenGL once per process; use one back end per process)");
     }
     context = CreateNamed(backend);
@@ -339,11 +347,13 @@ std::unique_ptr<RenderContext> CreateRenderContext(const std::string& backend) {
   return context;
 }
 
-std::string ProbeRenderBackend(const std::string& backend) {
+std::string ProbeRenderBackend(RenderBackend backend) {
+  QUADLOOP_CHECK(backend == RenderBackend::kOsmesa || backend == RenderBackend::kEgl,
+                 "ProbeRenderBackend needs osmesa or egl");
   try {
     std::lock_guard<std::mutex> lock(g_backend_mutex);
-    if (!g_process_backend.empty() && g_process_backend != backend) {
-      return "this process already renders with " + g_process_backend;
+    if (g_process_backend && *g_process_backend != backend) {
+      return "this process already renders with " + Name(*g_process_backend);
     }
     CreateNamed(backend);
     return "";

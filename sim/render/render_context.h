@@ -1,9 +1,9 @@
 #pragma once
 // RenderContext: an off-screen OpenGL context (RAII) for MuJoCo's renderer, no window, no GPU
-// needed. Two back ends, chosen at run time by name:
-//   "osmesa"  Mesa's off-screen library (libOSMesa.so.8), software rasteriser
-//   "egl"     EGL on Mesa's surfaceless platform (EGL_MESA_platform_surfaceless), no display
-//   "auto"    egl if it works here, else osmesa
+// needed. Two back ends, chosen at run time (RenderBackend, sim/scenario/render_config.h):
+//   osmesa  Mesa's off-screen library (libOSMesa.so.8), software rasteriser
+//   egl     EGL on Mesa's surfaceless platform (EGL_MESA_platform_surfaceless), no display
+//   auto    egl if it works here, else osmesa
 // Both libraries are opened with dlopen when a context is first created, not linked: MuJoCo 2.2.2
 // finds its GL entry points through whichever eglGetProcAddress / OSMesaGetProcAddress /
 // glXGetProcAddressARB is loaded in the process, so loading only the chosen back end keeps that
@@ -14,7 +14,8 @@
 // A context is current on the thread that created it; render from that thread only.
 #include <memory>
 #include <string>
-#include <vector>
+
+#include "sim/scenario/render_config.h"
 
 namespace quadloop::sim {
 
@@ -24,8 +25,8 @@ class RenderContext {
   RenderContext(const RenderContext&) = delete;
   RenderContext& operator=(const RenderContext&) = delete;
 
-  /// "osmesa" or "egl" (never "auto").
-  const std::string& backend() const { return backend_; }
+  /// kOsmesa or kEgl (never kAuto).
+  RenderBackend backend() const { return backend_; }
   /// GL_RENDERER and GL_VERSION of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
   const std::string& gl_renderer() const { return gl_renderer_; }
   const std::string& gl_version() const { return gl_version_; }
@@ -38,21 +39,19 @@ class RenderContext {
 
  protected:
   RenderContext() = default;
-  std::string backend_;
+  RenderBackend backend_ = RenderBackend::kAuto;
   std::string gl_renderer_;
   std::string gl_version_;
 };
 
-/// The accepted back-end names: "auto", "osmesa", "egl".
-const std::vector<std::string>& RenderBackendNames();
+/// Creates a context of `backend` and makes it current. Throws UserError naming the back end and
+/// the reason when the library is missing, context creation fails (kAuto: when neither works,
+/// with both reasons) or this process already renders with the other back end. A value outside
+/// RenderBackend's names is a programmer error (QUADLOOP_CHECK).
+std::unique_ptr<RenderContext> CreateRenderContext(RenderBackend backend);
 
-/// Creates a context of `backend` ("auto" | "osmesa" | "egl") and makes it current. Throws
-/// UserError naming the back end and the reason when the name is unknown, the library is missing
-/// or context creation fails ("auto": when neither works, with both reasons).
-std::unique_ptr<RenderContext> CreateRenderContext(const std::string& backend);
-
-/// Empty if `backend` ("osmesa" | "egl") can create a context in this process, else the reason.
+/// Empty if `backend` (kOsmesa or kEgl) can create a context in this process, else the reason.
 /// Creates and destroys a probe context.
-std::string ProbeRenderBackend(const std::string& backend);
+std::string ProbeRenderBackend(RenderBackend backend);
 
 }  // namespace quadloop::sim

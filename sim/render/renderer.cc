@@ -371,9 +371,9 @@ struct Renderer::Impl {
     if (gl.currentBuffer != mjFB_OFFSCREEN || gl.offWidth < config.width ||
         gl.offHeight < config.height) {
       const std::string got = std::to_string(gl.offWidth) + "x" + std::to_string(gl.offHeight);
-      throw UserError("render backend " + context.backend() + ": off-screen buffer " + got +
-                      ": needed " + std::to_string(config.width) + "x" +
-                      std::to_string(config.height));
+      throw UserError("render backend " + config::ToString(context.backend()) +
+                      ": off-screen buffer " + got + ": needed " + std::to_string(config.width) +
+                      "x" + std::to_string(config.height));
     }
   }
 
@@ -381,8 +381,9 @@ struct Renderer::Impl {
     pixel_store =
         reinterpret_cast<void (*)(unsigned, int)>(context.GetProcAddress("glPixelStorei"));
     if (pixel_store == nullptr && (3 * config.width) % 4 != 0) {
-      throw UserError("render backend " + context.backend() + ": no glPixelStorei: width " +
-                      std::to_string(config.width) + ": allowed a multiple of 4");
+      throw UserError("render backend " + config::ToString(context.backend()) +
+                      ": no glPixelStorei: width " + std::to_string(config.width) +
+                      ": allowed a multiple of 4");
     }
   }
 };
@@ -392,7 +393,7 @@ Renderer::Renderer(const Simulator& sim, const RenderConfig& config)
   config_.Validate();
   context_ = CreateRenderContext(config_.backend);
   Impl& r = *impl_;
-  const bool fast = config_.quality == "fast";
+  const bool fast = config_.quality == RenderQuality::kFast;
   // A private model copy: the render-only settings must not reach the simulator's.
   r.CopyModel(sim.model(), config_);
   if (fast) CoarsenForSoftware(r.model.get());
@@ -402,7 +403,7 @@ Renderer::Renderer(const Simulator& sim, const RenderConfig& config)
   // Read-back of rows whose bytes are not a multiple of 4 needs glPixelStorei.
   r.FindPixelStore(config_, *context_);
   r.viewport = {0, 0, config_.width, config_.height};
-  if (config_.camera == "chase") {
+  if (config_.camera == CameraKind::kChase) {
     chase_ = std::make_unique<ChaseCamera>(sim, config_.chase_distance, config_.chase_height);
   }
   r.readback.resize(static_cast<std::size_t>(config_.width) * config_.height * 3);
@@ -422,46 +423,53 @@ void Renderer::UpdateCamera() {
   cam.type = mjCAMERA_FREE;
   cam.fixedcamid = -1;
   cam.trackbodyid = -1;
-  if (config_.camera == "chase") {
-    const int b = sim_.vehicle_body();
-    ChasePose pose;
-    pose.time_s = d->time;
-    pose.p_W = Eigen::Vector3d(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
-    pose.R_WB = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * b);
-    const controller::VehicleState state = sim_.TrueState();
-    pose.v_W = state.v_W;
-    pose.yaw_rate = (state.q_WB * state.w_B).z();
-    const ChasePlacement c = chase_->Update(pose);
-    for (int i = 0; i < 3; ++i) cam.lookat[i] = c.lookat_W[i];
-    cam.distance = c.distance_m;
-    cam.azimuth = c.azimuth_rad * kRadToDeg;
-    cam.elevation = c.elevation_rad * kRadToDeg;
-  } else if (config_.camera == "top") {
-    Eigen::Vector3d lo = config_.top_view_min, hi = config_.top_view_max;
-    if (lo == hi) {
-      lo = sim_.world().bounds_min;
-      hi = sim_.world().bounds_max;
+  switch (config_.camera) {
+    case CameraKind::kChase: {
+      const int b = sim_.vehicle_body();
+      ChasePose pose;
+      pose.time_s = d->time;
+      pose.p_W = Eigen::Vector3d(d->xpos[3 * b], d->xpos[3 * b + 1], d->xpos[3 * b + 2]);
+      pose.R_WB = Eigen::Map<const Eigen::Matrix<mjtNum, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * b);
+      const controller::VehicleState state = sim_.TrueState();
+      pose.v_W = state.v_W;
+      pose.yaw_rate = (state.q_WB * state.w_B).z();
+      const ChasePlacement c = chase_->Update(pose);
+      for (int i = 0; i < 3; ++i) cam.lookat[i] = c.lookat_W[i];
+      cam.distance = c.distance_m;
+      cam.azimuth = c.azimuth_rad * kRadToDeg;
+      cam.elevation = c.elevation_rad * kRadToDeg;
+      break;
     }
-    const double aspect = static_cast<double>(config_.width) / config_.height;
-    const double half_y = 0.5 * (hi.y() - lo.y());
-    const double half_x = 0.5 * (hi.x() - lo.x());
-    const double half_h = 1.05 * std::max(half_y, half_x / aspect);
-    const double fovy = r.model->vis.global.fovy / kRadToDeg;
-    cam.lookat[0] = 0.5 * (lo.x() + hi.x());
-    cam.lookat[1] = 0.5 * (lo.y() + hi.y());
-    cam.lookat[2] = 0.0;
-    cam.distance = half_h / std::tan(0.5 * fovy);
-    // Looking straight down with image up = world +y: MuJoCo's free camera has
-    // up = (cos az, sin az, 0) at elevation -90.
-    cam.azimuth = 90.0;
-    cam.elevation = -90.0;
-  } else {
-    const Eigen::Vector3d dir = config_.fixed_lookat - config_.fixed_pos;
-    const double dist = dir.norm();
-    for (int i = 0; i < 3; ++i) cam.lookat[i] = config_.fixed_lookat[i];
-    cam.distance = dist;
-    cam.azimuth = std::atan2(dir.y(), dir.x()) * kRadToDeg;
-    cam.elevation = std::asin(std::clamp(dir.z() / dist, -1.0, 1.0)) * kRadToDeg;
+    case CameraKind::kTop: {
+      Eigen::Vector3d lo = config_.top_view_min, hi = config_.top_view_max;
+      if (lo == hi) {
+        lo = sim_.world().bounds_min;
+        hi = sim_.world().bounds_max;
+      }
+      const double aspect = static_cast<double>(config_.width) / config_.height;
+      const double half_y = 0.5 * (hi.y() - lo.y());
+      const double half_x = 0.5 * (hi.x() - lo.x());
+      const double half_h = 1.05 * std::max(half_y, half_x / aspect);
+      const double fovy = r.model->vis.global.fovy / kRadToDeg;
+      cam.lookat[0] = 0.5 * (lo.x() + hi.x());
+      cam.lookat[1] = 0.5 * (lo.y() + hi.y());
+      cam.lookat[2] = 0.0;
+      cam.distance = half_h / std::tan(0.5 * fovy);
+      // Looking straight down with image up = world +y: MuJoCo's free camera has
+      // up = (cos az, sin az, 0) at elevation -90.
+      cam.azimuth = 90.0;
+      cam.elevation = -90.0;
+      break;
+    }
+    case CameraKind::kFixed: {
+      const Eigen::Vector3d dir = config_.fixed_lookat - config_.fixed_pos;
+      const double dist = dir.norm();
+      for (int i = 0; i < 3; ++i) cam.lookat[i] = config_.fixed_lookat[i];
+      cam.distance = dist;
+      cam.azimuth = std::atan2(dir.y(), dir.x()) * kRadToDeg;
+      cam.elevation = std::asin(std::clamp(dir.z() / dist, -1.0, 1.0)) * kRadToDeg;
+      break;
+    }
   }
 }
 
@@ -526,7 +534,7 @@ void Renderer::Draw(const RenderOverlay& overlay) {
   t0 = Clock::now();
   UpdateCamera();
   mjv_updateScene(r.model.get(), r.data.get(), &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
-  if (config_.quality == "fast" && r.scene.nlight > 1) {
+  if (config_.quality == RenderQuality::kFast && r.scene.nlight > 1) {
     r.scene.nlight = 1;  // the headlight (MuJoCo adds it first) or the model's first light
   }
   AddOverlay(overlay);

@@ -105,7 +105,7 @@ class Renderer {
   RenderConfig config_;
   std::unique_ptr<RenderContext> context_;
   std::unique_ptr<Impl> impl_;
-  std::unique_ptr<ChaseCamera> chase_;  // camera == "chase" only
+  std::unique_ptr<ChaseCamera> chase_;  // camera == CameraKind::kChase only
   RenderTiming timing_;
   int overlay_geoms_ = 0;
   int overlay_dropped_ = 0;

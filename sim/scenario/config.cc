@@ -159,8 +159,22 @@ class YamlReader {
       out->push_back(std::move(element));
     }
   }
+  // A choice key: one of the names of its EnumNames table.
+  template <typename E>
+  void ReadChoice(const YAML::Node& n, const std::string& path, E* out) const {
+    RequireScalar(n, path, config::ChoicesText<E>().c_str());
+    if (!config::FromString(n.Scalar(), out)) Fail(path, Flow(n), config::ChoicesText<E>());
+  }
   template <typename T>
   void Read(const YAML::Node& n, const std::string& path, T* nested) const {
+    if constexpr (config::kIsChoice<T>) {
+      ReadChoice(n, path, nested);
+    } else {
+      ReadSection(n, path, nested);
+    }
+  }
+  template <typename T>
+  void ReadSection(const YAML::Node& n, const std::string& path, T* nested) const {
     static_assert(std::is_class_v<T>, "config field of an unsupported type");
     if (n.IsNull()) return;  // `key:` with nothing: keep the defaults
     if (!n.IsMap()) Fail(path, Flow(n), "a mapping of keys");
@@ -261,6 +275,13 @@ class DefaultsWriter {
       field->Serialize(&sub);
     } else if (param.elsewhere) {
       Line(indent_ + "# " + key + ":", Comment(param));
+    } else if constexpr (config::kIsChoice<T>) {
+      // The choices come from the enum's names table.
+      const std::string choices = config::ChoicesText<T>();
+      config::Param with_choices = param;
+      with_choices.range = choices.c_str();
+      Line(indent_ + key + ": " + Value(std::string(config::ToString(*field))),
+           Comment(with_choices));
     } else {
       Line(indent_ + key + ": " + Value(*field), Comment(param));
       if constexpr (IsSectionList<T>::value) {

@@ -1,8 +1,8 @@
 #pragma once
 // Archives that walk a config struct's Serialize(Archive*) member: JsonWriter turns a struct into
 // JSON (for summaries and for echoing the resolved config). The strict YAML reader and the
-// default.yaml writer live in sim/config.cc, the only file that sees yaml-cpp; the range checker
-// in config/param.h. An archive's Visit takes (key, field, config::Param = {}).
+// default.yaml writer live in sim/scenario/config.cc, the only file that sees yaml-cpp; the range
+// checker in config/param.h. An archive's Visit takes (key, field, config::Param = {}).
 #include <Eigen/Core>
 #include <cstdint>
 #include <nlohmann/json.hpp>
@@ -41,6 +41,14 @@ class JsonWriter {
   }
   template <typename T>
   static nlohmann::ordered_json Write(const T& nested) {
+    if constexpr (config::kIsChoice<T>) {
+      return config::ToString(nested);  // a choice key as its name
+    } else {
+      return WriteSection(nested);
+    }
+  }
+  template <typename T>
+  static nlohmann::ordered_json WriteSection(const T& nested) {
     nlohmann::ordered_json j = nlohmann::ordered_json::object();
     T copy = nested;  // Serialize is non-const by design (one member for reading and writing)
     JsonWriter w(&j);

@@ -1,6 +1,6 @@
 #pragma once
-// RenderConfig: the `render:` settings of the off-screen renderer (sim/renderer.h) and of the
-// video it writes (sim/video_writer.h). Plain struct; keys declared once in Serialize
+// RenderConfig: the `render:` settings of the off-screen renderer (sim/render/renderer.h) and of
+// the video it writes (sim/render/video_writer.h). Plain struct; keys declared once in Serialize
 // (config/param.h), ranges enforced by Validate(). Defaults: 1280x720 at 30 fps, chase camera,
 // fast quality, every overlay on.
 #include <Eigen/Core>
@@ -10,19 +10,52 @@
 
 namespace quadloop::sim {
 
+/// `render.backend`: the OpenGL back end (sim/render/render_context.h).
+enum class RenderBackend {
+  kAuto,    // egl if it works here, else osmesa
+  kOsmesa,  // Mesa's off-screen library, software rasteriser
+  kEgl,     // EGL on Mesa's surfaceless platform
+};
+inline const auto& EnumNames(RenderBackend) {
+  static constexpr config::EnumName<RenderBackend> kNames[] = {{RenderBackend::kAuto, "auto"},
+                                                               {RenderBackend::kOsmesa, "osmesa"},
+                                                               {RenderBackend::kEgl, "egl"}};
+  return kNames;
+}
+
+/// `render.camera`: where the picture is taken from (sim/render/renderer.h).
+enum class CameraKind {
+  kChase,  // behind the vehicle, moving in when a world geom would hide it
+  kTop,    // straight down on [top_view_min, top_view_max]
+  kFixed,  // at fixed_pos looking at fixed_lookat
+};
+inline const auto& EnumNames(CameraKind) {
+  static constexpr config::EnumName<CameraKind> kNames[] = {
+      {CameraKind::kChase, "chase"}, {CameraKind::kTop, "top"}, {CameraKind::kFixed, "fixed"}};
+  return kNames;
+}
+
+/// `render.quality`: software-friendly or MuJoCo's defaults.
+enum class RenderQuality { kFast, kNice };
+inline const auto& EnumNames(RenderQuality) {
+  static constexpr config::EnumName<RenderQuality> kNames[] = {{RenderQuality::kFast, "fast"},
+                                                               {RenderQuality::kNice, "nice"}};
+  return kNames;
+}
+
 struct RenderConfig {
-  std::string backend = "auto";
+  RenderBackend backend = RenderBackend::kAuto;
   int width = 1280;
   int height = 720;
   double fps = 30.0;
-  std::string camera = "chase";
+  CameraKind camera = CameraKind::kChase;
   double chase_distance = 3.0;
   double chase_height = 1.5;
   Eigen::Vector3d fixed_pos{20.0, -24.0, 16.0};
   Eigen::Vector3d fixed_lookat{20.0, 0.0, 0.0};
   Eigen::Vector3d top_view_min{Eigen::Vector3d::Zero()};
   Eigen::Vector3d top_view_max{Eigen::Vector3d::Zero()};
-  std::string quality = "fast";
+  RenderQuality quality = RenderQuality::kFast;
   std::string video_preset = "ultrafast";
   int video_crf = 23;
   int video_threads = 1;
@@ -37,13 +70,12 @@ struct RenderConfig {
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("backend", &backend,
-             {"", "auto | osmesa | egl", "OpenGL back end (auto: egl, then osmesa)"});
+    a->Visit("backend", &backend, {"", "", "OpenGL back end (auto: egl, then osmesa)"});
     a->Visit("width", &width, {"px", "even [16, 4096]", "H.264 yuv420p needs even sizes"});
     a->Visit("height", &height, {"px", "even [16, 4096]", ""});
     a->Visit("fps", &fps,
              {"1/s", "(0, 240]", "frames per second of simulated time and of the video"});
-    a->Visit("camera", &camera, {"", "chase | top | fixed", ""});
+    a->Visit("camera", &camera);
     a->Visit("chase_distance", &chase_distance,
              {"m", "(0, 100]", "horizontal distance behind the vehicle"});
     a->Visit("chase_height", &chase_height, {"m", "[-100, 100]", "height above the vehicle"});
@@ -57,7 +89,7 @@ struct RenderConfig {
     a->Visit("top_view_max", &top_view_max,
              {"m", "", "world; x and y > top_view_min's, or equal to it (automatic)"});
     a->Visit("quality", &quality,
-             {"", "fast | nice",
+             {"", "",
               "fast: no shadows, reflections, skybox or multisampling, the headlight only, coarse "
               "ground grid (60+ fps at 640x480 on 2 software cores); nice: MuJoCo's defaults "
               "(several times slower)"});

@@ -21,15 +21,23 @@
 
 namespace quadloop::sim {
 
+/// `sim.integrator`: MuJoCo's integrator.
+enum class Integrator { kEuler, kRk4 };
+inline const auto& EnumNames(Integrator) {
+  static constexpr config::EnumName<Integrator> kNames[] = {{Integrator::kEuler, "euler"},
+                                                            {Integrator::kRk4, "rk4"}};
+  return kNames;
+}
+
 /// `sim:` physics settings.
 struct SimConfig {
   double timestep = 0.001;
-  std::string integrator = "euler";
+  Integrator integrator = Integrator::kEuler;
 
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("timestep", &timestep, {"s", "(0, 0.01]", "physics step"});
-    a->Visit("integrator", &integrator, {"", "euler | rk4", "MuJoCo's semi-implicit Euler or RK4"});
+    a->Visit("integrator", &integrator, {"", "", "MuJoCo's semi-implicit Euler or RK4"});
   }
   void Validate() const;
 };

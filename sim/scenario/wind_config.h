@@ -1,5 +1,5 @@
 #pragma once
-// The `wind:` section of a scenario (sim/wind.h has the models and their references).
+// The `wind:` section of a scenario (sim/core/wind.h has the models and their references).
 #include <Eigen/Core>
 #include <cstdint>
 #include <string>
@@ -8,6 +8,32 @@
 #include "config/param.h"
 
 namespace quadloop::sim {
+
+/// `wind.model`: which components make the air velocity (the force disturbance applies whatever
+/// the model).
+enum class WindModelKind {
+  kNone,      // no wind
+  kConstant,  // mean
+  kGusts,     // mean + gusts
+  kDryden,    // mean + gusts + Dryden turbulence
+};
+inline const auto& EnumNames(WindModelKind) {
+  static constexpr config::EnumName<WindModelKind> kNames[] = {
+      {WindModelKind::kNone, "none"},
+      {WindModelKind::kConstant, "constant"},
+      {WindModelKind::kGusts, "gusts"},
+      {WindModelKind::kDryden, "dryden"}};
+  return kNames;
+}
+
+/// `wind.preset`: the Dryden intensity, W20 = 15 | 30 | 45 kt (MIL-F-8785C).
+enum class WindPreset { kLight, kModerate, kSevere };
+inline const auto& EnumNames(WindPreset) {
+  static constexpr config::EnumName<WindPreset> kNames[] = {{WindPreset::kLight, "light"},
+                                                            {WindPreset::kModerate, "moderate"},
+                                                            {WindPreset::kSevere, "severe"}};
+  return kNames;
+}
 
 /// One discrete 1-cosine gust (see above).
 struct GustConfig {
@@ -29,10 +55,10 @@ struct GustConfig {
 
 /// The `wind:` section (see above).
 struct WindConfig {
-  std::string model = "none";
+  WindModelKind model = WindModelKind::kNone;
   Eigen::Vector3d mean{Eigen::Vector3d::Zero()};
   std::vector<GustConfig> gusts;
-  std::string preset = "light";
+  WindPreset preset = WindPreset::kLight;
   double w20_mps = 0.0;
   Eigen::Vector3d sigma_override{Eigen::Vector3d::Zero()};
   double altitude_m = 0.0;
@@ -44,15 +70,14 @@ struct WindConfig {
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("model", &model,
-             {"", "none | constant | gusts | dryden",
+             {"", "",
               "components used: none: no wind; constant: mean; gusts: mean + gusts; dryden: "
               "mean + gusts + Dryden turbulence. The force disturbance applies whatever the "
               "model"});
     a->Visit("mean", &mean, {"m/s", "", "steady air velocity, world"});
     a->Visit("gusts", &gusts, {"", "", "discrete 1-cosine gusts (models gusts and dryden)"});
     a->Visit("preset", &preset,
-             {"", "light | moderate | severe",
-              "Dryden intensity: W20 = 15 | 30 | 45 kt (wind speed 20 ft above ground)"});
+             {"", "", "Dryden intensity: W20 = 15 | 30 | 45 kt (wind speed 20 ft above ground)"});
     a->Visit("w20_mps", &w20_mps,
              {"m/s", ">= 0 (0: use the preset)", "overrides the preset's W20 when > 0"});
     a->Visit("sigma_override", &sigma_override,

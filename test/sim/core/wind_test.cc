@@ -182,8 +182,8 @@ std::vector<AxisStats> MeasureTurbulence(const WindConfig& config, double dt, do
 
 WindConfig StatisticsConfig() {
   WindConfig c;
-  c.model = "dryden";
-  c.preset = "light";
+  c.model = WindModelKind::kDryden;
+  c.preset = WindPreset::kLight;
   c.altitude_m = 3.048;       // 10 ft: L_w = 3.05 m, L_u = L_v = 23.05 m
   c.airspeed_min_mps = 20.0;  // correlation times L/V: 1.15 s (u, v), 0.15 s (w)
   return c;
@@ -287,13 +287,15 @@ TEST(DrydenTurbulence, AxesFollowTheMeanWind) {
 
 TEST(DrydenParameters, PresetsGiveSigmaWOfTenPercentOfW20) {
   WindConfig config;
-  config.model = "dryden";
+  config.model = WindModelKind::kDryden;
   const double kt = 1852.0 / 3600.0;
-  const std::vector<std::pair<std::string, double>> presets = {
-      {"light", 15 * kt}, {"moderate", 30 * kt}, {"severe", 45 * kt}};
-  for (const auto& [name, w20] : presets) {
-    config.preset = name;
-    EXPECT_NEAR(PresetW20Mps(name), w20, 1e-12);
+  const std::vector<std::pair<WindPreset, double>> presets = {{WindPreset::kLight, 15 * kt},
+                                                              {WindPreset::kModerate, 30 * kt},
+                                                              {WindPreset::kSevere, 45 * kt}};
+  for (const auto& [preset, w20] : presets) {
+    const std::string name = config::ToString(preset);
+    config.preset = preset;
+    EXPECT_NEAR(PresetW20Mps(preset), w20, 1e-12);
     for (double h : {1.0, 10.0, 30.48, 100.0, 300.0}) {
       EXPECT_NEAR(TurbulenceSigma(config, h).z(), 0.1 * w20, 1e-12) << name << " h " << h;
     }
@@ -304,8 +306,8 @@ TEST(DrydenParameters, PresetsGiveSigmaWOfTenPercentOfW20) {
 
 TEST(DrydenParameters, LowAltitudeFormulasAndClamping) {
   WindConfig config;
-  config.model = "dryden";
-  config.preset = "moderate";
+  config.model = WindModelKind::kDryden;
+  config.preset = WindPreset::kModerate;
   const double sigma_w = 0.1 * 30 * 1852.0 / 3600.0;
   // h = 100 ft: L_u = 100 / 0.2593^1.2 ft = 153.98 m, sigma_u / sigma_w = 1.71585.
   DrydenParameters p = DrydenLowAltitude(config, 30.48);
@@ -328,13 +330,13 @@ TEST(DrydenParameters, LowAltitudeFormulasAndClamping) {
   // sigma_override replaces the formula.
   config.sigma_override = Eigen::Vector3d(0.3, 0.2, 0.1);
   EXPECT_EQ(TurbulenceSigma(config, 1.0), config.sigma_override);
-  config.model = "constant";
+  config.model = WindModelKind::kConstant;
   EXPECT_EQ(TurbulenceSigma(config, 1.0), Eigen::Vector3d::Zero());
 }
 
 TEST(DrydenParameters, MaxAirSpeedBound) {
   WindConfig config;
-  config.model = "dryden";
+  config.model = WindModelKind::kDryden;
   config.mean = Eigen::Vector3d(3.0, 4.0, 0.0);
   config.sigma_override = Eigen::Vector3d(1.0, 2.0, 2.0);  // |sigma| = 3
   GustConfig g1, g2, g3;
@@ -344,11 +346,11 @@ TEST(DrydenParameters, MaxAirSpeedBound) {
   config.gusts = {g1, g2, g3};
   // 5 (mean) + max(2 + 1.5 overlapping, 3 alone; g2 ends as g3 starts) + 3 * 3.
   EXPECT_NEAR(MaxAirSpeedBound(config, 2.0), 5.0 + 3.5 + 9.0, 1e-12);
-  config.model = "gusts";
+  config.model = WindModelKind::kGusts;
   EXPECT_NEAR(MaxAirSpeedBound(config, 2.0), 8.5, 1e-12);
-  config.model = "constant";
+  config.model = WindModelKind::kConstant;
   EXPECT_NEAR(MaxAirSpeedBound(config, 2.0), 5.0, 1e-12);
-  config.model = "none";
+  config.model = WindModelKind::kNone;
   EXPECT_EQ(MaxAirSpeedBound(config, 2.0), 0.0);
 }
 
@@ -356,7 +358,7 @@ TEST(DrydenParameters, MaxAirSpeedBound) {
 
 TEST(Gusts, OneMinusCosineShape) {
   WindConfig config;
-  config.model = "gusts";
+  config.model = WindModelKind::kGusts;
   config.mean = Eigen::Vector3d(1.0, 0.0, 0.0);
   GustConfig g;
   g.start_s = 1.0;
@@ -382,14 +384,14 @@ TEST(Gusts, OneMinusCosineShape) {
     EXPECT_LE(GustVelocity_W(config.gusts, t).norm(), g.amplitude.norm() + 1e-12);
   }
   // The constant model ignores the gusts.
-  config.model = "constant";
+  config.model = WindModelKind::kConstant;
   model = MakeWindModel(config, 0);
   EXPECT_EQ(air(2.0), config.mean);
 }
 
 TEST(ConstantWind, MeanOnlyAndNoneIsStill) {
   WindConfig config;
-  config.model = "constant";
+  config.model = WindModelKind::kConstant;
   config.mean = Eigen::Vector3d(5.0, -1.0, 0.2);
   auto model = MakeWindModel(config, 3);
   for (int k = 0; k < 100; ++k) {
@@ -399,7 +401,7 @@ TEST(ConstantWind, MeanOnlyAndNoneIsStill) {
     EXPECT_EQ(s.turbulence_W, Eigen::Vector3d::Zero());
     EXPECT_EQ(s.force_W, Eigen::Vector3d::Zero());
   }
-  config.model = "none";
+  config.model = WindModelKind::kNone;
   model = MakeWindModel(config, 3);
   EXPECT_EQ(model->Step(1.0, 0.01, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()).v_air_W,
             Eigen::Vector3d::Zero());
@@ -451,12 +453,27 @@ TEST(WindConfig, ValidateReportsKeyValueAndAllowed) {
   EXPECT_NO_THROW(ok.Validate());
 
   WindConfig c = ok;
-  c.model = "breeze";
-  ExpectInvalid(c, "model: breeze: allowed none | constant | gusts | dryden");
+  // A name outside the tables is refused where text becomes an enumerator (the YAML reader
+  // uses the same tables), a value outside them (a cast) by Validate.
+  try {
+    config::ParseChoice<WindModelKind>("model", "breeze");
+    ADD_FAILURE() << "breeze parsed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "model: breeze: allowed none | constant | gusts | dryden");
+  }
+  c.model = static_cast<WindModelKind>(17);
+  ExpectInvalid(c, "model: 17: allowed none | constant | gusts | dryden");
   EXPECT_THROW(MakeWindModel(c, 0), std::invalid_argument);
   c = ok;
-  c.preset = "extreme";
-  ExpectInvalid(c, "preset: extreme: allowed light | moderate | severe");
+  try {
+    config::ParseChoice<WindPreset>("preset", "extreme");
+    ADD_FAILURE() << "extreme parsed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "preset: extreme: allowed light | moderate | severe");
+  }
+  c.preset = static_cast<WindPreset>(5);
+  ExpectInvalid(c, "preset: 5: allowed light | moderate | severe");
+  EXPECT_THROW(PresetW20Mps(c.preset), std::invalid_argument);
   c = ok;
   c.gusts.push_back(g);
   c.gusts[1].duration_s = -1.0;

@@ -66,7 +66,7 @@ TEST(ScenarioYaml, ReadsBackEveryValueExactly) {
   c.planner.v_max = 1.0 / 7.0;
   c.seed = std::numeric_limits<std::uint64_t>::max();
   c.world = "/tmp/a world: \"quoted\" #not a comment.xml";
-  c.sim.integrator = "rk4";
+  c.sim.integrator = Integrator::kRk4;
   const fs::path dir = test::TempDir("scenario_yaml");
   const std::string path = test::WriteFile(dir / "s.yaml", ScenarioToYaml(c, "two\nlines"));
   const std::string text = ReadText(path);
@@ -135,7 +135,7 @@ TEST(FlightRecord, ScenarioYamlReFliesByteIdentical) {
   EXPECT_EQ(record.mission.start, Eigen::Vector3d(1, 0, 1.5));
   EXPECT_EQ(record.mission.goal, Eigen::Vector3d(39, 0, 1.5));
   EXPECT_EQ(record.seed, 5u);
-  EXPECT_EQ(record.wind.model, "dryden");
+  EXPECT_EQ(record.wind.model, WindModelKind::kDryden);
   EXPECT_EQ(record.mission.max_time, 6.0);
   EXPECT_TRUE(fs::equivalent(record.world, world)) << record.world;
   EXPECT_TRUE(fs::path(record.world).is_absolute()) << record.world;

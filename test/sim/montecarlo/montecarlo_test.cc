@@ -100,8 +100,8 @@ TEST(Sweep, ShippedSweepsLoadAndResolve) {
   const std::vector<SweepCell> cells = ResolveCells(corridor, {});
   ASSERT_EQ(cells.size(), 12u);
   EXPECT_EQ(cells[1 * 4 + 0].config.planner.variant, "search_collision_cost");
-  EXPECT_EQ(cells[2 * 4 + 3].config.wind.preset, "severe");
-  EXPECT_EQ(cells[0].config.wind.model, "none");
+  EXPECT_EQ(cells[2 * 4 + 3].config.wind.preset, WindPreset::kSevere);
+  EXPECT_EQ(cells[0].config.wind.model, WindModelKind::kNone);
   const SweepConfig ci = LoadSweep(root + "/config/montecarlo_ci.yaml", {"trials=3"});
   EXPECT_EQ(ci.trials, 3);
 }

@@ -127,7 +127,7 @@ TEST(FlightVideoTest, ChaseCameraKeepsTheVehicleInViewOverTheCorridor) {
   const ScenarioConfig config = LoadScenario(
       DefaultConfigPath(),
       {"model=\"" + PaintedVehicle(dir) + "\"", "render.width=320", "render.height=240"});
-  ASSERT_EQ(config.render.camera, "chase");
+  ASSERT_EQ(config.render.camera, CameraKind::kChase);
   ClosedLoop loop(config);
   Renderer renderer(loop.simulator(), config.render);
   const int body = loop.simulator().vehicle_body();

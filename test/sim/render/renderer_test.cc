@@ -18,6 +18,7 @@
 #include "sim/core/simulator.h"
 #include "sim/render/render_context.h"
 #include "sim/render/video_writer.h"
+#include "sim/scenario/config.h"
 #include "sim/scenario/errors.h"
 #include "test/sim/test_util.h"
 
@@ -72,7 +73,7 @@ RenderConfig TopConfig(int width, int height) {
   RenderConfig c;
   c.width = width;
   c.height = height;
-  c.camera = "top";
+  c.camera = CameraKind::kTop;
   c.top_view_min = Eigen::Vector3d(-2.0, -1.5, 0.0);
   c.top_view_max = Eigen::Vector3d(2.0, 1.5, 0.0);
   c.show_text = false;
@@ -272,32 +273,45 @@ TEST(RendererTest, MissingFfmpegGivesAClearError) {
 }
 
 TEST(RenderContextTest, UnknownBackendNameGivesAClearError) {
+  // A name becomes a RenderBackend once, where it is read: the scenario's render.backend ...
   try {
-    CreateRenderContext("vulkan");
+    LoadScenario(DefaultConfigPath(), {"render.backend=vulkan"});
     ADD_FAILURE() << "no error for backend vulkan";
-  } catch (const UserError& e) {
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("render.backend: vulkan: allowed auto | osmesa | egl"),
+              std::string::npos)
+        << e.what();
+  }
+  // ... and bench render's --backend (BenchRenderCommandTest below).
+  try {
+    config::ParseChoice<RenderBackend>("render backend", "vulkan");
+    ADD_FAILURE() << "no error for backend vulkan";
+  } catch (const std::invalid_argument& e) {
     EXPECT_STREQ(e.what(), "render backend: vulkan: allowed auto | osmesa | egl");
   }
   RenderConfig rc;
-  rc.backend = "directx";
+  rc.backend = static_cast<RenderBackend>(9);
   try {
     rc.Validate();
-    ADD_FAILURE() << "no error for backend directx";
+    ADD_FAILURE() << "no error for backend 9";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "backend: directx: allowed auto | osmesa | egl");
+    EXPECT_STREQ(e.what(), "backend: 9: allowed auto | osmesa | egl");
   }
 }
 
 TEST(RenderContextTest, SecondBackendInOneProcessGivesAClearError) {
-  const std::unique_ptr<RenderContext> first = CreateRenderContext("auto");
+  const std::unique_ptr<RenderContext> first = CreateRenderContext(RenderBackend::kAuto);
   EXPECT_FALSE(first->gl_renderer().empty());
-  const std::string other = first->backend() == "egl" ? "osmesa" : "egl";
+  EXPECT_NE(first->backend(), RenderBackend::kAuto);
+  const RenderBackend other =
+      first->backend() == RenderBackend::kEgl ? RenderBackend::kOsmesa : RenderBackend::kEgl;
   try {
     CreateRenderContext(other);
     ADD_FAILURE() << "no error for a second back end";
   } catch (const UserError& e) {
-    EXPECT_NE(std::string(e.what()).find("already renders with " + first->backend()),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("already renders with " + config::ToString(first->backend())),
+        std::string::npos)
         << e.what();
   }
   // The same back end again is fine.
@@ -343,8 +357,9 @@ TEST(RenderConfigTest, ValidateNamesKeyValueAndRange) {
     EXPECT_STREQ(e.what(), "width: 641: allowed even [16, 4096]");
   }
   rc = RenderConfig{};
-  rc.camera = "drone";
+  rc.camera = static_cast<CameraKind>(7);
   EXPECT_THROW(rc.Validate(), std::invalid_argument);
+  EXPECT_THROW(config::ParseChoice<CameraKind>("camera", "drone"), std::invalid_argument);
 }
 
 }  // namespace

@@ -86,6 +86,10 @@ struct DeclarationRecorder {
       out->push_back({path, p.range, Declared::kInt});
     } else if constexpr (std::is_same_v<T, std::string>) {
       out->push_back({path, p.range, Declared::kText});
+    } else if constexpr (config::kIsChoice<T>) {
+      // A choice key reads and writes as text; its range is its names table.
+      EXPECT_STREQ(p.range, "") << path << ": the choices come from the EnumNames table";
+      out->push_back({path, config::ChoicesText<T>(), Declared::kText});
     } else if constexpr (std::is_same_v<T, Eigen::Vector3d>) {
       out->push_back({path, p.range, Declared::kVector});
     } else if constexpr (std::is_class_v<T> && !std::is_same_v<T, std::vector<double>> &&
@@ -161,6 +165,24 @@ TEST(ConfigDefaults, EveryDeclaredRangeIsEnforced) {
     }
   }
   EXPECT_GT(checked, 60);
+}
+
+// Every choice of every choice key (enums and strings alike) reads from --set and writes back to
+// JSON (summary.json, scenario.yaml) as the same text.
+TEST(ConfigDefaults, EveryChoiceReadsAndWritesAsItsName) {
+  int checked = 0;
+  for (const Declared& d : AllDeclarations()) {
+    if (d.kind != Declared::kText) continue;
+    std::string pointer = "/" + d.path;
+    std::replace(pointer.begin(), pointer.end(), '.', '/');
+    for (const std::string& c : Range::Parse(d.range).choices) {
+      const nlohmann::ordered_json j =
+          sim::ScenarioToJson(sim::LoadScenario(sim::DefaultConfigPath(), {d.path + "=" + c}));
+      EXPECT_EQ(j.at(nlohmann::ordered_json::json_pointer(pointer)), c) << d.path;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 20);
 }
 
 TEST(ConfigDefaults, EveryKeyIsDocumented) {
