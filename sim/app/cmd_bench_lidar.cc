@@ -79,27 +79,77 @@ std::unique_ptr<mjModel, ModelDeleter> Compose(const fs::path& world) {
   }
 }
 
-void Run(const std::string& world_arg, int scans, std::uint64_t seed) {
-  if (scans < 1) throw sim::UserError("--scans: " + std::to_string(scans) + ": allowed >= 1");
-  fs::path world(world_arg);
-  if (!fs::exists(world)) throw sim::WorldError("--world " + world_arg + ": no such file");
-  world = fs::absolute(world);
-  // the world alone first: its own errors, its geom count and extent
-  auto world_model = LoadOrThrow(world.string(), "--world " + world_arg);
+// The xy extent of a world's geom centres (planes excluded); zero when there are none.
+struct Extent {
+  Eigen::Vector2d lo{Eigen::Vector2d::Zero()};
+  Eigen::Vector2d hi{Eigen::Vector2d::Zero()};
+};
+
+Extent WorldExtent(const mjModel* world_model) {
   Eigen::Vector2d lo(1e300, 1e300), hi(-1e300, -1e300);
-  {
-    std::unique_ptr<mjData, DataDeleter> wd(mj_makeData(world_model.get()));
-    mj_kinematics(world_model.get(), wd.get());
-    for (int g = 0; g < world_model->ngeom; ++g) {
-      if (world_model->geom_type[g] == mjGEOM_PLANE) continue;
-      for (int k = 0; k < 2; ++k) {
-        lo[k] = std::min(lo[k], wd->geom_xpos[3 * g + k]);
-        hi[k] = std::max(hi[k], wd->geom_xpos[3 * g + k]);
-      }
+  std::unique_ptr<mjData, DataDeleter> wd(mj_makeData(world_model));
+  mj_kinematics(world_model, wd.get());
+  for (int g = 0; g < world_model->ngeom; ++g) {
+    if (world_model->geom_type[g] == mjGEOM_PLANE) continue;
+    for (int k = 0; k < 2; ++k) {
+      lo[k] = std::min(lo[k], wd->geom_xpos[3 * g + k]);
+      hi[k] = std::max(hi[k], wd->geom_xpos[3 * g + k]);
     }
   }
   if (lo.x() > hi.x()) lo = hi = Eigen::Vector2d::Zero();
+  return {lo, hi};
+}
 
+// A random pose over the extent at 1.5 m: any heading, roll and pitch up to 10 deg, written to
+// the vehicle's free joint (qpos from qadr) and propagated by mj_kinematics.
+void PlaceRandomly(const Extent& e, std::mt19937_64* rng, const mjModel* m, mjData* d, int qadr) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double kPi = 3.14159265358979323846;
+  const Eigen::Vector3d p(e.lo.x() + (e.hi.x() - e.lo.x()) * u(*rng),
+                          e.lo.y() + (e.hi.y() - e.lo.y()) * u(*rng), 1.5);
+  const double roll = (2 * u(*rng) - 1) * 10 * kPi / 180;
+  const double pitch = (2 * u(*rng) - 1) * 10 * kPi / 180;
+  const double yaw = (2 * u(*rng) - 1) * kPi;
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                             Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
+  for (int k = 0; k < 3; ++k) d->qpos[qadr + k] = p[k];
+  d->qpos[qadr + 3] = q.w();
+  d->qpos[qadr + 4] = q.x();
+  d->qpos[qadr + 5] = q.y();
+  d->qpos[qadr + 6] = q.z();
+  mj_kinematics(m, d);
+}
+
+// Both scans' costs and how far apart they came out, summed over the scans.
+struct ScanComparison {
+  double fast_us = 0.0, ray_us = 0.0, max_diff = 0.0;
+  long hit_mismatch = 0, geom_mismatch = 0, hits = 0;
+};
+
+// One scan with mj_ray per beam, then the fast one, from the current pose.
+void CompareOneScan(sim::Lidar* lidar, mjData* d, ScanComparison* c) {
+  using Clock = std::chrono::steady_clock;
+  sim::LidarScan fast, ref;
+  const auto t0 = Clock::now();
+  lidar->ScanWithMjRay(d, &ref);
+  const auto t1 = Clock::now();
+  lidar->Scan(d, &fast);
+  const auto t2 = Clock::now();
+  c->ray_us += std::chrono::duration<double, std::micro>(t1 - t0).count();
+  c->fast_us += std::chrono::duration<double, std::micro>(t2 - t1).count();
+  for (std::size_t i = 0; i < fast.beams.size(); ++i) {
+    c->max_diff =
+        std::max(c->max_diff, std::abs(fast.beams[i].range_true - ref.beams[i].range_true));
+    c->hit_mismatch += fast.beams[i].hit != ref.beams[i].hit;
+    c->geom_mismatch += fast.beams[i].geom_id != ref.beams[i].geom_id;
+    c->hits += ref.beams[i].hit;
+  }
+}
+
+// `scans` random poses over the world's extent, both scans at each.
+ScanComparison CompareScans(const fs::path& world, const Extent& extent,
+                            const sim::LidarConfig& config, int scans, std::uint64_t seed) {
   auto model = Compose(world);
   mjModel* m = model.get();
   std::unique_ptr<mjData, DataDeleter> data(mj_makeData(m));
@@ -107,62 +157,46 @@ void Run(const std::string& world_arg, int scans, std::uint64_t seed) {
   const int vehicle = mj_name2id(m, mjOBJ_BODY, kVehicleBody);
   const int site = mj_name2id(m, mjOBJ_SITE, kLidarSite);
   const int qadr = m->jnt_qposadr[m->body_jntadr[vehicle]];
-  const sim::LidarConfig config;
   sim::Lidar lidar(m, config, site, vehicle, seed);
-
-  // Random poses over the world's extent at 1.5 m: any heading, roll and pitch up to 10 deg.
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double kPi = 3.14159265358979323846;
-  double fast_us = 0, ray_us = 0, max_diff = 0;
-  long hit_mismatch = 0, geom_mismatch = 0, hits = 0;
-  sim::LidarScan fast, ref;
-  using Clock = std::chrono::steady_clock;
+  ScanComparison c;
   for (int s = 0; s < scans; ++s) {
-    const Eigen::Vector3d p(lo.x() + (hi.x() - lo.x()) * u(rng),
-                            lo.y() + (hi.y() - lo.y()) * u(rng), 1.5);
-    const double roll = (2 * u(rng) - 1) * 10 * kPi / 180;
-    const double pitch = (2 * u(rng) - 1) * 10 * kPi / 180;
-    const double yaw = (2 * u(rng) - 1) * kPi;
-    const Eigen::Quaterniond q(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
-    for (int k = 0; k < 3; ++k) d->qpos[qadr + k] = p[k];
-    d->qpos[qadr + 3] = q.w();
-    d->qpos[qadr + 4] = q.x();
-    d->qpos[qadr + 5] = q.y();
-    d->qpos[qadr + 6] = q.z();
-    mj_kinematics(m, d);
-
-    const auto t0 = Clock::now();
-    lidar.ScanWithMjRay(d, &ref);
-    const auto t1 = Clock::now();
-    lidar.Scan(d, &fast);
-    const auto t2 = Clock::now();
-    ray_us += std::chrono::duration<double, std::micro>(t1 - t0).count();
-    fast_us += std::chrono::duration<double, std::micro>(t2 - t1).count();
-    for (std::size_t i = 0; i < fast.beams.size(); ++i) {
-      max_diff = std::max(max_diff, std::abs(fast.beams[i].range_true - ref.beams[i].range_true));
-      hit_mismatch += fast.beams[i].hit != ref.beams[i].hit;
-      geom_mismatch += fast.beams[i].geom_id != ref.beams[i].geom_id;
-      hits += ref.beams[i].hit;
-    }
+    PlaceRandomly(extent, &rng, m, d, qadr);
+    CompareOneScan(&lidar, d, &c);
   }
+  return c;
+}
+
+void PrintResult(const std::string& world_arg, int geoms, int beams, int scans, std::uint64_t seed,
+                 const ScanComparison& c) {
   nlohmann::ordered_json out;
   out["world"] = world_arg;
-  out["geoms"] = world_model->ngeom;
-  out["beams"] = config.beams;
+  out["geoms"] = geoms;
+  out["beams"] = beams;
   out["scans"] = scans;
-  out["mj_ray_us_per_scan"] = ray_us / scans;
-  out["fast_us_per_scan"] = fast_us / scans;
-  out["speedup"] = ray_us / std::max(fast_us, 1e-9);
-  out["max_abs_range_diff_m"] = max_diff;
-  out["hit_mismatches"] = hit_mismatch;
-  out["geom_mismatches"] = geom_mismatch;
-  out["hit_fraction"] = static_cast<double>(hits) / (static_cast<double>(scans) * config.beams);
+  out["mj_ray_us_per_scan"] = c.ray_us / scans;
+  out["fast_us_per_scan"] = c.fast_us / scans;
+  out["speedup"] = c.ray_us / std::max(c.fast_us, 1e-9);
+  out["max_abs_range_diff_m"] = c.max_diff;
+  out["hit_mismatches"] = c.hit_mismatch;
+  out["geom_mismatches"] = c.geom_mismatch;
+  out["hit_fraction"] = static_cast<double>(c.hits) / (static_cast<double>(scans) * beams);
   out["altitude_m"] = 1.5;
   out["seed"] = seed;
   std::cout << out.dump() << std::endl;
+}
+
+void Run(const std::string& world_arg, int scans, std::uint64_t seed) {
+  if (scans < 1) throw sim::UserError("--scans: " + std::to_string(scans) + ": allowed >= 1");
+  fs::path world(world_arg);
+  if (!fs::exists(world)) throw sim::WorldError("--world " + world_arg + ": no such file");
+  world = fs::absolute(world);
+  // the world alone first: its own errors, its geom count and extent
+  auto world_model = LoadOrThrow(world.string(), "--world " + world_arg);
+  const Extent extent = WorldExtent(world_model.get());
+  const sim::LidarConfig config;
+  const ScanComparison c = CompareScans(world, extent, config, scans, seed);
+  PrintResult(world_arg, world_model->ngeom, config.beams, scans, seed, c);
 }
 
 std::string DefaultWorld() {

@@ -54,90 +54,132 @@ struct BenchOptions {
   bool lqmt = false;
 };
 
+// The reference settings (header comment) for one case, heuristic and collision check.
+planner::PlannerConfig CaseConfig(const BenchCase& bc, bool three, const std::string& heuristic,
+                                  const char* check) {
+  planner::PlannerConfig c;
+  c.variant = "search";
+  c.control = bc.control;
+  c.u_max = bc.u;
+  c.samples = 1;
+  c.dt = 1.0;
+  c.rho = 10.0;
+  c.goal_tolerance = 0.5;
+  c.epsilon = 1.0;
+  c.heuristic = heuristic;
+  c.robot_radius = 0.0;
+  c.unknown_is_occupied = false;
+  c.v_max = three ? 2.0 : 1.0;
+  c.a_max = 1.0;
+  c.max_expansions = 100000000;
+  c.max_time_ms = 600000;
+  c.collision_check = check;
+  return c;
+}
+
+// The last of `runs` plans and the medians of their wall and thread CPU times.
+struct TimedPlan {
+  planner::PlanResult result;
+  double median_ms = 0.0;
+  double median_cpu_ms = 0.0;
+};
+
+TimedPlan PlanRepeatedly(planner::Planner* planner, const planner::PlanRequest& rq,
+                         const planner::PlanningMap& map, int runs) {
+  std::vector<double> wall, cpu;
+  TimedPlan out;
+  for (int i = 0; i < runs; ++i) {
+    const double c0 = ThreadCpuMs();
+    out.result = planner->Plan(rq, map);
+    cpu.push_back(ThreadCpuMs() - c0);
+    wall.push_back(out.result.planning_ms);
+  }
+  out.median_ms = Median(wall);
+  out.median_cpu_ms = Median(cpu);
+  return out;
+}
+
+bool CostWithinReference(const BenchCase& bc, const TimedPlan& t) {
+  return t.result && t.result.cost <= bc.ref_cost + 1e-9;
+}
+
+// One row of the JSON output.
+nlohmann::ordered_json CaseRow(const BenchCase& bc, const char* check, const std::string& heuristic,
+                               const TimedPlan& t) {
+  const planner::PlanResult& r = t.result;
+  nlohmann::ordered_json j;
+  j["map"] = bc.map;
+  j["control"] = bc.control;
+  j["u_max"] = bc.u;
+  j["collision_check"] = check;
+  j["heuristic"] = heuristic;
+  j["status"] = planner::ToString(r.status);
+  j["expanded"] = r.expanded;
+  j["duration_s"] = r.trajectory.duration();
+  j["cost"] = r.cost;
+  j["median_ms"] = t.median_ms;
+  j["median_cpu_ms"] = t.median_cpu_ms;
+  j["min_clearance_m"] = r.min_clearance_m;
+  j["ref_expanded"] = bc.ref_expanded;
+  j["ref_duration_s"] = bc.ref_duration;
+  j["ref_cost"] = bc.ref_cost;
+  j["ref_median_ms"] = bc.ref_ms;
+  j["speedup"] = bc.ref_ms / t.median_ms;
+  j["speedup_cpu"] = bc.ref_ms / t.median_cpu_ms;
+  j["cost_le_ref"] = CostWithinReference(bc, t);
+  return j;
+}
+
+void PrintTableHeader() {
+  std::printf("%-8s %-3s %4s %-7s %-10s | %8s %6s %8s %9s %9s | %8s %5s %8s %8s | %6s %6s\n", "map",
+              "ctl", "u", "check", "heur", "expanded", "T[s]", "cost", "ms(med)", "cpu_ms",
+              "ref_exp", "ref_T", "ref_cost", "ref_ms", "speed", "cost<=");
+}
+
+// One line of the --table output.
+void PrintTableRow(const BenchCase& bc, const char* check, const std::string& heuristic,
+                   const TimedPlan& t) {
+  const planner::PlanResult& r = t.result;
+  std::printf(
+      "%-8s %-3s %4.1f %-7s %-10s | %8lld %6.1f %8.2f %9.3f %9.3f | %8ld %5.0f %8.2f %8.1f"
+      " | %5.1fx %6s\n",
+      bc.map, bc.control, bc.u, check, heuristic.c_str(), static_cast<long long>(r.expanded),
+      r.trajectory.duration(), r.cost, t.median_ms, t.median_cpu_ms, bc.ref_expanded,
+      bc.ref_duration, bc.ref_cost, bc.ref_ms, bc.ref_ms / t.median_ms,
+      CostWithinReference(bc, t) ? "yes" : "NO");
+}
+
+// Every heuristic and collision check on one case's map; rows appended to `rows`.
+void RunCase(const BenchOptions& o, const BenchCase& bc, const std::vector<std::string>& heuristics,
+             nlohmann::ordered_json* rows) {
+  const planner::MapFile mf = planner::LoadMapFile(o.maps_dir + "/" + bc.map + ".yaml");
+  const bool three = mf.grid.dim() == 3;
+  const planner::PlanningMap map = planner::BuildPlanningMap(mf.grid, 0.0, false);
+  planner::PlanRequest rq;
+  rq.start_p = mf.start;
+  rq.goal_p = mf.goal;
+  if (three) rq.start_v = Eigen::Vector3d(1.0, 0.0, 0.0);
+  for (const std::string& heuristic : heuristics) {
+    for (const char* check : {"samples", "sweep"}) {
+      std::unique_ptr<planner::Planner> planner =
+          planner::MakePlanner(CaseConfig(bc, three, heuristic, check));
+      const TimedPlan t = PlanRepeatedly(planner.get(), rq, map, o.runs);
+      rows->push_back(CaseRow(bc, check, heuristic, t));
+      if (o.table) PrintTableRow(bc, check, heuristic, t);
+    }
+  }
+}
+
 void RunBench(const BenchOptions& o) {
   if (o.runs < 1) throw sim::UserError("--runs: " + std::to_string(o.runs) + ": allowed >= 1");
-  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-  if (o.table) {
-    std::printf("%-8s %-3s %4s %-7s %-10s | %8s %6s %8s %9s %9s | %8s %5s %8s %8s | %6s %6s\n",
-                "map", "ctl", "u", "check", "heur", "expanded", "T[s]", "cost", "ms(med)", "cpu_ms",
-                "ref_exp", "ref_T", "ref_cost", "ref_ms", "speed", "cost<=");
-  }
+  if (o.table) PrintTableHeader();
   std::vector<std::string> heuristics = {"cheap"};
   if (o.lqmt) {
     heuristics.push_back("lqmt");
     heuristics.push_back("lqmt_steps");
   }
-  for (const BenchCase& bc : kCases) {
-    const planner::MapFile mf = planner::LoadMapFile(o.maps_dir + "/" + bc.map + ".yaml");
-    const bool three = mf.grid.dim() == 3;
-    const planner::PlanningMap map = planner::BuildPlanningMap(mf.grid, 0.0, false);
-    for (const std::string& heuristic : heuristics) {
-      for (const char* check : {"samples", "sweep"}) {
-        planner::PlannerConfig c;
-        c.variant = "search";
-        c.control = bc.control;
-        c.u_max = bc.u;
-        c.samples = 1;
-        c.dt = 1.0;
-        c.rho = 10.0;
-        c.goal_tolerance = 0.5;
-        c.epsilon = 1.0;
-        c.heuristic = heuristic;
-        c.robot_radius = 0.0;
-        c.unknown_is_occupied = false;
-        c.v_max = three ? 2.0 : 1.0;
-        c.a_max = 1.0;
-        c.max_expansions = 100000000;
-        c.max_time_ms = 600000;
-        c.collision_check = check;
-        std::unique_ptr<planner::Planner> planner = planner::MakePlanner(c);
-        planner::PlanRequest rq;
-        rq.start_p = mf.start;
-        rq.goal_p = mf.goal;
-        if (three) rq.start_v = Eigen::Vector3d(1.0, 0.0, 0.0);
-        std::vector<double> wall, cpu;
-        planner::PlanResult r;
-        for (int i = 0; i < o.runs; ++i) {
-          const double c0 = ThreadCpuMs();
-          r = planner->Plan(rq, map);
-          cpu.push_back(ThreadCpuMs() - c0);
-          wall.push_back(r.planning_ms);
-        }
-        const double ms = Median(wall), cpu_ms = Median(cpu);
-        const bool cost_ok = r && r.cost <= bc.ref_cost + 1e-9;
-        nlohmann::ordered_json j;
-        j["map"] = bc.map;
-        j["control"] = bc.control;
-        j["u_max"] = bc.u;
-        j["collision_check"] = check;
-        j["heuristic"] = heuristic;
-        j["status"] = planner::ToString(r.status);
-        j["expanded"] = r.expanded;
-        j["duration_s"] = r.trajectory.duration();
-        j["cost"] = r.cost;
-        j["median_ms"] = ms;
-        j["median_cpu_ms"] = cpu_ms;
-        j["min_clearance_m"] = r.min_clearance_m;
-        j["ref_expanded"] = bc.ref_expanded;
-        j["ref_duration_s"] = bc.ref_duration;
-        j["ref_cost"] = bc.ref_cost;
-        j["ref_median_ms"] = bc.ref_ms;
-        j["speedup"] = bc.ref_ms / ms;
-        j["speedup_cpu"] = bc.ref_ms / cpu_ms;
-        j["cost_le_ref"] = cost_ok;
-        rows.push_back(j);
-        if (o.table) {
-          std::printf(
-              "%-8s %-3s %4.1f %-7s %-10s | %8lld %6.1f %8.2f %9.3f %9.3f | %8ld %5.0f %8.2f %8.1f"
-              " | %5.1fx %6s\n",
-              bc.map, bc.control, bc.u, check, heuristic.c_str(),
-              static_cast<long long>(r.expanded), r.trajectory.duration(), r.cost, ms, cpu_ms,
-              bc.ref_expanded, bc.ref_duration, bc.ref_cost, bc.ref_ms, bc.ref_ms / ms,
-              cost_ok ? "yes" : "NO");
-        }
-      }
-    }
-  }
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const BenchCase& bc : kCases) RunCase(o, bc, heuristics, &rows);
   if (!o.table) {
     nlohmann::ordered_json out;
     out["runs"] = o.runs;
