@@ -40,7 +40,7 @@ bool KnownFreeAt(const OccupancyGrid& grid, const std::vector<std::uint8_t>& kno
 
 // Walks the cells crossed by p + s d, s in [0, length] (d of unit length on the first dim axes,
 // zero beyond; p's own cell known free), cell by cell (Amanatides-Woo): the s at which the ray
-// first enters a cell that is not known free or lies outside the grid, +inf if none up to
+// first enters a cell that is not known free or lies outside the grid, +inf if none before
 // length. Ties (a cell corner) step one axis at a time, so the corner's side cells are tested.
 double FirstBlockedDistance(const OccupancyGrid& grid, const std::vector<std::uint8_t>& known_free,
                             const Eigen::Vector3d& p, const Eigen::Vector3d& d, double length) {
@@ -64,7 +64,9 @@ double FirstBlockedDistance(const OccupancyGrid& grid, const std::vector<std::ui
       if (t_max[i] < t_max[k]) k = i;
     }
     const double s_next = t_max[k];
-    if (s_next > length) return kInf;
+    // At s_next == length the end point lies on the boundary; its cell (as CellOf rounds) is
+    // the caller's to test.
+    if (s_next >= length) return kInf;
     c[k] += step[k];
     t_max[k] += t_delta[k];
     if (!grid.InBounds(c) || known_free[static_cast<std::size_t>(grid.Index(c))] == 0) {
@@ -83,8 +85,7 @@ bool PositionsOnKnownFree(const Trajectory& traj, const OccupancyGrid& grid,
     for (int i = 0; i <= kProbe; ++i) {
       peak = std::max(peak, EvaluateSegment(seg, seg.duration * i / kProbe, 1).norm());
     }
-    const int steps =
-        std::max(1, static_cast<int>(std::ceil(seg.duration * peak / (0.25 * res))));
+    const int steps = std::max(1, static_cast<int>(std::ceil(seg.duration * peak / (0.25 * res))));
     for (int i = 0; i <= steps; ++i) {
       if (!KnownFreeAt(grid, known_free, EvaluateSegment(seg, seg.duration * i / steps, 0))) {
         return false;
@@ -146,8 +147,7 @@ double KnownFreeRange(const Eigen::Vector3d& p, const Eigen::Vector3d& direction
 
 bool TrajectoryStopsInKnownFree(const Trajectory& traj, double t_from, double t_to,
                                 double latency_s, double a_brake, const OccupancyGrid& grid,
-                                const std::vector<std::uint8_t>& known_free,
-                                double* first_fail_t) {
+                                const std::vector<std::uint8_t>& known_free, double* first_fail_t) {
   if (first_fail_t != nullptr) *first_fail_t = -1.0;
   if (traj.empty()) return true;
   const double t0 = std::max(0.0, t_from), t1 = std::min(traj.duration(), t_to);
@@ -180,9 +180,9 @@ bool TrajectoryStopsInKnownFree(const Trajectory& traj, double t_from, double t_
 
 void CheckStopRequest(const PlanRequest& request, const PlanningMap& map) {
   if (!(request.stop_check_s > 0.0)) return;
-  QUADLOOP_CHECK(request.known_free != nullptr &&
-                     request.known_free->size() == map.inflated.data().size(),
-                 "plan request: stop_check_s > 0 needs known_free with one entry per map cell");
+  QUADLOOP_CHECK(
+      request.known_free != nullptr && request.known_free->size() == map.inflated.data().size(),
+      "plan request: stop_check_s > 0 needs known_free with one entry per map cell");
   QUADLOOP_CHECK(request.latency_s >= 0.0 && std::isfinite(request.latency_s),
                  "plan request: stop_check_s > 0 needs a finite latency_s >= 0");
   QUADLOOP_CHECK(request.a_brake > 0.0 && std::isfinite(request.a_brake),

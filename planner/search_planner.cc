@@ -272,10 +272,16 @@ bool SearchPlanner::AppendRestTail(const PlanRequest& request, const PlanningMap
                                    const Eigen::Vector3d& goal, PlanResult* out) const {
   const PlannerConfig& c = config_;
   const TrajectorySample end = out->trajectory.Sample(out->trajectory.duration());
-  for (int attempt = 0; attempt < 2; ++attempt) {
-    // (2-D: the end state and the goal share the start height, so the quintic stays there.)
-    const Trajectory tail = attempt == 0 ? MakeSettleTrajectory(end, goal, c.v_max, c.a_max)
-                                         : MakeBrakingTrajectory(end, c.a_max);
+  // To the goal (MakeSettleTrajectory, then slower: its duration keeps the limits from rest only,
+  // not from the small residual speed), else straight braking. (2-D: the end state and the goal
+  // share the start height, so the quintic stays there.)
+  const Trajectory settle = MakeSettleTrajectory(end, goal, c.v_max, c.a_max);
+  constexpr double kSettleStretch[] = {1.0, 1.5, 2.0};
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    const Trajectory tail =
+        attempt == 0  ? settle
+        : attempt < 3 ? MakeQuinticToRest(end, goal, kSettleStretch[attempt] * settle.duration())
+                      : MakeBrakingTrajectory(end, c.a_max);
     if (!CheckTrajectory(tail, map, c.v_max, c.a_max, nullptr)) continue;
     Trajectory full = out->trajectory;
     AppendTrajectory(&full, tail);

@@ -13,7 +13,8 @@
 // sampling as the search), min_clearance_m the sampled raw-map clearance.
 // PlanRequest::goal_at_rest: both searches (and the tunnel re-plan) end at a lattice state at
 //   rest in the goal box; a quintic to exact rest is appended, MakeSettleTrajectory to the goal
-//   (2-D: at the start height) or else MakeBrakingTrajectory, the first one that passes
+//   (2-D: at the start height; also over 1.5 and 2 times its duration) or else
+//   MakeBrakingTrajectory, the first one that passes
 //   CheckTrajectory on the same map and limits (and the stop check, if on); neither:
 //   kRestTailBlocked. PlanResult.cost then includes the tail's Jq + rho T.
 // PlanRequest::stop_check_s > 0: the searches apply the stop check (planner/lattice_search.h);

@@ -99,6 +99,18 @@ Trajectory MakeSettleTrajectory(const TrajectorySample& s, const Eigen::Vector3d
   return t;
 }
 
+Trajectory MakeQuinticToRest(const TrajectorySample& s, const Eigen::Vector3d& goal,
+                             double duration) {
+  if (!(duration > 0.0) || !std::isfinite(duration)) {
+    throw std::invalid_argument("MakeQuinticToRest: duration: " + std::to_string(duration) +
+                                ": allowed finite > 0");
+  }
+  Trajectory t;
+  t.Append(QuinticToRest(s, goal, duration));
+  t.yaw = s.yaw;
+  return t;
+}
+
 void AppendTrajectory(Trajectory* head, const Trajectory& tail) {
   for (const PolySegment& s : tail.segments()) head->Append(s);
 }

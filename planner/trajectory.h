@@ -58,6 +58,9 @@ double BrakingDuration(const TrajectorySample& s, double a_max);
 // distance, speed, v_max (m/s) and a_max (m/s^2): from rest it stays within both. Yaw: s.yaw.
 Trajectory MakeSettleTrajectory(const TrajectorySample& s, const Eigen::Vector3d& goal,
                                 double v_max, double a_max);
+// One quintic from `s` to rest at `goal` over `duration` (s, > 0). Yaw: s.yaw.
+Trajectory MakeQuinticToRest(const TrajectorySample& s, const Eigen::Vector3d& goal,
+                             double duration);
 // Appends the segments of `tail` (which must start where `head` ends) to `head`; the yaw of
 // `head` is kept.
 void AppendTrajectory(Trajectory* head, const Trajectory& tail);

@@ -192,5 +192,34 @@ TEST(PathBasedPlannerTest, RefinementRepairsCollidingSegments) {
   ExpectValidPlan(refined, q, map, c);
 }
 
+// goal_at_rest needs nothing from the path-based planner: its polynomial already ends at rest
+// at the goal, so the option leaves the plan as it is (bit for bit) and that plan is at rest.
+TEST(PathBasedPlannerTest, GoalAtRestIsWhatItAlwaysDoes) {
+  PlannerConfig c = BaseConfig(2.0, 2.0);
+  c.robot_radius = 0.2;
+  const std::unique_ptr<Planner> planner = MakePathBasedPlanner(c);
+  int checked = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    const PlanningMap map = RandomBlocks(2000 + trial, c.robot_radius);
+    PlanRequest q;
+    q.start_p = Eigen::Vector3d(0.5, 2.5, 1.0);
+    q.start_v = Eigen::Vector3d(0.7, 0.3, 0.0);
+    q.goal_p = Eigen::Vector3d(9.3, 3.05, 1.0);
+    if (!map.IsFree(q.start_p) || !map.IsFree(q.goal_p)) continue;
+    const PlanResult any = planner->Plan(q, map);
+    q.goal_at_rest = true;
+    const PlanResult rest = planner->Plan(q, map);
+    ASSERT_EQ(any.status, rest.status);
+    if (!rest) continue;
+    ++checked;
+    ExpectValidPlan(rest, q, map, c);  // ends at the goal with |v|, |a| < 1e-8
+    ASSERT_EQ(any.trajectory.segments().size(), rest.trajectory.segments().size());
+    for (std::size_t k = 0; k < any.trajectory.segments().size(); ++k) {
+      EXPECT_EQ(any.trajectory.segments()[k].coeffs, rest.trajectory.segments()[k].coeffs);
+    }
+  }
+  EXPECT_GE(checked, 3);
+}
+
 }  // namespace
 }  // namespace quadloop::planner

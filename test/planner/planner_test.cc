@@ -59,6 +59,8 @@ TEST(PlannerTest, StatusStrings) {
   EXPECT_STREQ(ToString(PlanStatus::kInvalidGoal), "invalid_goal");
   EXPECT_STREQ(ToString(PlanStatus::kNoPath), "no_path");
   EXPECT_STREQ(ToString(PlanStatus::kBudgetExhausted), "budget_exhausted");
+  EXPECT_STREQ(ToString(PlanStatus::kOutrunsKnownFree), "outruns_known_free");
+  EXPECT_STREQ(ToString(PlanStatus::kRestTailBlocked), "rest_tail_blocked");
 }
 
 TEST(PlannerTest, InvalidStartAndGoal) {
@@ -253,6 +255,64 @@ TEST(PlannerTest, WeightedAStarIsBoundedSuboptimal) {
   EXPECT_GE(w.cost, opt.cost - 1e-9);
   EXPECT_LE(w.cost, 2.0 * opt.cost + 1e-9);
   EXPECT_LE(w.expanded, opt.expanded);
+}
+
+// goal_at_rest with a wall 0.6 m behind the goal: both search variants, acc and jrk, end at
+// exact rest on a quintic after a lattice state at rest (within the tolerance) in the box; the
+// same request without it arrives fast (so the option is what stops the vehicle).
+TEST(PlannerTest, GoalAtRestEndsAtExactRest) {
+  OccupancyGrid g(2, Eigen::Vector3d::Zero(), Eigen::Vector3i(60, 60, 1), 0.1);
+  for (int y = 15; y <= 45; ++y) g.Set({36, y, 0}, kOccupied);  // x in [3.6, 3.7)
+  const PlanningMap map = BuildPlanningMap(g, 0.1, false);
+  int runs = 0;
+  for (const std::string variant : {"search", "search_collision_cost"}) {
+    for (const std::string control : {"acc", "jrk"}) {
+      PlannerConfig c = SmallConfig(control);
+      c.variant = variant;
+      auto planner = MakePlanner(c);
+      PlanRequest rq;
+      rq.start_p = Eigen::Vector3d(0.3, 3.0, 0.0);
+      rq.start_v = Eigen::Vector3d(0.7, 0.0, 0.0);
+      rq.goal_p = Eigen::Vector3d(3.0, 3.05, 0.0);
+      const std::string what = variant + " " + control;
+      const PlanResult any = planner->Plan(rq, map);
+      ASSERT_TRUE(any) << what;
+      const TrajectorySample any_end = any.trajectory.Sample(any.trajectory.duration());
+      EXPECT_GT(any_end.v.norm(), 0.5) << what;
+
+      rq.goal_at_rest = true;
+      const PlanResult r = planner->Plan(rq, map);
+      ASSERT_TRUE(r) << what << " " << ToString(r.status);
+      ++runs;
+      const Trajectory& t = r.trajectory;
+      const TrajectorySample end = t.Sample(t.duration());
+      EXPECT_LT(end.v.norm(), 1e-9) << what;
+      EXPECT_LT(end.a.norm(), 1e-9) << what;
+      EXPECT_LT((end.p - rq.goal_p).norm(), 1e-9) << what;  // the settle tail to the goal
+      EXPECT_EQ(end.p.z(), rq.start_p.z());
+      const TrajectoryCheck chk = CheckTrajectoryDetailed(t, map, c.v_max, c.a_max);
+      EXPECT_TRUE(chk.collision_free && chk.within_limits) << what;
+      // The tail is one quintic; where the lattice part ends (entering the box at rest), each
+      // axis is within the rest tolerance (acc: u dt / 2 = 0.25 m/s, jrk: u dt^2 / 2 = 0.125
+      // m/s and u dt / 2 = 0.25 m/s^2 with u = 1, dt = 0.5).
+      ASSERT_GE(t.segments().size(), 2u);
+      EXPECT_EQ(t.segments().back().coeffs.cols(), 6);
+      const double t_box = t.duration() - t.segments().back().duration;
+      const TrajectorySample entry = t.Sample(t_box - 1e-12);
+      const double v_tol = control == "acc" ? 0.25 : 0.125;
+      EXPECT_LE(entry.v.cwiseAbs().maxCoeff(), v_tol + 1e-6) << what;
+      if (control == "jrk") {
+        EXPECT_LE(entry.a.cwiseAbs().maxCoeff(), 0.25 + 1e-6) << what;
+      }
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_LE(std::abs(entry.p[i] - rq.goal_p[i]), c.goal_tolerance + 1e-9) << what;
+      }
+      EXPECT_GT(r.cost, any.cost) << what;
+      // The cost includes the tail's effort and time.
+      EXPECT_GE(r.cost, c.rho * t.duration() - 1e-9) << what;
+    }
+  }
+  EXPECT_EQ(runs, 4);
 }
 
 }  // namespace
