@@ -106,7 +106,8 @@ planner:                       # search-based motion planner (planner/planner_co
                                # (inputs with |u_i| > j_max are dropped)
   rho: 10.0                    # >= 0; weight of time in the cost Jq + rho T
   goal_tolerance: 0.5          # m, > 0; half-size of the L-inf goal box around the goal position
-                               # (any velocity is accepted)
+                               # (any velocity is accepted unless the request asks for the goal at
+                               # rest)
   epsilon: 1.0                 # >= 1; weighted-A* inflation of the heuristic
   heuristic: lqmt_steps        # cheap | lqmt | lqmt_steps; cheap: rho * time lower bound; lqmt: min
                                # over continuous T of the unconstrained min-effort cost + rho T;
@@ -115,6 +116,9 @@ planner:                       # search-based motion planner (planner/planner_co
   robot_radius: 0.4            # m, >= 0; obstacle inflation of the planning map (vehicle collision
                                # radius 0.35 m)
   max_expansions: 500000       # nodes, >= 1; A* budget in nodes
+  stop_max_expansions: 20000   # nodes, >= 1; budget of the stop search (PlanStop,
+                               # planner/safe_stop.h): a lattice search from the current state to
+                               # any state at rest on known-free cells
   max_time_ms: 60000.0         # ms, > 0; A* budget in wall time. A wall-time budget makes a flight
                                # depend on machine load, so the default lets max_expansions bind;
                                # the loop counts slow plans as overruns
