@@ -59,7 +59,8 @@ TEST(SafeStopTest, DisplacementIsTheBrakingTrajectorysEndPlusLatency) {
 // v = 1 m/s, latency 0.125 s, a_brake 2: the stop reaches 0.125 + 0.5 = 0.625 m further.
 TEST(SafeStopTest, StopInKnownFreeAtExactCellBoundaries) {
   const OccupancyGrid g = Grid8();
-  const auto ahead = Mask(g, [](int x, int) { return x < 24; });  // x < 3.0 known free
+  // x < 3.0 known free.
+  const auto ahead = Mask(g, [](int x, int) { return x < 24; });
   EXPECT_TRUE(StopInKnownFree(State(2.25, 1.0, 1, 0), 0.125, 2.0, g, ahead));  // ends at 2.875
   // Ends exactly at x = 3.0, which belongs to the unknown cell 24.
   EXPECT_FALSE(StopInKnownFree(State(2.375, 1.0, 1, 0), 0.125, 2.0, g, ahead));
@@ -115,11 +116,11 @@ TEST(SafeStopTest, KnownFreeRangeHandCases) {
   const auto box = Mask(g, [](int x, int y) { return x < 24 && y < 8; });  // x < 3, y < 1
   const Eigen::Vector3d p(0.0625, 0.5, 0.0);
   EXPECT_NEAR(KnownFreeRange(p, {1, 0, 0}, g, box, 10.0), 2.9375, 1e-12);
-  EXPECT_NEAR(KnownFreeRange(p, {5, 0, 7}, g, box, 10.0), 2.9375, 1e-12);  // 2-D: z ignored
+  EXPECT_NEAR(KnownFreeRange(p, {5, 0, 7}, g, box, 10.0), 2.9375, 1e-12);   // 2-D: z ignored
   EXPECT_NEAR(KnownFreeRange(p, {-1, 0, 0}, g, box, 10.0), 0.0625, 1e-12);  // grid edge
   EXPECT_NEAR(KnownFreeRange(p, {1, 1, 0}, g, box, 10.0), 0.5 * std::sqrt(2.0), 1e-12);
   EXPECT_NEAR(KnownFreeRange(p, {0, -1, 0}, g, box, 10.0), 0.5, 1e-12);
-  EXPECT_NEAR(KnownFreeRange(p, {1, 0, 0}, g, box, 0.3), 0.3, 1e-15);  // capped
+  EXPECT_NEAR(KnownFreeRange(p, {1, 0, 0}, g, box, 0.3), 0.3, 1e-15);      // capped
   EXPECT_EQ(KnownFreeRange({3.1, 0.5, 0}, {1, 0, 0}, g, box, 10.0), 0.0);  // not known free
   EXPECT_EQ(KnownFreeRange({-1, 0.5, 0}, {1, 0, 0}, g, box, 10.0), 0.0);   // outside
   // 3-D: up through a column known free for z < 1.5.
@@ -296,8 +297,8 @@ struct Pitched {
     rq.latency_s = kLatency;
     rq.a_brake = kABrake;
   }
-  static PlannerConfig Config(const std::string& variant, const std::string& control,
-                              double u_max, double dt) {
+  static PlannerConfig Config(const std::string& variant, const std::string& control, double u_max,
+                              double dt) {
     PlannerConfig c;
     c.variant = variant;
     c.control = control;
@@ -348,8 +349,8 @@ int SamplesOverBound(const Trajectory& t, const Pitched& w, bool checked) {
     const double d = Pitched::kKnownUpTo - s.p.x();
     if (s.v.x() > SpeedBound(d, s.a.x()) + 1e-9) ++over;
     if (checked) {
-      EXPECT_TRUE(StopInKnownFree(s, Pitched::kLatency, Pitched::kABrake, w.map.inflated,
-                                  w.known_free))
+      EXPECT_TRUE(
+          StopInKnownFree(s, Pitched::kLatency, Pitched::kABrake, w.map.inflated, w.known_free))
           << "t " << tt << " x " << s.p.x() << " v " << s.v.x() << " a " << s.a.x();
     }
   }
@@ -390,10 +391,9 @@ TEST(SafeStopTest, PitchedVehicleSearchPlansStopInKnownFree) {
     EXPECT_GT(safe.cost, fast.cost) << what;
     const TrajectoryCheck check = CheckTrajectoryDetailed(safe.trajectory, w.map, c.v_max, c.a_max);
     EXPECT_TRUE(check.collision_free && check.within_limits) << what;
-    EXPECT_LE((safe.trajectory.Sample(safe.trajectory.duration()).p - w.rq.goal_p)
-                  .cwiseAbs()
-                  .maxCoeff(),
-              c.goal_tolerance + 1e-9)
+    EXPECT_LE(
+        (safe.trajectory.Sample(safe.trajectory.duration()).p - w.rq.goal_p).cwiseAbs().maxCoeff(),
+        c.goal_tolerance + 1e-9)
         << what;
   }
 }
@@ -411,9 +411,9 @@ TEST(SafeStopTest, PitchedVehicleFailuresAreOutrunsKnownFree) {
   auto path = MakePlanner(Pitched::Config("path_based", "acc", 2.0, 0.5));
   const PlanResult plain = path->Plan(w.rq, w.map);
   ASSERT_EQ(plain.status, PlanStatus::kSuccess);
-  const bool stops = TrajectoryStopsInKnownFree(plain.trajectory, 0.0, Pitched::kCheckS,
-                                                Pitched::kLatency, Pitched::kABrake,
-                                                w.map.inflated, w.known_free, nullptr);
+  const bool stops =
+      TrajectoryStopsInKnownFree(plain.trajectory, 0.0, Pitched::kCheckS, Pitched::kLatency,
+                                 Pitched::kABrake, w.map.inflated, w.known_free, nullptr);
   std::printf("path_based from 2.7 m/s stops in known free: %s\n", stops ? "yes" : "no");
   const PlanResult checked = path->Plan(on, w.map);
   EXPECT_EQ(checked.status, stops ? PlanStatus::kSuccess : PlanStatus::kOutrunsKnownFree);
