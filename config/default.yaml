@@ -154,12 +154,12 @@ map:                           # occupancy grid built from the lidar (planner/ma
 
 loop:                          # receding-horizon navigation loop (sim/scenario/loop_config.h)
   replan_hz: 3.0               # Hz, (0, 50]; re-planning rate
-  horizon_periods: 1.0         # planning periods, (0, 10]; each cycle plans from the reference at t
-                               # + delta, delta = horizon / replan_hz
-  latency_periods: 1.0         # planning periods, (0, 10]; a plan takes effect (in sim time) this
-                               # long after its cycle starts; <= horizon_periods
+  planning_budget_s: 0.1       # s, (0, 1]; at most 1 / replan_hz; sim time one plan is given: each
+                               # cycle plans from the reference this far ahead, and the plan takes
+                               # over there (the latency charged, deterministic)
   charge_measured_latency: false  # charge the measured planning wall time instead
-                                  # (non-deterministic; a plan later than delta is dropped)
+                                  # (non-deterministic; a plan later than planning_budget_s is
+                                  # dropped)
   planning_dim: 2              # 2 | 3; 2: plan in the horizontal plane at altitude_m
   altitude_m: 1.5              # m, (0, 100]; flight altitude of 2-D planning
   ground_filter_m: 0.3         # m, >= 0; lidar hits below this height are the ground, not obstacles

@@ -848,7 +848,7 @@ bool LatticeSearch::StopCheckPasses(const SearchSetup& s, const Expansion& e,
       const double u = s.ctrl[cd.ci[i]];
       ts.p[i] = e.p[i] + AxisOffset(e.v[i], e.a[i], u, t, opt.order);
       ts.v[i] = AxisVelocity(e.v[i], e.a[i], u, t, opt.order);
-      ts.a[i] = AxisAcceleration(e.a[i], u, t, opt.order);
+      ts.a[i] = opt.brake_keeps_acceleration ? AxisAcceleration(e.a[i], u, t, opt.order) : 0.0;
     }
     if (!StopInKnownFree(ts, opt.latency_s, opt.a_brake, *s.grid, *s.known_free)) return false;
   }

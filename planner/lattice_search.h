@@ -109,9 +109,10 @@ struct LatticeSearchOptions {
   bool goal_anywhere = false;
   // Stop check (see above), off if stop_check_s <= 0. known_free: per cell of the grid.
   const std::vector<std::uint8_t>* known_free = nullptr;
-  double stop_check_s = 0.0;  // s
-  double latency_s = 0.0;     // s
-  double a_brake = 0.0;       // m/s^2
+  double stop_check_s = 0.0;             // s
+  double latency_s = 0.0;                // s
+  double a_brake = 0.0;                  // m/s^2
+  bool brake_keeps_acceleration = true;  // PlanRequest::brake_keeps_acceleration
 };
 
 /// Rest tolerances on the lattice of `axis_controls` (per-axis control values; du = the least

@@ -163,7 +163,8 @@ PlanResult PathBasedPlanner::Plan(const PlanRequest& request, const PlanningMap&
   // a post-check of the fitted trajectory.
   if (request.stop_check_s > 0.0 &&
       !TrajectoryStopsInKnownFree(out.trajectory, 0.0, request.stop_check_s, request.latency_s,
-                                  request.a_brake, map.inflated, *request.known_free, nullptr)) {
+                                  request.a_brake, map.inflated, *request.known_free, nullptr,
+                                  request.brake_keeps_acceleration)) {
     return finish(PlanStatus::kOutrunsKnownFree);
   }
   return finish(PlanStatus::kSuccess);

@@ -33,6 +33,11 @@ struct PlanRequest {
   double stop_check_s = 0.0;                              // s, plan time checked up to
   double latency_s = 0.0;                                 // s, until a new plan takes over
   double a_brake = 0.0;                                   // m/s^2, braking acceleration
+  // The stop starts from the state's acceleration (a reference continuous in acceleration, as
+  // under jrk control), or from zero (acc control, whose references jump in acceleration at
+  // every primitive anyway: a brake that first had to undo a forward acceleration would need
+  // up to a T^2 / 12 + |a| / a_brake * v more room for nothing).
+  bool brake_keeps_acceleration = true;
 };
 
 struct PlanResult {

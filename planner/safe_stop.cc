@@ -147,7 +147,8 @@ double KnownFreeRange(const Eigen::Vector3d& p, const Eigen::Vector3d& direction
 
 bool TrajectoryStopsInKnownFree(const Trajectory& traj, double t_from, double t_to,
                                 double latency_s, double a_brake, const OccupancyGrid& grid,
-                                const std::vector<std::uint8_t>& known_free, double* first_fail_t) {
+                                const std::vector<std::uint8_t>& known_free, double* first_fail_t,
+                                bool keep_acceleration) {
   if (first_fail_t != nullptr) *first_fail_t = -1.0;
   if (traj.empty()) return true;
   const double t0 = std::max(0.0, t_from), t1 = std::min(traj.duration(), t_to);
@@ -163,7 +164,8 @@ bool TrajectoryStopsInKnownFree(const Trajectory& traj, double t_from, double t_
   std::size_t b = 0;
   double t = t0;
   while (true) {
-    const TrajectorySample s = traj.Sample(t);
+    TrajectorySample s = traj.Sample(t);
+    if (!keep_acceleration) s.a.setZero();
     if (!StopInKnownFree(s, latency_s, a_brake, grid, known_free)) {
       if (first_fail_t != nullptr) *first_fail_t = t;
       return false;

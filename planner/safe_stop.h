@@ -64,9 +64,12 @@ double KnownFreeRange(const Eigen::Vector3d& p, const Eigen::Vector3d& direction
 /// and steps of at most kStopCheckMaxStep_s and half a cell at the sampled speed. True if all
 /// pass (or the interval is empty); otherwise false with the first failing time in
 /// *first_fail_t (if non-null; -1 when all pass).
+/// keep_acceleration false: each sample brakes from zero acceleration (see
+/// PlanRequest::brake_keeps_acceleration).
 bool TrajectoryStopsInKnownFree(const Trajectory& traj, double t_from, double t_to,
                                 double latency_s, double a_brake, const OccupancyGrid& grid,
-                                const std::vector<std::uint8_t>& known_free, double* first_fail_t);
+                                const std::vector<std::uint8_t>& known_free, double* first_fail_t,
+                                bool keep_acceleration = true);
 
 /// Programmer-error checks of a request's stop-check fields (always-on): with stop_check_s > 0,
 /// known_free is set with one entry per cell of map.inflated, latency_s >= 0, a_brake > 0.

@@ -181,6 +181,7 @@ LatticeSearchOptions NominalOptions(const PlannerConfig& c, const PlanningMap& m
     opt.stop_check_s = request.stop_check_s;
     opt.latency_s = request.latency_s;
     opt.a_brake = request.a_brake;
+    opt.brake_keeps_acceleration = request.brake_keeps_acceleration;
   }
   return opt;
 }
@@ -189,7 +190,8 @@ LatticeSearchOptions NominalOptions(const PlannerConfig& c, const PlanningMap& m
 bool StopCheckPasses(const PlanRequest& request, const PlanningMap& map, const Trajectory& traj) {
   if (!(request.stop_check_s > 0.0)) return true;
   return TrajectoryStopsInKnownFree(traj, 0.0, request.stop_check_s, request.latency_s,
-                                    request.a_brake, map.inflated, *request.known_free, nullptr);
+                                    request.a_brake, map.inflated, *request.known_free, nullptr,
+                                    request.brake_keeps_acceleration);
 }
 
 // config.smoothing through the primitives' end points with their times, if the result passes

@@ -226,8 +226,8 @@ const char* ToString(Outcome outcome) {
       return "timeout";
     case Outcome::kStuck:
       return "stuck";
-    case Outcome::kGoalBlocked:
-      return "goal_blocked";
+    case Outcome::kGoalUnreachable:
+      return "goal_unreachable";
   }
   return "unknown";
 }

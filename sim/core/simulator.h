@@ -23,9 +23,18 @@
 
 namespace quadloop::sim {
 
-enum class Outcome { kRunning, kGoal, kCrash, kFlyAway, kDiverged, kTimeout, kStuck, kGoalBlocked };
-/// "running", "goal", "crash", "fly_away", "diverged", "timeout", "stuck", "goal_blocked" (stuck
-/// while the mission goal lies inside an obstacle of the map, inflation included).
+enum class Outcome {
+  kRunning,
+  kGoal,
+  kCrash,
+  kFlyAway,
+  kDiverged,
+  kTimeout,
+  kStuck,
+  kGoalUnreachable
+};
+/// "running", "goal", "crash", "fly_away", "diverged", "timeout", "stuck", "goal_unreachable"
+/// (stuck while the mission goal lies inside an obstacle of the map, inflation included).
 const char* ToString(Outcome outcome);
 
 /// What a world file says about itself (custom numerics quadloop_start/goal/bounds).

@@ -10,8 +10,8 @@
 
 #include "config/check.h"
 #include "controller/funnel.h"
-#include "planner/safe_stop.h"
 #include "planner/planning_map.h"
+#include "planner/safe_stop.h"
 #include "sim/core/seed.h"
 #include "sim/core/world_geometry.h"
 #include "sim/scenario/config.h"
@@ -322,6 +322,7 @@ void ClosedLoop::RecordKnownFree(const Cycle& cycle, PlanRecord* rec, FlightSumm
       dir.norm() < 1e-9 ? 0.0
                         : planner::KnownFreeRange(s.p, dir.normalized(), planning_map_.raw,
                                                   known_free_, 0.5 * config_.map.window_size_m);
+  if (config_.planner.control != "jrk") s.a.setZero();  // see BrakeStart
   rec->stop_known_free = planner::StopInKnownFree(s, config_.loop.planning_budget_s, a_brake_,
                                                   planning_map_.raw, known_free_);
   summary->known_free_ahead_min_m =
@@ -346,6 +347,7 @@ planner::PlanRequest ClosedLoop::Request(const Cycle& cycle, const Eigen::Vector
   req.stop_check_s = cycle.period;
   req.latency_s = config_.loop.planning_budget_s;
   req.a_brake = a_brake_;
+  req.brake_keeps_acceleration = config_.planner.control == "jrk";
   return req;
 }
 
@@ -418,9 +420,10 @@ void ClosedLoop::Decide(const planner::PlanResult& result, double wall_ms, const
     rec->status = "dropped_late";
   }
   // Every variant's plan is checked here as well, by the loop's own samples.
-  if (usable && !planner::TrajectoryStopsInKnownFree(
-                    result.trajectory, 0.0, cycle.period, config_.loop.planning_budget_s,
-                    a_brake_, planning_map_.raw, KnownFreeFor(*rec), nullptr)) {
+  if (usable && !planner::TrajectoryStopsInKnownFree(result.trajectory, 0.0, cycle.period,
+                                                     config_.loop.planning_budget_s, a_brake_,
+                                                     planning_map_.raw, KnownFreeFor(*rec), nullptr,
+                                                     config_.planner.control == "jrk")) {
     usable = false;
     rec->status = "outruns_known_free";
     summary->outruns++;
@@ -450,9 +453,9 @@ bool ClosedLoop::KeepIsSafe(const Cycle& cycle) const {
   if (!CollisionFree(*cycle.latest, cycle.t_c, planning_map_)) return false;
   const double tau = cycle.t_s - cycle.latest->t0;
   if (tau >= cycle.latest->traj.duration()) return true;  // at rest from t_s on
-  return planner::TrajectoryStopsInKnownFree(cycle.latest->traj, tau, tau + cycle.period,
-                                             config_.loop.planning_budget_s, a_brake_,
-                                             planning_map_.raw, known_free_, nullptr);
+  return planner::TrajectoryStopsInKnownFree(
+      cycle.latest->traj, tau, tau + cycle.period, config_.loop.planning_budget_s, a_brake_,
+      planning_map_.raw, known_free_, nullptr, config_.planner.control == "jrk");
 }
 
 // Queues `plan` from t_s; plans end at rest (PlanRequest::goal_at_rest), at the goal when it was
@@ -470,6 +473,14 @@ void ClosedLoop::ScheduleReplacement(const planner::Trajectory& plan, const Cycl
   queue_.push_back(std::move(next));
 }
 
+// Where a brake starts: the state itself under jrk control (references continuous in
+// acceleration); with zero acceleration otherwise (planner::PlanRequest::brake_keeps_acceleration).
+planner::TrajectorySample ClosedLoop::BrakeStart(const planner::TrajectorySample& s) const {
+  planner::TrajectorySample b = s;
+  if (config_.planner.control != "jrk") b.a.setZero();
+  return b;
+}
+
 // Queues a stop from the state at t_s, continuous with the trajectory it cuts short: the straight
 // brake if it stays inside the known free space, else a planned stop manoeuvre (a lattice search
 // for any state at rest on known-free cells), else the straight brake all the same (counted).
@@ -477,7 +488,7 @@ void ClosedLoop::ScheduleStop(const Cycle& cycle, PlanRecord* rec, FlightSummary
   Scheduled stop;
   stop.fallback = true;
   stop.t0 = cycle.t_s;
-  stop.traj = planner::MakeBrakingTrajectory(cycle.start, a_brake_);
+  stop.traj = planner::MakeBrakingTrajectory(BrakeStart(cycle.start), a_brake_);
   // From rest the brake stays where it is: nothing to check.
   const bool at_rest = cycle.start.v.norm() < 1e-3 && cycle.start.a.norm() < 1e-3;
   if (at_rest || InKnownFree(stop.traj, 0.0)) {
@@ -669,18 +680,50 @@ void ClosedLoop::CheckEnd(const controller::VehicleState& s, RunState* run) {
     run->best_goal_dist = goal_dist;
     run->last_progress_t = sim_->time();
   } else if (sim_->time() - run->last_progress_t > config_.loop.stuck_time_s && parts_.mapping) {
-    // A goal the map has seen inside an obstacle (inflation included) cannot be reached.
-    const planner::OccupancyGrid& g = planning_map_.raw;
-    const Eigen::Vector3i goal_cell = g.CellOf(goal_);
-    if (g.dim() > 0 && g.InBounds(goal_cell) && g.At(goal_cell) != planner::kUnknown &&
-        !planning_map_.IsFreeCell(goal_cell)) {
-      sim_->DeclareOutcome(Outcome::kGoalBlocked,
-                           "the mission goal lies inside an obstacle of the map (inflated by "
-                           "planner.robot_radius); no progress for loop.stuck_time_s");
+    if (GoalCutOff(s.p_W)) {
+      sim_->DeclareOutcome(Outcome::kGoalUnreachable,
+                           "no free path in the map from the vehicle to the mission goal (inside "
+                           "or enclosed by obstacles, inflated by planner.robot_radius); no "
+                           "progress for loop.stuck_time_s");
     } else {
       sim_->DeclareOutcome(Outcome::kStuck, "no progress toward the goal for loop.stuck_time_s");
     }
   }
+}
+
+// True iff the mission goal lies in the map's window and no chain of free cells of the inflated map
+// (face neighbours) joins it to the cell nearest to p that is free.
+bool ClosedLoop::GoalCutOff(const Eigen::Vector3d& p) const {
+  const planner::OccupancyGrid& g = planning_map_.inflated;
+  if (g.dim() == 0) return false;
+  Eigen::Vector3d goal = goal_;
+  Eigen::Vector3d from = p;
+  if (g.dim() == 2) goal.z() = from.z() = config_.loop.altitude_m;
+  const Eigen::Vector3i goal_cell = g.CellOf(goal);
+  if (!g.InBounds(goal_cell)) return false;
+  if (!planning_map_.IsFreeCell(goal_cell)) return true;
+  from = NearestFreeCell(planning_map_, from, 2.0, config_.loop.altitude_m,
+                         [](const Eigen::Vector3d&) { return true; });
+  const Eigen::Vector3i c0 = g.CellOf(from);
+  if (!g.InBounds(c0) || !planning_map_.IsFreeCell(c0)) return false;  // cannot tell
+  std::vector<char> seen(g.data().size(), 0);
+  std::deque<Eigen::Vector3i> open{c0};
+  seen[g.Index(c0)] = 1;
+  while (!open.empty()) {
+    const Eigen::Vector3i c = open.front();
+    open.pop_front();
+    if (c == goal_cell) return false;
+    for (int a = 0; a < g.dim(); ++a) {
+      for (int step = -1; step <= 1; step += 2) {
+        Eigen::Vector3i n = c;
+        n[a] += step;
+        if (!g.InBounds(n) || seen[g.Index(n)] || !planning_map_.IsFreeCell(n)) continue;
+        seen[g.Index(n)] = 1;
+        open.push_back(n);
+      }
+    }
+  }
+  return true;
 }
 
 // The summary: outcome, times, means of the running sums.

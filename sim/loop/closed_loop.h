@@ -55,7 +55,7 @@ struct PlanRecord {
   std::int64_t expanded = 0;
   double cost = 0.0;
   double collision_cost = 0.0;
-  double min_clearance_m = 0.0;                     // of the plan, on the planner's map
+  double min_clearance_m = 0.0;  // of the plan, on the planner's map
   // "replace" | "escape" | "keep" | "brake" | "stop" | "brake_unchecked" | "hold"
   std::string action;
   Eigen::Vector3d target{Eigen::Vector3d::Zero()};  // goal given to the planner
@@ -105,19 +105,19 @@ struct FlightSummary {
   double funnel_bound_m = 0.0;  // computed bound (norm of the per-axis bound)
   int replans = 0;
   int plan_failures = 0;
-  int keeps = 0;                       // failures that kept the current trajectory
-  int brakes = 0;                      // failures that switched to the straight brake
-  int stops = 0;                       // failures that flew a planned stop manoeuvre instead
-  int unchecked_brakes = 0;            // brakes that left the known free space (no stop found)
-  int escapes = 0;                     // plans out of the inflation after a stop close to it
-  int outruns = 0;                     // plans rejected: a state could not stop in known space
+  int keeps = 0;                         // failures that kept the current trajectory
+  int brakes = 0;                        // failures that switched to the straight brake
+  int stops = 0;                         // failures that flew a planned stop manoeuvre instead
+  int unchecked_brakes = 0;              // brakes that left the known free space (no stop found)
+  int escapes = 0;                       // plans out of the inflation after a stop close to it
+  int outruns = 0;                       // plans rejected: a state could not stop in known space
   double known_free_ahead_min_m = 0.0;   // min over re-plans of PlanRecord::known_free_ahead_m
   double known_free_ahead_mean_m = 0.0;  // mean over re-plans
   int known_free_samples = 0;            // re-plans behind the mean
   int stops_outside_known_free = 0;      // re-plans whose start could not stop in known space
-  int switches = 0;                    // trajectories that took over
-  double switch_jump_p_max_m = 0.0;    // largest reference position jump at a switch
-  double switch_jump_v_max_mps = 0.0;  // largest reference velocity jump at a switch
+  int switches = 0;                      // trajectories that took over
+  double switch_jump_p_max_m = 0.0;      // largest reference position jump at a switch
+  double switch_jump_v_max_mps = 0.0;    // largest reference velocity jump at a switch
   std::uint64_t seed = 0;
   FlightTiming timing;  // measured, not part of the flight
 };
@@ -179,6 +179,7 @@ class ClosedLoop {
   void TrackPath(const controller::VehicleState& s, RunState* run);
   void CheckEnd(const controller::VehicleState& s, RunState* run);
   FlightSummary Finish(RunState* run) const;
+  bool GoalCutOff(const Eigen::Vector3d& p) const;
 
   void Scan();
 
@@ -200,6 +201,7 @@ class ClosedLoop {
   bool KeepIsSafe(const Cycle& cycle) const;
   void ScheduleReplacement(const planner::Trajectory& plan, const Cycle& cycle,
                            const Eigen::Vector3d& target);
+  planner::TrajectorySample BrakeStart(const planner::TrajectorySample& s) const;
   void ScheduleStop(const Cycle& cycle, PlanRecord* rec, FlightSummary* summary);
   Eigen::Vector3d PlannerTarget(const planner::PlanningMap& map, const Eigen::Vector3d& from) const;
 
@@ -211,7 +213,7 @@ class ClosedLoop {
   std::unique_ptr<Lidar> lidar_;
   std::unique_ptr<LidarScan> scan_;
   std::unique_ptr<planner::LocalMap> map_;
-  planner::PlanningMap planning_map_;  // rebuilt in place at every re-plan
+  planner::PlanningMap planning_map_;     // rebuilt in place at every re-plan
   std::vector<std::uint8_t> known_free_;  // per cell of planning_map_: observed and free (inflated)
   planner::PlanningMap escape_map_;       // inflated by the hull radius only (escape plans)
   std::vector<std::uint8_t> escape_known_free_;

@@ -64,7 +64,7 @@ TEST(ClosedLoopTest, ReplanningFromAMovingStateSwitchesWithoutAJump) {
   }
 }
 
-TEST(ClosedLoopTest, UnreachableGoalEndsAsStuckOrTimeoutNotAFailure) {
+TEST(ClosedLoopTest, UnreachableGoalEndsAsGoalUnreachableNotACrash) {
   // The goal sits inside a closed room: no plan reaches it.
   const auto dir = test::TempDir("unreachable");
   const std::string world = test::WriteFile(
@@ -80,7 +80,7 @@ TEST(ClosedLoopTest, UnreachableGoalEndsAsStuckOrTimeoutNotAFailure) {
                     "mission.max_time=40", "loop.stuck_time_s=8"});
   ClosedLoop loop(config);
   const FlightSummary s = loop.Run();
-  EXPECT_TRUE(s.outcome == Outcome::kStuck || s.outcome == Outcome::kTimeout)
+  EXPECT_EQ(s.outcome, Outcome::kGoalUnreachable)
       << ToString(s.outcome) << ": " << s.outcome_detail;
   EXPECT_GT(s.plan_failures, 0);
   EXPECT_GT(s.min_clearance_m, 0.35);

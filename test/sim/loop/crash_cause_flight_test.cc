@@ -119,7 +119,7 @@ TEST(CrashCauseFlightTest, CrashOnABrakeAfterAFailedPlanIsFallback) {
                      {std::string("planner.variant=") + variant, "planner.max_time_ms=60000",
                       "wind.model=dryden", "wind.preset=moderate", "wind.mean=[0,2,0]",
                       "seed=13757245211066428519"});
-    const double delay = config.loop.horizon_periods / config.loop.replan_hz;
+    const double delay = config.loop.planning_budget_s;
     std::vector<PlanRecord> plans;
     const FlightSummary s =
         ClosedLoop(config).Run({}, [&plans](const PlanRecord& r) { plans.push_back(r); });
@@ -127,8 +127,10 @@ TEST(CrashCauseFlightTest, CrashOnABrakeAfterAFailedPlanIsFallback) {
     bool brake_active = false;
     for (const PlanRecord& r : plans) {
       if (r.time + delay > s.sim_time_s + 1e-9) break;
-      if (r.action == "replace") brake_active = false;
-      if (r.action == "brake") brake_active = true;
+      if (r.action == "replace" || r.action == "escape") brake_active = false;
+      if (r.action == "brake" || r.action == "stop" || r.action == "brake_unchecked") {
+        brake_active = true;
+      }
     }
     EXPECT_EQ(s.crash_cause == CrashCause::kFallback, brake_active)
         << variant << ": " << ToString(s.crash_cause) << " at " << s.sim_time_s << " s";

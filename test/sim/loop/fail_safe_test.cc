@@ -21,25 +21,25 @@ const char* const kVariants[] = {"search", "search_collision_cost", "path_based"
 // goal box at speed, as the any-velocity goal test allowed, flies on into it.
 std::string WallBehindGoalWorld() {
   const auto dir = test::TempDir("wall_behind_goal");
-  return test::WriteFile(
-      dir / "wall.xml",
-      test::WorldXml("<geom type=\"plane\" size=\"30 30 .1\"/>"
-                     "<geom type=\"box\" pos=\"11.1 0 1.5\" size=\".1 4 1.5\"/>",
-                     "-10 -10 -1 30 10 10"));
+  return test::WriteFile(dir / "wall.xml",
+                         test::WorldXml("<geom type=\"plane\" size=\"30 30 .1\"/>"
+                                        "<geom type=\"box\" pos=\"11.1 0 1.5\" size=\".1 4 1.5\"/>",
+                                        "-10 -10 -1 30 10 10"));
 }
 
 TEST(FailSafeTest, StillAirFlightToAGoalOneMetreBeforeAWallArrivesAtRest) {
   const std::string world = WallBehindGoalWorld();
   for (const char* variant : kVariants) {
-    const ScenarioConfig config = LoadScenario(
-        DefaultConfigPath(), {"world=\"" + world + "\"", "mission.start=[0,0,1.5]",
-                              "mission.goal=[10,0,1.5]", std::string("planner.variant=") + variant});
+    const ScenarioConfig config =
+        LoadScenario(DefaultConfigPath(),
+                     {"world=\"" + world + "\"", "mission.start=[0,0,1.5]",
+                      "mission.goal=[10,0,1.5]", std::string("planner.variant=") + variant});
     ClosedLoop loop(config);
     double max_speed = 0.0;
     const FlightSummary s =
         loop.Run([&](const LogRow& r) { max_speed = std::max(max_speed, r.state.v_W.norm()); });
-    EXPECT_EQ(s.outcome, Outcome::kGoal) << variant << ": " << ToString(s.outcome) << ": "
-                                         << s.outcome_detail;
+    EXPECT_EQ(s.outcome, Outcome::kGoal)
+        << variant << ": " << ToString(s.outcome) << ": " << s.outcome_detail;
     EXPECT_GT(s.min_clearance_m, 0.35) << variant;
     EXPECT_LT(loop.simulator().TrueState().v_W.norm(), config.mission.goal_speed) << variant;
     // It did fly: the stop at the goal is not bought by crawling the whole way.
@@ -85,19 +85,19 @@ TEST(FailSafeTest, AStopInsideTheInflationButClearOfTheHullIsNotADeadEnd) {
   // inflation plus a cell, clear of the 0.35 m hull. Every plan from there fails invalid_start
   // unless the loop plans its way out.
   const auto dir = test::TempDir("dead_end");
-  const std::string world = test::WriteFile(
-      dir / "pillar.xml",
-      test::WorldXml("<geom type=\"plane\" size=\"30 30 .1\"/>"
-                     "<geom type=\"cylinder\" pos=\"2 0.57 1.5\" size=\".1 1.5\"/>",
-                     "-10 -10 -1 30 10 10"));
+  const std::string world =
+      test::WriteFile(dir / "pillar.xml",
+                      test::WorldXml("<geom type=\"plane\" size=\"30 30 .1\"/>"
+                                     "<geom type=\"cylinder\" pos=\"2 0.57 1.5\" size=\".1 1.5\"/>",
+                                     "-10 -10 -1 30 10 10"));
   for (const char* variant : kVariants) {
     const ScenarioConfig config = LoadScenario(
         DefaultConfigPath(), {"world=\"" + world + "\"", "mission.start=[2,0,1.5]",
                               "mission.goal=[8,0,1.5]", std::string("planner.variant=") + variant});
     ClosedLoop loop(config);
     const FlightSummary s = loop.Run();
-    EXPECT_EQ(s.outcome, Outcome::kGoal) << variant << ": " << ToString(s.outcome) << ": "
-                                         << s.outcome_detail;
+    EXPECT_EQ(s.outcome, Outcome::kGoal)
+        << variant << ": " << ToString(s.outcome) << ": " << s.outcome_detail;
     EXPECT_GE(s.escapes, 1) << variant;
     EXPECT_GT(s.min_clearance_m, 0.35) << variant;
   }
@@ -116,20 +116,20 @@ TEST(FailSafeTest, TheIssuesWindyExampleSeedDoesNotCrash) {
   EXPECT_EQ(s.unchecked_brakes, 0);
 }
 
-TEST(FailSafeTest, AGoalInsideAnObstacleEndsGoalBlocked) {
-  const auto dir = test::TempDir("goal_blocked");
+TEST(FailSafeTest, AGoalInsideAnObstacleEndsGoalUnreachable) {
+  const auto dir = test::TempDir("goal_unreachable");
   const std::string world = test::WriteFile(
-      dir / "block.xml",
-      test::WorldXml("<geom type=\"plane\" size=\"30 30 .1\"/>"
-                     "<geom type=\"box\" pos=\"6 0 1.5\" size=\".5 .5 1.5\"/>",
-                     "-10 -10 -1 30 10 10"));
+      dir / "block.xml", test::WorldXml("<geom type=\"plane\" size=\"30 30 .1\"/>"
+                                        "<geom type=\"box\" pos=\"6 0 1.5\" size=\".5 .5 1.5\"/>",
+                                        "-10 -10 -1 30 10 10"));
   const ScenarioConfig config =
       LoadScenario(DefaultConfigPath(),
                    {"world=\"" + world + "\"", "mission.start=[0,0,1.5]", "mission.goal=[6,0,1.5]",
                     "mission.max_time=60", "loop.stuck_time_s=6"});
   ClosedLoop loop(config);
   const FlightSummary s = loop.Run();
-  EXPECT_EQ(s.outcome, Outcome::kGoalBlocked) << ToString(s.outcome) << ": " << s.outcome_detail;
+  EXPECT_EQ(s.outcome, Outcome::kGoalUnreachable)
+      << ToString(s.outcome) << ": " << s.outcome_detail;
   EXPECT_GT(s.min_clearance_m, 0.35);
 }
 

@@ -359,9 +359,9 @@ class BusyThreads {
 
 // A loaded machine changes what it measures (the timing object), never the flights: 1 job,
 // 2 jobs and two merged shards, all beside 3 spinning threads, give the trials of an unloaded run.
-// The planning budget is 17 ms (it sets the charged latency in sim time, not the flights' dependence on wall time), inside
-// the spread of planning wall times (0.2 to 700 ms seen here), so the measured deadline overruns
-// vary from run to run.
+// The planning budget is 17 ms (it sets the charged latency in sim time, not the flights'
+// dependence on wall time), inside the spread of planning wall times (0.2 to 700 ms seen here), so
+// the measured deadline overruns vary from run to run.
 TEST(BatchUnderLoad, OneJobTwoJobsAndMergedShardsGiveIdenticalTrials) {
   SweepConfig sweep = SmallSweep(1);
   sweep.sets.push_back("loop.planning_budget_s=0.017");
