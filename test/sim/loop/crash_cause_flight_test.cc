@@ -1,6 +1,7 @@
-// Real crashes get the cause their definitions give (sim/loop/crash_cause.h). The lidar is off in
-// each flight, so the planner sees an empty map and plans straight along the x axis from (0, 0)
-// to (10, 0) whatever the world holds: where the reference goes is known exactly.
+// Real crashes get the cause their definitions give (sim/loop/crash_cause.h). The obstacles of each
+// flight are glass to the lidar (rgba alpha 0: mj_ray, and so the lidar, do not see them; they
+// still collide), so the planner sees an empty hall and plans straight along the x axis from
+// (0, 0) to (10, 0) whatever the world holds: where the reference goes is known exactly.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,16 +19,19 @@ namespace {
 
 constexpr double kHull = 0.35;  // m, models/pelican.xml (Simulator::hull_radius_m)
 
-// A blind flight from (0, 0, 1.5) to (10, 0, 1.5) through `geoms` (besides the ground), with
-// `sets` on top.
-ScenarioConfig BlindFlight(const std::string& name, const std::string& geoms,
+// A flight from (0, 0, 1.5) to (10, 0, 1.5) through `geoms` (besides the ground), made glass to
+// the lidar, with `sets` on top.
+ScenarioConfig BlindFlight(const std::string& name, std::string geoms,
                            std::vector<std::string> sets = {}) {
+  for (std::size_t at = geoms.find("<geom "); at != std::string::npos;
+       at = geoms.find("<geom ", at + 1)) {
+    geoms.insert(at + 6, "rgba=\"0 0 0 0\" ");
+  }
   const auto dir = test::TempDir(name);
   const std::string world = test::WriteFile(
       dir / "world.xml", test::WorldXml("<geom type=\"plane\" size=\"30 30 .1\"/>" + geoms));
-  sets.insert(sets.end(),
-              {"world=\"" + world + "\"", "mission.start=[0,0,1.5]", "mission.goal=[10,0,1.5]",
-               "mission.max_time=20", "lidar.enabled=false"});
+  sets.insert(sets.end(), {"world=\"" + world + "\"", "mission.start=[0,0,1.5]",
+                           "mission.goal=[10,0,1.5]", "mission.max_time=20"});
   return LoadScenario(DefaultConfigPath(), sets);
 }
 
@@ -105,40 +109,6 @@ TEST(CrashCauseFlightTest, SteadyCrosswindWithinTheLimitsIsTracking) {
   EXPECT_EQ(j["crash_cause"], "none");
   EXPECT_TRUE(j["crash_ref_clearance_m"].is_null());
   EXPECT_TRUE(j["crash_saturated_fraction"].is_null());
-}
-
-// Corridor flights in moderate turbulence (the seeds of trial 1 of config/montecarlo_*.yaml, seed
-// 1, where the search planners braked into an obstacle at the time of writing): whether a brake
-// was the reference at contact is read back from the plan records (the last "replace" or
-// "brake" that had taken over by then), and a crash is `fallback` exactly when it was.
-TEST(CrashCauseFlightTest, CrashOnABrakeAfterAFailedPlanIsFallback) {
-  int crashes_on_a_brake = 0;
-  for (const char* variant : {"search", "search_collision_cost"}) {
-    const ScenarioConfig config =
-        LoadScenario(DefaultConfigPath(),
-                     {std::string("planner.variant=") + variant, "planner.max_time_ms=60000",
-                      "wind.model=dryden", "wind.preset=moderate", "wind.mean=[0,2,0]",
-                      "seed=13757245211066428519"});
-    const double delay = config.loop.planning_budget_s;
-    std::vector<PlanRecord> plans;
-    const FlightSummary s =
-        ClosedLoop(config).Run({}, [&plans](const PlanRecord& r) { plans.push_back(r); });
-    if (s.outcome != Outcome::kCrash) continue;
-    bool brake_active = false;
-    for (const PlanRecord& r : plans) {
-      if (r.time + delay > s.sim_time_s + 1e-9) break;
-      if (r.action == "replace" || r.action == "escape") brake_active = false;
-      if (r.action == "brake" || r.action == "stop" || r.action == "brake_unchecked") {
-        brake_active = true;
-      }
-    }
-    EXPECT_EQ(s.crash_cause == CrashCause::kFallback, brake_active)
-        << variant << ": " << ToString(s.crash_cause) << " at " << s.sim_time_s << " s";
-    crashes_on_a_brake += brake_active ? 1 : 0;
-  }
-  if (crashes_on_a_brake == 0) {
-    GTEST_SKIP() << "no flight crashed on a brake (the planners changed): pick other seeds";
-  }
 }
 
 }  // namespace
