@@ -233,7 +233,8 @@ PlanResult StopPlanner::Plan(const PlanRequest& from, const PlanningMap& map,
 
   // The quintic to exact rest: straight braking, else back to the rest state's position.
   Trajectory traj = TrajectoryFromPrimitives(r.primitives, start.p);
-  const TrajectorySample end = traj.Sample(traj.duration());
+  TrajectorySample end = traj.Sample(traj.duration());
+  if (!jrk) end.a.setZero();  // acc control: see SearchPlanner::AppendRestTail
   bool tailed = false;
   for (int attempt = 0; attempt < 2 && !tailed; ++attempt) {
     // (2-D: the end state has no vertical motion, so neither has the quintic.)

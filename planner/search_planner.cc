@@ -273,7 +273,10 @@ PlanResult SearchPlanner::Plan(const PlanRequest& request, const PlanningMap& ma
 bool SearchPlanner::AppendRestTail(const PlanRequest& request, const PlanningMap& map,
                                    const Eigen::Vector3d& goal, PlanResult* out) const {
   const PlannerConfig& c = config_;
-  const TrajectorySample end = out->trajectory.Sample(out->trajectory.duration());
+  TrajectorySample end = out->trajectory.Sample(out->trajectory.duration());
+  // Under acc control the reference's acceleration jumps at every primitive: the tail starts
+  // from zero acceleration rather than first undoing the last primitive's.
+  if (c.control != "jrk") end.a.setZero();
   // To the goal (MakeSettleTrajectory, then slower: its duration keeps the limits from rest only,
   // not from the small residual speed), else straight braking. (2-D: the end state and the goal
   // share the start height, so the quintic stays there.)

@@ -267,8 +267,8 @@ void ClosedLoop::Replan(FlightSummary* summary, const PlanFn& on_plan) {
   PlanRecord rec;
   rec.time = cycle.t_c;
   RecordKnownFree(cycle, &rec, summary);
-  // Already on a trajectory that comes to rest at the goal and is free in the latest map.
-  if (cycle.latest->ends_at_goal && CollisionFree(*cycle.latest, cycle.t_c, planning_map_)) {
+  // Already on a trajectory that comes to rest at the goal and is still safe to keep.
+  if (cycle.latest->ends_at_goal && KeepIsSafe(cycle)) {
     rec.status = "at_goal";
     rec.action = "hold";
     rec.target = goal_;
@@ -447,12 +447,14 @@ const std::vector<std::uint8_t>& ClosedLoop::KnownFreeFor(const PlanRecord& rec)
   return rec.status == "escape" ? escape_known_free_ : known_free_;
 }
 
-// Keeping the trajectory flown at t_s is safe while it is free in the latest map and every state of
-// the next period can still stop inside the known free space; a trajectory at rest is kept.
+// Keeping the trajectory flown at t_s is safe while it is free in the latest map and either its own
+// way to rest (every trajectory the loop flies ends at rest) lies inside the known free space, or
+// every state of the next period can still brake inside it; a trajectory at rest is kept.
 bool ClosedLoop::KeepIsSafe(const Cycle& cycle) const {
   if (!CollisionFree(*cycle.latest, cycle.t_c, planning_map_)) return false;
   const double tau = cycle.t_s - cycle.latest->t0;
   if (tau >= cycle.latest->traj.duration()) return true;  // at rest from t_s on
+  if (InKnownFree(cycle.latest->traj, tau)) return true;
   return planner::TrajectoryStopsInKnownFree(
       cycle.latest->traj, tau, tau + cycle.period, config_.loop.planning_budget_s, a_brake_,
       planning_map_.raw, known_free_, nullptr, config_.planner.control == "jrk");
@@ -483,7 +485,9 @@ planner::TrajectorySample ClosedLoop::BrakeStart(const planner::TrajectorySample
 
 // Queues a stop from the state at t_s, continuous with the trajectory it cuts short: the straight
 // brake if it stays inside the known free space, else a planned stop manoeuvre (a lattice search
-// for any state at rest on known-free cells), else the straight brake all the same (counted).
+// for any state at rest on known-free cells), else the same search on all free cells of the map,
+// unknown ones included (the known free space shrank: a tilted scan saw new obstacles), else the
+// straight brake all the same (each counted).
 void ClosedLoop::ScheduleStop(const Cycle& cycle, PlanRecord* rec, FlightSummary* summary) {
   Scheduled stop;
   stop.fallback = true;
@@ -495,14 +499,24 @@ void ClosedLoop::ScheduleStop(const Cycle& cycle, PlanRecord* rec, FlightSummary
     summary->brakes++;
     rec->action = "brake";
   } else {
+    const planner::PlanRequest from = Request(cycle, cycle.start_ref.p_W, &known_free_);
     planner::PlanResult planned =
-        planner::PlanStop(config_.planner, Request(cycle, cycle.start_ref.p_W, &known_free_),
-                          planning_map_, known_free_);
+        planner::PlanStop(config_.planner, from, planning_map_, known_free_);
+    bool in_unknown = false;
+    if (!planned || planned.trajectory.empty()) {
+      std::vector<std::uint8_t> free(planning_map_.inflated.data().size());
+      for (std::size_t i = 0; i < free.size(); ++i) {
+        free[i] = planning_map_.inflated.data()[i] == planner::kFree ? 1 : 0;
+      }
+      planned = planner::PlanStop(config_.planner, from, planning_map_, free);
+      in_unknown = true;
+    }
     if (planned && !planned.trajectory.empty()) {
       stop.traj = std::move(planned.trajectory);
       stop.traj.yaw = cycle.latest->traj.yaw;
       summary->stops++;
-      rec->action = "stop";
+      summary->stops_in_unknown += in_unknown ? 1 : 0;
+      rec->action = in_unknown ? "stop_in_unknown" : "stop";
     } else {
       summary->brakes++;
       summary->unchecked_brakes++;

@@ -56,7 +56,8 @@ struct PlanRecord {
   double cost = 0.0;
   double collision_cost = 0.0;
   double min_clearance_m = 0.0;  // of the plan, on the planner's map
-  // "replace" | "escape" | "keep" | "brake" | "stop" | "brake_unchecked" | "hold"
+  // "replace" | "escape" | "keep" | "brake" | "stop" | "stop_in_unknown" | "brake_unchecked" |
+  // "hold"
   std::string action;
   Eigen::Vector3d target{Eigen::Vector3d::Zero()};  // goal given to the planner
   double known_free_ahead_m = 0.0;  // known-free range from the start state along its velocity
@@ -108,6 +109,7 @@ struct FlightSummary {
   int keeps = 0;                         // failures that kept the current trajectory
   int brakes = 0;                        // failures that switched to the straight brake
   int stops = 0;                         // failures that flew a planned stop manoeuvre instead
+  int stops_in_unknown = 0;              // ... of which through unknown cells (none in known space)
   int unchecked_brakes = 0;              // brakes that left the known free space (no stop found)
   int escapes = 0;                       // plans out of the inflation after a stop close to it
   int outruns = 0;                       // plans rejected: a state could not stop in known space

@@ -97,10 +97,8 @@ CrashEvidence CrashCauseTracker::Classify(double hull_radius_m) const {
   QUADLOOP_CHECK(i < count_ || count_ < ring_.size(),
                  "CrashCauseTracker: updates faster than the rate given to Reset");
   e.saturated_fraction = static_cast<double>(saturated) / e.saturation_samples;
-  if (e.fallback) {
-    e.cause = CrashCause::kFallback;
-  } else if (e.ref_clearance_min_m < hull_radius_m) {
-    e.cause = CrashCause::kReferenceUnsafe;
+  if (e.ref_clearance_min_m < hull_radius_m) {
+    e.cause = e.fallback ? CrashCause::kFallback : CrashCause::kReferenceUnsafe;
   } else if (e.saturated_fraction >= kOverpoweredFraction) {
     e.cause = CrashCause::kOverpowered;
   } else {

@@ -2,15 +2,18 @@
 // Why a flight crashed, decided at the crash from what the loop saw just before contact. The
 // loop feeds a CrashCauseTracker one sample per controller update; at a crash, Classify names the
 // cause, in this order of precedence:
-//   fallback          the active reference at contact was a brake or stop manoeuvre after a
-//                     failed plan (a perception or planning failure, not a tracking one);
-//   reference_unsafe  the reference itself came within the hull radius of the true world geometry
-//                     in the last kReferenceWindowS (the planner's map or its margins were wrong);
+//   fallback          the reference came within the hull radius of the true world geometry in the
+//                     last kReferenceWindowS, and the active reference at contact was a brake or
+//                     stop manoeuvre after a failed plan (the fallback itself was unsafe);
+//   reference_unsafe  the same, on a plan (the planner's map or its margins were wrong);
 //   overpowered       the controller was at its tilt or thrust limit in at least
 //                     kOverpoweredFraction of the updates of the last kSaturationWindowS (the
 //                     disturbance exceeded what the vehicle can reject);
 //   tracking          otherwise: the reference stayed clear, the vehicle could have followed it,
 //                     and it left it.
+// A crash during a brake or stop whose reference stayed clear is overpowered or tracking: the
+// fallback did what it had to, the vehicle did not follow it (in severe wind, most such crashes
+// are at the tilt limit throughout).
 #include <array>
 #include <cstddef>
 #include <string>

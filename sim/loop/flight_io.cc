@@ -45,6 +45,7 @@ nlohmann::ordered_json SummaryToJson(const FlightSummary& s) {
   j["plan_keeps"] = s.keeps;
   j["plan_brakes"] = s.brakes;
   j["plan_stops"] = s.stops;
+  j["plan_stops_in_unknown"] = s.stops_in_unknown;
   j["unchecked_brakes"] = s.unchecked_brakes;
   j["escapes"] = s.escapes;
   j["plans_outrunning_known_free"] = s.outruns;

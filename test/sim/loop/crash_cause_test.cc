@@ -105,20 +105,34 @@ TEST(CrashCauseTest, ReferenceInsideTheHullRadiusIsReferenceUnsafe) {
   EXPECT_TRUE(std::isinf(unknown.ref_clearance_min_m));
 }
 
-TEST(CrashCauseTest, FallbackAtContactIsFallback) {
-  const CrashEvidence e =
-      Fly(1500, [](int k, double*, bool*, bool* fb) { *fb = k >= 1400; }).Classify(kHull);
+TEST(CrashCauseTest, UnsafeFallbackAtContactIsFallback) {
+  const CrashEvidence e = Fly(1500, [](int k, double* clr, bool*, bool* fb) {
+                            *fb = k >= 1400;
+                            *clr = k >= 1450 ? 0.3 : kClear;
+                          }).Classify(kHull);
   EXPECT_EQ(e.cause, CrashCause::kFallback);
   EXPECT_TRUE(e.fallback);
+  // A brake whose reference stayed clear did its job: the vehicle left it.
+  const CrashEvidence clear =
+      Fly(1500, [](int k, double*, bool*, bool* fb) { *fb = k >= 1400; }).Classify(kHull);
+  EXPECT_EQ(clear.cause, CrashCause::kTracking);
+  EXPECT_TRUE(clear.fallback);
   // A brake that ended before contact (a new plan took over) is not the cause.
-  const CrashEvidence over = Fly(1500, [](int k, double*, bool*, bool* fb) {
+  const CrashEvidence over = Fly(1500, [](int k, double* clr, bool*, bool* fb) {
                                *fb = k >= 1400 && k < 1499;
+                               *clr = k >= 1450 ? 0.3 : kClear;
                              }).Classify(kHull);
-  EXPECT_EQ(over.cause, CrashCause::kTracking);
+  EXPECT_EQ(over.cause, CrashCause::kReferenceUnsafe);
   EXPECT_FALSE(over.fallback);
+  const CrashEvidence over_clear = Fly(1500, [](int k, double*, bool*, bool* fb) {
+                                     *fb = k >= 1400 && k < 1499;
+                                   }).Classify(kHull);
+  EXPECT_EQ(over_clear.cause, CrashCause::kTracking);
+  EXPECT_FALSE(over_clear.fallback);
 }
 
-// fallback > reference_unsafe > overpowered > tracking.
+// An unsafe reference: fallback (on a brake or stop) or reference_unsafe (on a plan); a clear one:
+// overpowered > tracking, on a brake too.
 TEST(CrashCauseTest, PrecedenceOfTheCauses) {
   const auto all = [](bool fallback, bool unsafe, bool saturated) {
     return Fly(1500,
@@ -131,7 +145,9 @@ TEST(CrashCauseTest, PrecedenceOfTheCauses) {
         .cause;
   };
   EXPECT_EQ(all(true, true, true), CrashCause::kFallback);
-  EXPECT_EQ(all(true, false, false), CrashCause::kFallback);
+  EXPECT_EQ(all(true, true, false), CrashCause::kFallback);
+  EXPECT_EQ(all(true, false, true), CrashCause::kOverpowered);
+  EXPECT_EQ(all(true, false, false), CrashCause::kTracking);
   EXPECT_EQ(all(false, true, true), CrashCause::kReferenceUnsafe);
   EXPECT_EQ(all(false, true, false), CrashCause::kReferenceUnsafe);
   EXPECT_EQ(all(false, false, true), CrashCause::kOverpowered);
