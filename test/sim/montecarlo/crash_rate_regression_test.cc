@@ -26,6 +26,11 @@
 // cc-only 2, search-only 2, sign-test p = 0.69 (printed as "[crash-rate] ..."): on these seeds
 // the two planners tie. With the earlier rho_c = 10 the same seeds gave search 5, collision cost
 // 11. Every trial must be a flight (no "error" outcome). 160 flights, 46 s on 2 cores.
+// After the fail-safe loop of issue 13 (plans end at rest, speed bounded by the known free space,
+// checked stops; thresholds unchanged): search 2, search_collision_cost 3 (0.037, Wilson
+// [0.013, 0.105]), cc-only 2, search-only 1, p = 0.50; the shipped sweep then measured 2/100 and
+// 3/100 in moderate wind. The gate now has little to catch in moderate wind; making it two-sided
+// and meaningful is issue 16's.
 #include <gtest/gtest.h>
 
 #include <cmath>
