@@ -9,25 +9,6 @@
 
 namespace quadloop::planner {
 
-HeuristicKind HeuristicKindFromString(const std::string& name) {
-  if (name == "cheap") return HeuristicKind::kCheap;
-  if (name == "lqmt") return HeuristicKind::kLqmt;
-  if (name == "lqmt_steps") return HeuristicKind::kLqmtSteps;
-  throw std::invalid_argument("heuristic: " + name + ": allowed cheap|lqmt|lqmt_steps");
-}
-
-const char* ToString(HeuristicKind kind) {
-  switch (kind) {
-    case HeuristicKind::kCheap:
-      return "cheap";
-    case HeuristicKind::kLqmt:
-      return "lqmt";
-    case HeuristicKind::kLqmtSteps:
-      break;
-  }
-  return "lqmt_steps";
-}
-
 bool InGoalBox(const HeuristicParams& hp, const double* p) {
   for (int i = 0; i < hp.dim; ++i) {
     if (std::abs(p[i] - hp.goal[i]) > hp.goal_tolerance + kGoalSlack) return false;

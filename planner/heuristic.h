@@ -49,9 +49,14 @@ enum class HeuristicKind {
   kLqmt,       // LQMT, continuous T (closed form for acc, root finding for jrk)
   kLqmtSteps,  // LQMT over whole steps T = k dt
 };
-/// "cheap" | "lqmt" | "lqmt_steps"; throws std::invalid_argument otherwise.
-HeuristicKind HeuristicKindFromString(const std::string& name);
-const char* ToString(HeuristicKind kind);
+/// `planner.heuristic` names (config::ParseChoice, config::ToString).
+inline const auto& EnumNames(HeuristicKind) {
+  static constexpr config::EnumName<HeuristicKind> kNames[] = {
+      {HeuristicKind::kCheap, "cheap"},
+      {HeuristicKind::kLqmt, "lqmt"},
+      {HeuristicKind::kLqmtSteps, "lqmt_steps"}};
+  return kNames;
+}
 constexpr double kGoalSlack = 1e-9;  // m, added to goal_tolerance in the goal test
 
 struct HeuristicParams {

@@ -85,7 +85,7 @@ std::vector<Eigen::Vector3d> PathWaypoints(const PlannerConfig& c, const Plannin
 class PathBasedPlanner : public Planner {
  public:
   explicit PathBasedPlanner(const PlannerConfig& config)
-      : config_(config), order_(SmoothingOrderFromString(config.path_based.order)) {}
+      : config_(config), order_(config.path_based.order) {}
 
   PlanResult Plan(const PlanRequest& request, const PlanningMap& map) override;
 
@@ -183,7 +183,7 @@ PlanStatus PathBasedPlanner::FitPolynomial(std::vector<Eigen::Vector3d> waypoint
     if (map.dim() == 2) traj = FlattenZ(traj, start_z);
     const TrajectoryCheck check = CheckTrajectoryDetailed(traj, map, c.v_max, c.a_max);
     if (check.collision_free && check.within_limits) {
-      const double jq = IntegralSquaredDerivative(traj, c.control == "jrk" ? 3 : 2);
+      const double jq = IntegralSquaredDerivative(traj, c.control == ControlOrder::kJrk ? 3 : 2);
       out->cost = jq + c.rho * traj.duration();
       out->collision_cost = TrajectoryCollisionCost(traj, map, c.collision_cost, 0);
       out->min_clearance_m = check.min_clearance_m;

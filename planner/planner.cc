@@ -33,7 +33,7 @@ void PlannerConfig::Validate() const { config::CheckParams(*this); }
 
 std::unique_ptr<Planner> MakePlanner(const PlannerConfig& config) {
   config.Validate();
-  if (config.variant == "path_based") return MakePathBasedPlanner(config);
+  if (config.variant == PlannerVariant::kPathBased) return MakePathBasedPlanner(config);
   return std::make_unique<SearchPlanner>(config);
 }
 

@@ -4,11 +4,48 @@
 // std::invalid_argument("<key>: <value>: allowed <range>"). config/default.yaml is generated
 // from the declarations (`quadloop config --defaults`).
 #include <cstdint>
-#include <string>
 
 #include "config/param.h"
+#include "planner/heuristic.h"
+#include "planner/polynomial_smoothing.h"
+#include "planner/primitive.h"
 
 namespace quadloop::planner {
+
+/// `planner.variant`: which planner MakePlanner builds (planner/planner.h).
+enum class PlannerVariant {
+  kSearch,               // lattice search, cost Jq + rho T (planner/search_planner.h)
+  kSearchCollisionCost,  // the same, then + rho_c Jc inside a tunnel (CollisionCostConfig)
+  kPathBased,            // grid path -> shortcut -> polynomial (planner/path_based_planner.h)
+};
+inline const auto& EnumNames(PlannerVariant) {
+  static constexpr config::EnumName<PlannerVariant> kNames[] = {
+      {PlannerVariant::kSearch, "search"},
+      {PlannerVariant::kSearchCollisionCost, "search_collision_cost"},
+      {PlannerVariant::kPathBased, "path_based"}};
+  return kNames;
+}
+
+/// `planner.collision_check`: how a primitive is tested against the map.
+enum class CollisionCheck {
+  kSweep,    // every cell of the box swept by each piece (exact, no corner clipping)
+  kSamples,  // only the sample points, one cell apart per axis (as MPL)
+};
+inline const auto& EnumNames(CollisionCheck) {
+  static constexpr config::EnumName<CollisionCheck> kNames[] = {
+      {CollisionCheck::kSweep, "sweep"}, {CollisionCheck::kSamples, "samples"}};
+  return kNames;
+}
+
+/// `planner.smoothing`: polynomial through the search waypoints, or none.
+enum class SearchSmoothing { kNone, kMinJerk, kMinSnap };
+inline const auto& EnumNames(SearchSmoothing) {
+  static constexpr config::EnumName<SearchSmoothing> kNames[] = {
+      {SearchSmoothing::kNone, "none"},
+      {SearchSmoothing::kMinJerk, "min_jerk"},
+      {SearchSmoothing::kMinSnap, "min_snap"}};
+  return kNames;
+}
 
 /// Planning with motion uncertainty (Liu's thesis, ch. "collision cost"): potential
 /// U(d) = f_max (1 - d/d_thr)^k for d < d_thr, 0 otherwise, integrated along the trajectory as
@@ -43,7 +80,7 @@ struct CollisionCostConfig {
 struct PathBasedConfig {
   int connectivity = 8;
   bool shortcut = true;
-  std::string order = "min_snap";
+  SmoothingOrder order = SmoothingOrder::kMinSnap;
   int max_refinements = 5;
 
   template <typename Archive>
@@ -54,7 +91,7 @@ struct PathBasedConfig {
               "26 -> 8, on a 3-D map 4 -> 6 and 8 -> 26)"});
     a->Visit("shortcut", &shortcut,
              {"", "", "line-of-sight shortcutting of the grid path (on the inflated map)"});
-    a->Visit("order", &order, {"", "min_jerk | min_snap", "polynomial through the waypoints"});
+    a->Visit("order", &order, {"", "", "polynomial through the waypoints"});
     a->Visit(
         "max_refinements", &max_refinements,
         {"", "[0, 50]", "times a colliding segment is split at its midpoint before giving up"});
@@ -65,8 +102,8 @@ struct PathBasedConfig {
 /// Search-based motion planner (lattice of constant-control primitives + A*) and the variants.
 /// The state dimension (2-D or 3-D) is taken from the map.
 struct PlannerConfig {
-  std::string variant = "search";
-  std::string control = "acc";
+  PlannerVariant variant = PlannerVariant::kSearch;
+  ControlOrder control = ControlOrder::kAcc;
   double u_max = 2.0;
   int samples = 1;
   double dt = 0.5;
@@ -76,23 +113,22 @@ struct PlannerConfig {
   double rho = 10.0;
   double goal_tolerance = 0.5;
   double epsilon = 1.0;
-  std::string heuristic = "lqmt_steps";
+  HeuristicKind heuristic = HeuristicKind::kLqmtSteps;
   double robot_radius = 0.4;
   std::int64_t max_expansions = 500000;
   std::int64_t stop_max_expansions = 20000;
   double max_time_ms = 60000.0;
   bool unknown_is_occupied = false;
-  std::string collision_check = "sweep";
-  std::string smoothing = "none";
+  CollisionCheck collision_check = CollisionCheck::kSweep;
+  SearchSmoothing smoothing = SearchSmoothing::kNone;
   CollisionCostConfig collision_cost;
   PathBasedConfig path_based;
 
   template <typename Archive>
   void Serialize(Archive* a) {
-    a->Visit("variant", &variant, {"", "search | search_collision_cost | path_based", ""});
-    a->Visit(
-        "control", &control,
-        {"", "acc | jrk", "primitive input: acceleration (state p, v) or jerk (state p, v, a)"});
+    a->Visit("variant", &variant, {"", "", ""});
+    a->Visit("control", &control,
+             {"", "", "primitive input: acceleration (state p, v) or jerk (state p, v, a)"});
     a->Visit("u_max", &u_max,
              {"m/s^2 (acc) or m/s^3 (jrk)", "> 0", "per-axis bound of the primitive input"});
     a->Visit("samples", &samples,
@@ -113,7 +149,7 @@ struct PlannerConfig {
               "accepted unless the request asks for the goal at rest)"});
     a->Visit("epsilon", &epsilon, {"", ">= 1", "weighted-A* inflation of the heuristic"});
     a->Visit("heuristic", &heuristic,
-             {"", "cheap | lqmt | lqmt_steps",
+             {"", "",
               "cheap: rho * time lower bound; lqmt: min over continuous T of the unconstrained "
               "min-effort cost + rho T; lqmt_steps: the same over whole steps T = k dt, tighter "
               "(planner/heuristic.h)"});
@@ -133,11 +169,11 @@ struct PlannerConfig {
     a->Visit("unknown_is_occupied", &unknown_is_occupied,
              {"", "", "unknown map cells are occupied (true) or free (false)"});
     a->Visit("collision_check", &collision_check,
-             {"", "sweep | samples",
+             {"", "",
               "sweep: every cell of the box swept by each piece of a primitive (exact, no corner "
               "clipping); samples: only the sample points, one cell apart per axis (as MPL)"});
     a->Visit("smoothing", &smoothing,
-             {"", "none | min_jerk | min_snap",
+             {"", "",
               "polynomial through the search waypoints, kept only if collision-free and within "
               "limits"});
     a->Visit("collision_cost", &collision_cost,

@@ -142,12 +142,6 @@ Trajectory SegmentsFromDerivatives(const std::vector<double>& segment_times,
 
 }  // namespace
 
-SmoothingOrder SmoothingOrderFromString(const std::string& name) {
-  if (name == "min_jerk") return SmoothingOrder::kMinJerk;
-  if (name == "min_snap") return SmoothingOrder::kMinSnap;
-  throw std::invalid_argument("order: " + name + ": allowed min_jerk, min_snap");
-}
-
 Trajectory SmoothThroughWaypoints(const std::vector<Eigen::Vector3d>& waypoints,
                                   const std::vector<double>& segment_times,
                                   const SmoothingStart& start, SmoothingOrder order) {

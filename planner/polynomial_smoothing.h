@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "config/param.h"
 #include "planner/trajectory.h"
 
 namespace quadloop::planner {
@@ -14,8 +15,12 @@ namespace quadloop::planner {
 // 4 = snap (degree-7 segments).
 enum class SmoothingOrder { kMinJerk = 3, kMinSnap = 4 };
 
-// "min_jerk" | "min_snap"; throws std::invalid_argument otherwise.
-SmoothingOrder SmoothingOrderFromString(const std::string& name);
+// `planner.path_based.order` names (config::ParseChoice, config::ToString).
+inline const auto& EnumNames(SmoothingOrder) {
+  static constexpr config::EnumName<SmoothingOrder> kNames[] = {
+      {SmoothingOrder::kMinJerk, "min_jerk"}, {SmoothingOrder::kMinSnap, "min_snap"}};
+  return kNames;
+}
 
 // Boundary state at the start of the trajectory, world frame. The end is at rest (v = a = 0).
 struct SmoothingStart {

@@ -10,11 +10,18 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "config/param.h"
 #include "planner/trajectory.h"
 
 namespace quadloop::planner {
 
 enum class ControlOrder { kAcc = 2, kJrk = 3 };  // order of the integrator chain
+/// `planner.control` names: acc (state p, v) | jrk (state p, v, a).
+inline const auto& EnumNames(ControlOrder) {
+  static constexpr config::EnumName<ControlOrder> kNames[] = {{ControlOrder::kAcc, "acc"},
+                                                              {ControlOrder::kJrk, "jrk"}};
+  return kNames;
+}
 
 /// Per-axis position displacement after time t (the one formula used everywhere, so that the
 /// fast search and the reference searches round identically). a0 is ignored by callers of acc

@@ -208,7 +208,7 @@ PlanResult StopPlanner::Plan(const PlanRequest& from, const PlanningMap& map,
   const int dim = map.dim();
   if (dim != 2 && dim != 3) return finish(PlanStatus::kInvalidStart);
   CheckMask(map.inflated, known_free);
-  const bool jrk = c.control == "jrk";
+  const bool jrk = c.control == ControlOrder::kJrk;
   PrimitiveState start;
   start.p = from.start_p;
   for (int i = 0; i < dim; ++i) {

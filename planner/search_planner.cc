@@ -19,8 +19,9 @@ constexpr double kStartSlack = 1e-9;
 
 SearchPlanner::SearchPlanner(const PlannerConfig& config) : config_(config) {
   config_.Validate();
-  if (config_.variant != "search" && config_.variant != "search_collision_cost") {
-    throw std::invalid_argument("variant: " + config_.variant +
+  if (config_.variant != PlannerVariant::kSearch &&
+      config_.variant != PlannerVariant::kSearchCollisionCost) {
+    throw std::invalid_argument("variant: " + config::ToString(config_.variant) +
                                 ": allowed search|search_collision_cost for SearchPlanner");
   }
 }
@@ -146,10 +147,10 @@ PlanStatus CheckEnds(const PlannerConfig& c, const PlanningMap& map, const Primi
 }  // namespace
 
 LatticeSearchOptions LatticeOptionsFromConfig(const PlannerConfig& c, const PlanningMap& map) {
-  const bool jrk = c.control == "jrk";
+  const bool jrk = c.control == ControlOrder::kJrk;
   LatticeSearchOptions opt;
   opt.dim = map.dim();
-  opt.order = jrk ? ControlOrder::kJrk : ControlOrder::kAcc;
+  opt.order = c.control;
   opt.axis_controls = AxisControlValues(c.u_max, c.samples, jrk ? c.EffectiveJerkLimit() : c.a_max);
   opt.dt = c.dt;
   opt.v_max = c.v_max;
@@ -157,10 +158,10 @@ LatticeSearchOptions LatticeOptionsFromConfig(const PlannerConfig& c, const Plan
   opt.rho = c.rho;
   opt.goal_tolerance = c.goal_tolerance;
   opt.epsilon = c.epsilon;
-  opt.heuristic = HeuristicKindFromString(c.heuristic);
+  opt.heuristic = c.heuristic;
   opt.max_expansions = c.max_expansions;
   opt.max_time_ms = c.max_time_ms;
-  opt.sweep = c.collision_check == "sweep";
+  opt.sweep = c.collision_check == CollisionCheck::kSweep;
   opt.distance = &map.inflated_distance_m;
   return opt;
 }
@@ -209,8 +210,9 @@ bool SmoothIfValid(const PlannerConfig& c, const PlanningMap& map, const PlanReq
   SmoothingStart s0;
   s0.v = start.v;
   s0.a = start.a;
-  const Trajectory smooth =
-      SmoothThroughWaypoints(waypoints, times, s0, SmoothingOrderFromString(c.smoothing));
+  const SmoothingOrder order = c.smoothing == SearchSmoothing::kMinJerk ? SmoothingOrder::kMinJerk
+                                                                        : SmoothingOrder::kMinSnap;
+  const Trajectory smooth = SmoothThroughWaypoints(waypoints, times, s0, order);
   if (!CheckTrajectory(smooth, map, c.v_max, c.a_max, nullptr)) return false;
   if (!StopCheckPasses(request, map, smooth)) return false;
   *trajectory = smooth;
@@ -231,7 +233,7 @@ PlanResult SearchPlanner::Plan(const PlanRequest& request, const PlanningMap& ma
   const int dim = map.dim();
   if (dim != 2 && dim != 3) return finish(PlanStatus::kInvalidStart);
   CheckStopRequest(request, map);
-  const PrimitiveState start = SearchStart(request, dim, c.control == "jrk");
+  const PrimitiveState start = SearchStart(request, dim, c.control == ControlOrder::kJrk);
   const PlanStatus ends = CheckEnds(c, map, start, request.goal_p);
   if (ends != PlanStatus::kSuccess) return finish(ends);
 
@@ -246,12 +248,13 @@ PlanResult SearchPlanner::Plan(const PlanRequest& request, const PlanningMap& ma
   out.cost = nominal.cost;
 
   // search_collision_cost: the nominal plan stays if the re-plan in its tunnel fails.
-  if (c.variant == "search_collision_cost" && c.collision_cost.rho_c > 0.0 && !primitives.empty()) {
+  if (c.variant == PlannerVariant::kSearchCollisionCost && c.collision_cost.rho_c > 0.0 &&
+      !primitives.empty()) {
     RefineInTunnel(start, request.goal_p, map, opt, t_begin, &primitives, &out);
   }
 
   out.trajectory = TrajectoryFromPrimitives(primitives, start.p);
-  const bool smoothed = c.smoothing != "none" && !primitives.empty() &&
+  const bool smoothed = c.smoothing != SearchSmoothing::kNone && !primitives.empty() &&
                         SmoothIfValid(c, map, request, start, primitives, &out.trajectory);
   if (request.goal_at_rest) {
     Eigen::Vector3d goal = request.goal_p;
@@ -276,7 +279,7 @@ bool SearchPlanner::AppendRestTail(const PlanRequest& request, const PlanningMap
   TrajectorySample end = out->trajectory.Sample(out->trajectory.duration());
   // Under acc control the reference's acceleration jumps at every primitive: the tail starts
   // from zero acceleration rather than first undoing the last primitive's.
-  if (c.control != "jrk") end.a.setZero();
+  if (c.control != ControlOrder::kJrk) end.a.setZero();
   // To the goal (MakeSettleTrajectory, then slower: its duration keeps the limits from rest only,
   // not from the small residual speed), else straight braking. (2-D: the end state and the goal
   // share the start height, so the quintic stays there.)
@@ -292,8 +295,8 @@ bool SearchPlanner::AppendRestTail(const PlanRequest& request, const PlanningMap
     AppendTrajectory(&full, tail);
     if (!StopCheckPasses(request, map, full)) continue;
     out->trajectory = std::move(full);
-    out->cost +=
-        IntegralSquaredDerivative(tail, c.control == "jrk" ? 3 : 2) + c.rho * tail.duration();
+    out->cost += IntegralSquaredDerivative(tail, c.control == ControlOrder::kJrk ? 3 : 2) +
+                 c.rho * tail.duration();
     return true;
   }
   return false;

@@ -22,18 +22,20 @@ namespace quadloop::app {
 namespace {
 
 struct BenchCase {
-  const char* map;      // file stem in the maps directory
-  const char* control;  // acc | jrk
-  double u;             // u_max
+  const char* map;  // file stem in the maps directory
+  planner::ControlOrder control;
+  double u;  // u_max
   // Reference implementation (README): expanded, duration, cost, median ms.
   long ref_expanded;
   double ref_duration, ref_cost, ref_ms;
 };
 
+constexpr planner::ControlOrder kAcc = planner::ControlOrder::kAcc;
+constexpr planner::ControlOrder kJrk = planner::ControlOrder::kJrk;
 constexpr BenchCase kCases[] = {
-    {"corridor", "acc", 0.5, 615, 35, 351.5, 3.3}, {"corridor", "jrk", 0.5, 3598, 36, 363, 14.4},
-    {"corridor", "jrk", 1.0, 849, 35, 368, 3.8},   {"skir", "acc", 1.0, 1162, 5, 60, 27.1},
-    {"skir", "jrk", 1.0, 8977, 7, 78, 116},        {"skir", "jrk", 0.5, 11158, 6, 62.75, 221}};
+    {"corridor", kAcc, 0.5, 615, 35, 351.5, 3.3}, {"corridor", kJrk, 0.5, 3598, 36, 363, 14.4},
+    {"corridor", kJrk, 1.0, 849, 35, 368, 3.8},   {"skir", kAcc, 1.0, 1162, 5, 60, 27.1},
+    {"skir", kJrk, 1.0, 8977, 7, 78, 116},        {"skir", kJrk, 0.5, 11158, 6, 62.75, 221}};
 
 double ThreadCpuMs() {
   timespec ts;
@@ -55,10 +57,10 @@ struct BenchOptions {
 };
 
 // The reference settings (header comment) for one case, heuristic and collision check.
-planner::PlannerConfig CaseConfig(const BenchCase& bc, bool three, const std::string& heuristic,
-                                  const char* check) {
+planner::PlannerConfig CaseConfig(const BenchCase& bc, bool three, planner::HeuristicKind heuristic,
+                                  planner::CollisionCheck check) {
   planner::PlannerConfig c;
-  c.variant = "search";
+  c.variant = planner::PlannerVariant::kSearch;
   c.control = bc.control;
   c.u_max = bc.u;
   c.samples = 1;
@@ -104,15 +106,15 @@ bool CostWithinReference(const BenchCase& bc, const TimedPlan& t) {
 }
 
 // One row of the JSON output.
-nlohmann::ordered_json CaseRow(const BenchCase& bc, const char* check, const std::string& heuristic,
-                               const TimedPlan& t) {
+nlohmann::ordered_json CaseRow(const BenchCase& bc, planner::CollisionCheck check,
+                               planner::HeuristicKind heuristic, const TimedPlan& t) {
   const planner::PlanResult& r = t.result;
   nlohmann::ordered_json j;
   j["map"] = bc.map;
-  j["control"] = bc.control;
+  j["control"] = config::NameOf(bc.control);
   j["u_max"] = bc.u;
-  j["collision_check"] = check;
-  j["heuristic"] = heuristic;
+  j["collision_check"] = config::NameOf(check);
+  j["heuristic"] = config::NameOf(heuristic);
   j["status"] = planner::ToString(r.status);
   j["expanded"] = r.expanded;
   j["duration_s"] = r.trajectory.duration();
@@ -137,21 +139,21 @@ void PrintTableHeader() {
 }
 
 // One line of the --table output.
-void PrintTableRow(const BenchCase& bc, const char* check, const std::string& heuristic,
-                   const TimedPlan& t) {
+void PrintTableRow(const BenchCase& bc, planner::CollisionCheck check,
+                   planner::HeuristicKind heuristic, const TimedPlan& t) {
   const planner::PlanResult& r = t.result;
   std::printf(
       "%-8s %-3s %4.1f %-7s %-10s | %8lld %6.1f %8.2f %9.3f %9.3f | %8ld %5.0f %8.2f %8.1f"
       " | %5.1fx %6s\n",
-      bc.map, bc.control, bc.u, check, heuristic.c_str(), static_cast<long long>(r.expanded),
-      r.trajectory.duration(), r.cost, t.median_ms, t.median_cpu_ms, bc.ref_expanded,
-      bc.ref_duration, bc.ref_cost, bc.ref_ms, bc.ref_ms / t.median_ms,
-      CostWithinReference(bc, t) ? "yes" : "NO");
+      bc.map, config::NameOf(bc.control), bc.u, config::NameOf(check), config::NameOf(heuristic),
+      static_cast<long long>(r.expanded), r.trajectory.duration(), r.cost, t.median_ms,
+      t.median_cpu_ms, bc.ref_expanded, bc.ref_duration, bc.ref_cost, bc.ref_ms,
+      bc.ref_ms / t.median_ms, CostWithinReference(bc, t) ? "yes" : "NO");
 }
 
 // Every heuristic and collision check on one case's map; rows appended to `rows`.
-void RunCase(const BenchOptions& o, const BenchCase& bc, const std::vector<std::string>& heuristics,
-             nlohmann::ordered_json* rows) {
+void RunCase(const BenchOptions& o, const BenchCase& bc,
+             const std::vector<planner::HeuristicKind>& heuristics, nlohmann::ordered_json* rows) {
   const planner::MapFile mf = planner::LoadMapFile(o.maps_dir + "/" + bc.map + ".yaml");
   const bool three = mf.grid.dim() == 3;
   const planner::PlanningMap map = planner::BuildPlanningMap(mf.grid, 0.0, false);
@@ -159,8 +161,9 @@ void RunCase(const BenchOptions& o, const BenchCase& bc, const std::vector<std::
   rq.start_p = mf.start;
   rq.goal_p = mf.goal;
   if (three) rq.start_v = Eigen::Vector3d(1.0, 0.0, 0.0);
-  for (const std::string& heuristic : heuristics) {
-    for (const char* check : {"samples", "sweep"}) {
+  for (const planner::HeuristicKind heuristic : heuristics) {
+    for (const planner::CollisionCheck check :
+         {planner::CollisionCheck::kSamples, planner::CollisionCheck::kSweep}) {
       std::unique_ptr<planner::Planner> planner =
           planner::MakePlanner(CaseConfig(bc, three, heuristic, check));
       const TimedPlan t = PlanRepeatedly(planner.get(), rq, map, o.runs);
@@ -173,10 +176,10 @@ void RunCase(const BenchOptions& o, const BenchCase& bc, const std::vector<std::
 void RunBench(const BenchOptions& o) {
   if (o.runs < 1) throw sim::UserError("--runs: " + std::to_string(o.runs) + ": allowed >= 1");
   if (o.table) PrintTableHeader();
-  std::vector<std::string> heuristics = {"cheap"};
+  std::vector<planner::HeuristicKind> heuristics = {planner::HeuristicKind::kCheap};
   if (o.lqmt) {
-    heuristics.push_back("lqmt");
-    heuristics.push_back("lqmt_steps");
+    heuristics.push_back(planner::HeuristicKind::kLqmt);
+    heuristics.push_back(planner::HeuristicKind::kLqmtSteps);
   }
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const BenchCase& bc : kCases) RunCase(o, bc, heuristics, &rows);

@@ -40,7 +40,7 @@ void RegisterBenchSimCommand(CLI::App& bench) {
     };
     nlohmann::ordered_json out;
     out["world"] = config.world;
-    out["variant"] = config.planner.variant;
+    out["variant"] = config::NameOf(config.planner.variant);
     for (const Part& p : parts) {
       sim::ClosedLoop loop(config, p.parts);
       const sim::FlightSummary s = loop.Run();

@@ -68,7 +68,7 @@ void RunPlan(const PlanOptions& o) {
       ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
   nlohmann::ordered_json j;
   j["status"] = planner::ToString(result.status);
-  j["variant"] = pc.variant;
+  j["variant"] = config::NameOf(pc.variant);
   j["cost"] = result.cost;
   j["duration_s"] = result.trajectory.duration();
   j["expanded"] = result.expanded;

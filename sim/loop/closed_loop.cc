@@ -322,7 +322,7 @@ void ClosedLoop::RecordKnownFree(const Cycle& cycle, PlanRecord* rec, FlightSumm
       dir.norm() < 1e-9 ? 0.0
                         : planner::KnownFreeRange(s.p, dir.normalized(), planning_map_.raw,
                                                   known_free_, 0.5 * config_.map.window_size_m);
-  if (config_.planner.control != "jrk") s.a.setZero();  // see BrakeStart
+  if (config_.planner.control != planner::ControlOrder::kJrk) s.a.setZero();  // see BrakeStart
   rec->stop_known_free = planner::StopInKnownFree(s, config_.loop.planning_budget_s, a_brake_,
                                                   planning_map_.raw, known_free_);
   summary->known_free_ahead_min_m =
@@ -347,7 +347,7 @@ planner::PlanRequest ClosedLoop::Request(const Cycle& cycle, const Eigen::Vector
   req.stop_check_s = cycle.period;
   req.latency_s = config_.loop.planning_budget_s;
   req.a_brake = a_brake_;
-  req.brake_keeps_acceleration = config_.planner.control == "jrk";
+  req.brake_keeps_acceleration = config_.planner.control == planner::ControlOrder::kJrk;
   return req;
 }
 
@@ -420,10 +420,10 @@ void ClosedLoop::Decide(const planner::PlanResult& result, double wall_ms, const
     rec->status = "dropped_late";
   }
   // Every variant's plan is checked here as well, by the loop's own samples.
-  if (usable && !planner::TrajectoryStopsInKnownFree(result.trajectory, 0.0, cycle.period,
-                                                     config_.loop.planning_budget_s, a_brake_,
-                                                     planning_map_.raw, KnownFreeFor(*rec), nullptr,
-                                                     config_.planner.control == "jrk")) {
+  if (usable && !planner::TrajectoryStopsInKnownFree(
+                    result.trajectory, 0.0, cycle.period, config_.loop.planning_budget_s, a_brake_,
+                    planning_map_.raw, KnownFreeFor(*rec), nullptr,
+                    config_.planner.control == planner::ControlOrder::kJrk)) {
     usable = false;
     rec->status = "outruns_known_free";
     summary->outruns++;
@@ -457,7 +457,8 @@ bool ClosedLoop::KeepIsSafe(const Cycle& cycle) const {
   if (InKnownFree(cycle.latest->traj, tau)) return true;
   return planner::TrajectoryStopsInKnownFree(
       cycle.latest->traj, tau, tau + cycle.period, config_.loop.planning_budget_s, a_brake_,
-      planning_map_.raw, known_free_, nullptr, config_.planner.control == "jrk");
+      planning_map_.raw, known_free_, nullptr,
+      config_.planner.control == planner::ControlOrder::kJrk);
 }
 
 // Queues `plan` from t_s; plans end at rest (PlanRequest::goal_at_rest), at the goal when it was
@@ -479,7 +480,7 @@ void ClosedLoop::ScheduleReplacement(const planner::Trajectory& plan, const Cycl
 // acceleration); with zero acceleration otherwise (planner::PlanRequest::brake_keeps_acceleration).
 planner::TrajectorySample ClosedLoop::BrakeStart(const planner::TrajectorySample& s) const {
   planner::TrajectorySample b = s;
-  if (config_.planner.control != "jrk") b.a.setZero();
+  if (config_.planner.control != planner::ControlOrder::kJrk) b.a.setZero();
   return b;
 }
 

@@ -66,7 +66,7 @@ RenderOverlay FlightVideo::Overlay(const ClosedLoop& loop) const {
       }
     }
   }
-  if (loop.config().planner.variant == "search_collision_cost") {
+  if (loop.config().planner.variant == planner::PlannerVariant::kSearchCollisionCost) {
     o.tunnel_centres = o.planned_path;
     o.tunnel_radius = loop.config().planner.collision_cost.tunnel_radius;
   }
@@ -74,7 +74,7 @@ RenderOverlay FlightVideo::Overlay(const ClosedLoop& loop) const {
   o.planner_status = loop.planner_status();
   char text[160];
   std::snprintf(text, sizeof(text), "variant %s\ntracking error %.3f m (bound %.3f m)",
-                loop.config().planner.variant.c_str(),
+                config::NameOf(loop.config().planner.variant),
                 (loop.simulator().TrueState().p_W - loop.reference().p_W).norm(),
                 loop.funnel_bound().norm());
   o.text = text;

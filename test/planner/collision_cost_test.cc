@@ -10,10 +10,10 @@
 namespace quadloop::planner {
 namespace {
 
-PlannerConfig Config(const std::string& variant) {
+PlannerConfig Config(PlannerVariant variant) {
   PlannerConfig c;
   c.variant = variant;
-  c.control = "acc";
+  c.control = ControlOrder::kAcc;
   c.u_max = 1.0;
   c.dt = 0.5;
   c.v_max = 1.5;
@@ -21,7 +21,7 @@ PlannerConfig Config(const std::string& variant) {
   c.rho = 10.0;
   c.goal_tolerance = 0.3;
   c.robot_radius = 0.0;
-  c.heuristic = "lqmt";
+  c.heuristic = HeuristicKind::kLqmt;
   c.max_time_ms = 60000;
   c.max_expansions = 5000000;
   c.collision_cost.f_max = 1.0;
@@ -48,15 +48,15 @@ TEST(CollisionCostTest, PassesAGapThatInflationByDthrWouldClose) {
   PlanRequest rq;
   rq.start_p = Eigen::Vector3d(1.0, 1.0, 0.0);
   rq.goal_p = Eigen::Vector3d(7.0, 5.0, 0.0);
-  const PlannerConfig cc = Config("search_collision_cost");
+  const PlannerConfig cc = Config(PlannerVariant::kSearchCollisionCost);
   // Inflating every obstacle by d_thr closes the gap: no plan at all.
   {
     const PlanningMap blocked = BuildPlanningMap(grid, cc.collision_cost.d_thr, false);
-    auto p = MakePlanner(Config("search"));
+    auto p = MakePlanner(Config(PlannerVariant::kSearch));
     EXPECT_FALSE(p->Plan(rq, blocked));
   }
   const PlanningMap map = BuildPlanningMap(grid, 0.0, false);
-  auto nominal_planner = MakePlanner(Config("search"));
+  auto nominal_planner = MakePlanner(Config(PlannerVariant::kSearch));
   auto cc_planner = MakePlanner(cc);
   const PlanResult nominal = nominal_planner->Plan(rq, map);
   const PlanResult safe = cc_planner->Plan(rq, map);
@@ -93,9 +93,9 @@ TEST(CollisionCostTest, KeepsAwayFromAnObstacleNearTheStraightLine) {
   PlanRequest rq;
   rq.start_p = Eigen::Vector3d(0.8, 2.5, 0.0);
   rq.goal_p = Eigen::Vector3d(7.2, 2.5, 0.0);
-  const PlanResult nominal = MakePlanner(Config("search"))->Plan(rq, map);
-  const PlanResult safe = MakePlanner(Config("search_collision_cost"))->Plan(rq, map);
-  PlannerConfig global = Config("search_collision_cost");
+  const PlanResult nominal = MakePlanner(Config(PlannerVariant::kSearch))->Plan(rq, map);
+  const PlanResult safe = MakePlanner(Config(PlannerVariant::kSearchCollisionCost))->Plan(rq, map);
+  PlannerConfig global = Config(PlannerVariant::kSearchCollisionCost);
   global.collision_cost.tunnel_radius = 1e9;
   const PlanResult safe_global = MakePlanner(global)->Plan(rq, map);
   ASSERT_TRUE(nominal);

@@ -14,7 +14,7 @@ namespace {
 
 PlannerConfig BaseConfig(double v_max, double a_max) {
   PlannerConfig c;
-  c.variant = "path_based";
+  c.variant = PlannerVariant::kPathBased;
   c.v_max = v_max;
   c.a_max = a_max;
   c.robot_radius = 0.25;
@@ -41,7 +41,7 @@ void ExpectValidPlan(const PlanResult& r, const PlanRequest& q, const PlanningMa
   // Free on the inflated map: every sampled cell centre is more than r from raw obstacles.
   EXPECT_GT(r.min_clearance_m, c.robot_radius);
   EXPECT_DOUBLE_EQ(r.min_clearance_m, check.min_clearance_m);
-  const int order = c.control == "jrk" ? 3 : 2;
+  const int order = c.control == ControlOrder::kJrk ? 3 : 2;
   EXPECT_NEAR(r.cost, IntegralSquaredDerivative(t, order) + c.rho * t.duration(), 1e-9 * r.cost);
   EXPECT_GE(r.collision_cost, 0.0);
   EXPECT_GT(r.expanded, 0);
@@ -53,7 +53,7 @@ void ExpectValidPlan(const PlanResult& r, const PlanRequest& q, const PlanningMa
 
 TEST(PathBasedPlannerTest, BenchmarkCorridorMap) {
   const MapFile f = LoadMapFile(std::string(QUADLOOP_MAPS_DIR) + "/corridor.yaml");
-  for (const char* order : {"min_snap", "min_jerk"}) {
+  for (const SmoothingOrder order : {SmoothingOrder::kMinSnap, SmoothingOrder::kMinJerk}) {
     PlannerConfig c = BaseConfig(1.0, 1.0);
     c.path_based.order = order;
     const PlanningMap map = BuildPlanningMap(f.grid, c.robot_radius, false);
@@ -66,15 +66,15 @@ TEST(PathBasedPlannerTest, BenchmarkCorridorMap) {
     // Slower than the straight-line lower bound at v_max.
     EXPECT_GT(r.trajectory.duration(), (f.goal - f.start).norm() / c.v_max);
     std::printf("corridor %s: T %.2f s, cost %.1f, expanded %lld, %.1f ms, clearance %.2f m\n",
-                order, r.trajectory.duration(), r.cost, static_cast<long long>(r.expanded),
-                r.planning_ms, r.min_clearance_m);
+                config::NameOf(order), r.trajectory.duration(), r.cost,
+                static_cast<long long>(r.expanded), r.planning_ms, r.min_clearance_m);
   }
 }
 
 TEST(PathBasedPlannerTest, BenchmarkSkirMapFromMovingStart) {
   const MapFile f = LoadMapFile(std::string(QUADLOOP_MAPS_DIR) + "/skir.yaml");
   PlannerConfig c = BaseConfig(2.0, 1.0);
-  c.control = "jrk";
+  c.control = ControlOrder::kJrk;
   c.path_based.connectivity = 26;
   const PlanningMap map = BuildPlanningMap(f.grid, c.robot_radius, false);
   PlanRequest q;
@@ -164,7 +164,7 @@ TEST(PathBasedPlannerTest, StatusesForInvalidQueries) {
   no_time.max_time_ms = 1e-9;
   EXPECT_EQ(MakePathBasedPlanner(no_time)->Plan(q, map).status, PlanStatus::kBudgetExhausted);
   PlannerConfig bad = c;
-  bad.path_based.order = "min_crackle";
+  bad.path_based.order = static_cast<SmoothingOrder>(42);  // outside the table
   EXPECT_THROW(MakePathBasedPlanner(bad), std::invalid_argument);
 }
 

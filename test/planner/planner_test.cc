@@ -13,7 +13,7 @@
 namespace quadloop::planner {
 namespace {
 
-PlannerConfig SmallConfig(const std::string& control) {
+PlannerConfig SmallConfig(ControlOrder control) {
   PlannerConfig c;
   c.control = control;
   c.u_max = 1.0;
@@ -67,7 +67,7 @@ TEST(PlannerTest, InvalidStartAndGoal) {
   OccupancyGrid g(2, Eigen::Vector3d::Zero(), Eigen::Vector3i(40, 40, 1), 0.1);
   g.Set({20, 20, 0}, kOccupied);
   const PlanningMap map = BuildPlanningMap(g, 0.1, false);
-  auto planner = MakePlanner(SmallConfig("acc"));
+  auto planner = MakePlanner(SmallConfig(ControlOrder::kAcc));
   PlanRequest rq;
   rq.start_p = Eigen::Vector3d(0.5, 0.5, 0);
   rq.goal_p = Eigen::Vector3d(3.5, 3.5, 0);
@@ -90,7 +90,7 @@ TEST(PlannerTest, InvalidStartAndGoal) {
   EXPECT_EQ(r.status, PlanStatus::kInvalidGoal);
   EXPECT_FALSE(r);
   // jrk control also rejects a start acceleration above a_max.
-  auto jrk = MakePlanner(SmallConfig("jrk"));
+  auto jrk = MakePlanner(SmallConfig(ControlOrder::kJrk));
   bad = rq;
   bad.start_a = Eigen::Vector3d(0, -2.0, 0);
   EXPECT_EQ(jrk->Plan(bad, map).status, PlanStatus::kInvalidStart);
@@ -99,7 +99,7 @@ TEST(PlannerTest, InvalidStartAndGoal) {
 TEST(PlannerTest, BudgetExhaustedStatus) {
   const OccupancyGrid g(2, Eigen::Vector3d::Zero(), Eigen::Vector3i(200, 200, 1), 0.1);
   const PlanningMap map = BuildPlanningMap(g, 0.0, false);
-  PlannerConfig c = SmallConfig("jrk");
+  PlannerConfig c = SmallConfig(ControlOrder::kJrk);
   c.max_expansions = 20;
   PlanRequest rq;
   rq.start_p = Eigen::Vector3d(1, 1, 0);
@@ -112,13 +112,13 @@ TEST(PlannerTest, BudgetExhaustedStatus) {
 TEST(PlannerTest, TrajectoriesAreCollisionFreeAndWithinLimits) {
   int successes = 0, runs = 0;
   for (int dim : {2, 3}) {
-    for (const std::string control : {"acc", "jrk"}) {
+    for (const ControlOrder control : {ControlOrder::kAcc, ControlOrder::kJrk}) {
       for (std::uint64_t seed = 1; seed <= 6; ++seed) {
         const OccupancyGrid g = RandomMap(seed, dim);
         const PlanningMap map = BuildPlanningMap(g, 0.1, false);
         PlannerConfig c = SmallConfig(control);
         c.max_time_ms = 2000;  // unreachable goals end as budget_exhausted
-        if (seed % 2 == 0) c.heuristic = "cheap";
+        if (seed % 2 == 0) c.heuristic = HeuristicKind::kCheap;
         if (seed == 3 && dim == 2) c.samples = 2;
         auto planner = MakePlanner(c);
         PlanRequest rq;
@@ -131,8 +131,10 @@ TEST(PlannerTest, TrajectoriesAreCollisionFreeAndWithinLimits) {
         if (!r) continue;
         ++successes;
         const TrajectoryCheck chk = CheckTrajectoryDetailed(r.trajectory, map, c.v_max, c.a_max);
-        EXPECT_TRUE(chk.collision_free) << "dim " << dim << " " << control << " seed " << seed;
-        EXPECT_TRUE(chk.within_limits) << "dim " << dim << " " << control << " seed " << seed;
+        EXPECT_TRUE(chk.collision_free)
+            << "dim " << dim << " " << config::NameOf(control) << " seed " << seed;
+        EXPECT_TRUE(chk.within_limits)
+            << "dim " << dim << " " << config::NameOf(control) << " seed " << seed;
         // Dense sampling (1 ms) and the closed-form extrema of each segment.
         for (double t = 0.0; t <= r.trajectory.duration(); t += 0.001) {
           const TrajectorySample s = r.trajectory.Sample(t);
@@ -142,7 +144,7 @@ TEST(PlannerTest, TrajectoriesAreCollisionFreeAndWithinLimits) {
         }
         for (const PolySegment& seg : r.trajectory.segments()) {
           Primitive pr;
-          pr.order = control == "jrk" ? ControlOrder::kJrk : ControlOrder::kAcc;
+          pr.order = control;
           pr.dt = seg.duration;
           pr.start.p = seg.coeffs.col(0);
           pr.start.v = seg.coeffs.col(1);
@@ -175,7 +177,7 @@ TEST(PlannerTest, Deterministic) {
   PlanRequest rq;
   rq.start_p = Eigen::Vector3d(0.35, 0.35, 0);
   rq.goal_p = Eigen::Vector3d(5.6, 5.5, 0);
-  PlannerConfig c = SmallConfig("jrk");
+  PlannerConfig c = SmallConfig(ControlOrder::kJrk);
   auto p1 = MakePlanner(c);
   auto p2 = MakePlanner(c);
   const PlanResult a = p1->Plan(rq, map), b = p1->Plan(rq, map), d = p2->Plan(rq, map);
@@ -192,7 +194,7 @@ TEST(PlannerTest, Deterministic) {
 
 TEST(PlannerTest, StartInsideGoalBoxAndSmoothing) {
   const PlanningMap map = BuildPlanningMap(RandomMap(4, 2), 0.1, false);
-  auto planner = MakePlanner(SmallConfig("acc"));
+  auto planner = MakePlanner(SmallConfig(ControlOrder::kAcc));
   PlanRequest rq;
   rq.start_p = Eigen::Vector3d(0.35, 0.35, 0.0);
   rq.goal_p = Eigen::Vector3d(0.4, 0.3, 0.0);
@@ -201,8 +203,8 @@ TEST(PlannerTest, StartInsideGoalBoxAndSmoothing) {
   EXPECT_EQ(r.cost, 0.0);
   EXPECT_EQ(r.trajectory.duration(), 0.0);
 
-  PlannerConfig c = SmallConfig("acc");
-  c.smoothing = "min_jerk";
+  PlannerConfig c = SmallConfig(ControlOrder::kAcc);
+  c.smoothing = SearchSmoothing::kMinJerk;
   rq.goal_p = Eigen::Vector3d(5.6, 5.5, 0);
   const PlanResult s = MakePlanner(c)->Plan(rq, map);
   ASSERT_TRUE(s);
@@ -220,7 +222,7 @@ TEST(PlannerTest, ConfigValidation) {
     EXPECT_STREQ(e.what(), "u_max: -1: allowed > 0");
   }
   c = PlannerConfig{};
-  c.variant = "rrt";
+  c.variant = static_cast<PlannerVariant>(42);  // outside the table
   EXPECT_THROW(MakePlanner(c), std::invalid_argument);
   c = PlannerConfig{};
   c.collision_cost.d_thr = 0;
@@ -234,10 +236,10 @@ TEST(PlannerTest, ConfigValidation) {
   c.epsilon = 0.5;
   EXPECT_THROW(c.Validate(), std::invalid_argument);
   c = PlannerConfig{};
-  c.heuristic = "euclid";
+  c.heuristic = static_cast<HeuristicKind>(42);
   EXPECT_THROW(c.Validate(), std::invalid_argument);
   c = PlannerConfig{};
-  c.variant = "search_collision_cost";
+  c.variant = PlannerVariant::kSearchCollisionCost;
   EXPECT_NE(MakePlanner(c), nullptr);
 }
 
@@ -246,7 +248,7 @@ TEST(PlannerTest, WeightedAStarIsBoundedSuboptimal) {
   PlanRequest rq;
   rq.start_p = Eigen::Vector3d(0.35, 0.35, 0);
   rq.goal_p = Eigen::Vector3d(5.6, 5.5, 0);
-  PlannerConfig c = SmallConfig("acc");
+  PlannerConfig c = SmallConfig(ControlOrder::kAcc);
   const PlanResult opt = MakePlanner(c)->Plan(rq, map);
   c.epsilon = 2.0;
   const PlanResult w = MakePlanner(c)->Plan(rq, map);
@@ -265,8 +267,9 @@ TEST(PlannerTest, GoalAtRestEndsAtExactRest) {
   for (int y = 15; y <= 45; ++y) g.Set({36, y, 0}, kOccupied);  // x in [3.6, 3.7)
   const PlanningMap map = BuildPlanningMap(g, 0.1, false);
   int runs = 0;
-  for (const std::string variant : {"search", "search_collision_cost"}) {
-    for (const std::string control : {"acc", "jrk"}) {
+  for (const PlannerVariant variant :
+       {PlannerVariant::kSearch, PlannerVariant::kSearchCollisionCost}) {
+    for (const ControlOrder control : {ControlOrder::kAcc, ControlOrder::kJrk}) {
       PlannerConfig c = SmallConfig(control);
       c.variant = variant;
       auto planner = MakePlanner(c);
@@ -274,7 +277,7 @@ TEST(PlannerTest, GoalAtRestEndsAtExactRest) {
       rq.start_p = Eigen::Vector3d(0.3, 3.0, 0.0);
       rq.start_v = Eigen::Vector3d(0.7, 0.0, 0.0);
       rq.goal_p = Eigen::Vector3d(3.0, 3.05, 0.0);
-      const std::string what = variant + " " + control;
+      const std::string what = config::ToString(variant) + " " + config::ToString(control);
       const PlanResult any = planner->Plan(rq, map);
       ASSERT_TRUE(any) << what;
       const TrajectorySample any_end = any.trajectory.Sample(any.trajectory.duration());
@@ -299,9 +302,9 @@ TEST(PlannerTest, GoalAtRestEndsAtExactRest) {
       EXPECT_EQ(t.segments().back().coeffs.cols(), 6);
       const double t_box = t.duration() - t.segments().back().duration;
       const TrajectorySample entry = t.Sample(t_box - 1e-12);
-      const double v_tol = control == "acc" ? 0.25 : 0.125;
+      const double v_tol = control == ControlOrder::kAcc ? 0.25 : 0.125;
       EXPECT_LE(entry.v.cwiseAbs().maxCoeff(), v_tol + 1e-6) << what;
-      if (control == "jrk") {
+      if (control == ControlOrder::kJrk) {
         EXPECT_LE(entry.a.cwiseAbs().maxCoeff(), 0.25 + 1e-6) << what;
       }
       for (int i = 0; i < 2; ++i) {

@@ -297,7 +297,7 @@ struct Pitched {
     rq.latency_s = kLatency;
     rq.a_brake = kABrake;
   }
-  static PlannerConfig Config(const std::string& variant, const std::string& control, double u_max,
+  static PlannerConfig Config(PlannerVariant variant, ControlOrder control, double u_max,
                               double dt) {
     PlannerConfig c;
     c.variant = variant;
@@ -360,14 +360,15 @@ int SamplesOverBound(const Trajectory& t, const Pitched& w, bool checked) {
 TEST(SafeStopTest, PitchedVehicleSearchPlansStopInKnownFree) {
   Pitched w;
   struct Run {
-    std::string variant, control;
+    PlannerVariant variant;
+    ControlOrder control;
     double u_max, dt;
   };
   // jrk: 12 m/s^3 for 0.25 s reaches a = -a_max in time (a jerk of 6 over 0.5 s does not).
-  for (const Run& run :
-       {Run{"search", "acc", 2.0, 0.5}, Run{"search_collision_cost", "acc", 2.0, 0.5},
-        Run{"search", "jrk", 12.0, 0.25}}) {
-    const std::string what = run.variant + " " + run.control;
+  for (const Run& run : {Run{PlannerVariant::kSearch, ControlOrder::kAcc, 2.0, 0.5},
+                         Run{PlannerVariant::kSearchCollisionCost, ControlOrder::kAcc, 2.0, 0.5},
+                         Run{PlannerVariant::kSearch, ControlOrder::kJrk, 12.0, 0.25}}) {
+    const std::string what = config::ToString(run.variant) + " " + config::ToString(run.control);
     const PlannerConfig c = Pitched::Config(run.variant, run.control, run.u_max, run.dt);
     auto planner = MakePlanner(c);
     PlanRequest off = w.rq;
@@ -404,11 +405,14 @@ TEST(SafeStopTest, PitchedVehicleFailuresAreOutrunsKnownFree) {
   on.stop_check_s = Pitched::kCheckS;
   // jrk at 6 m/s^3 cannot brake hard enough within 0.5 s (a = -1.5 m/s^2 at t = 0.25 s, not
   // enough there).
-  const PlanResult jrk = MakePlanner(Pitched::Config("search", "jrk", 6.0, 0.5))->Plan(on, w.map);
+  const PlanResult jrk =
+      MakePlanner(Pitched::Config(PlannerVariant::kSearch, ControlOrder::kJrk, 6.0, 0.5))
+          ->Plan(on, w.map);
   EXPECT_EQ(jrk.status, PlanStatus::kOutrunsKnownFree);
   EXPECT_STREQ(ToString(jrk.status), "outruns_known_free");
   // path_based: a post-check; it fails exactly when its unchecked plan fails the check.
-  auto path = MakePlanner(Pitched::Config("path_based", "acc", 2.0, 0.5));
+  auto path =
+      MakePlanner(Pitched::Config(PlannerVariant::kPathBased, ControlOrder::kAcc, 2.0, 0.5));
   const PlanResult plain = path->Plan(w.rq, w.map);
   ASSERT_EQ(plain.status, PlanStatus::kSuccess);
   const bool stops =

@@ -130,8 +130,8 @@ TEST(SmoothingTest, RejectsBadInput) {
       std::invalid_argument);
   EXPECT_THROW(SmoothThroughWaypoints({{0, 0, 0}, {1, 0, 0}}, {0.0}, s, SmoothingOrder::kMinSnap),
                std::invalid_argument);
-  EXPECT_THROW(SmoothingOrderFromString("min_crackle"), std::invalid_argument);
-  EXPECT_EQ(SmoothingOrderFromString("min_snap"), SmoothingOrder::kMinSnap);
+  EXPECT_THROW(config::ParseChoice<SmoothingOrder>("order", "min_crackle"), std::invalid_argument);
+  EXPECT_EQ(config::ParseChoice<SmoothingOrder>("order", "min_snap"), SmoothingOrder::kMinSnap);
 }
 
 TEST(SmoothingTest, TrapezoidalTime) {

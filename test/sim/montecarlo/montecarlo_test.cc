@@ -99,7 +99,7 @@ TEST(Sweep, ShippedSweepsLoadAndResolve) {
   EXPECT_EQ(corridor.levels.size(), 4u);
   const std::vector<SweepCell> cells = ResolveCells(corridor, {});
   ASSERT_EQ(cells.size(), 12u);
-  EXPECT_EQ(cells[1 * 4 + 0].config.planner.variant, "search_collision_cost");
+  EXPECT_EQ(cells[1 * 4 + 0].config.planner.variant, planner::PlannerVariant::kSearchCollisionCost);
   EXPECT_EQ(cells[2 * 4 + 3].config.wind.preset, WindPreset::kSevere);
   EXPECT_EQ(cells[0].config.wind.model, WindModelKind::kNone);
   const SweepConfig ci = LoadSweep(root + "/config/montecarlo_ci.yaml", {"trials=3"});
@@ -269,7 +269,7 @@ TEST_F(Batch, ATrialReFliesFromItsCellRecordAndSeed) {
   ASSERT_TRUE(fs::is_regular_file(record)) << record;
   const ScenarioConfig from_file = LoadScenario(record);
   EXPECT_NE(from_file.seed, id.seed);
-  EXPECT_EQ(from_file.planner.variant, "search_collision_cost");
+  EXPECT_EQ(from_file.planner.variant, planner::PlannerVariant::kSearchCollisionCost);
   EXPECT_EQ(from_file.mission.start, Eigen::Vector3d(1, 0, 1.5));  // the corridor's, resolved
 
   SweepCell from_record = cell;
