@@ -57,6 +57,29 @@ std::unique_ptr<controller::Controller> MakeController(const controller::Control
 
 }  // namespace
 
+const char* ToString(PlanAction action) {
+  switch (action) {
+    case PlanAction::kReplace:
+      return "replace";
+    case PlanAction::kEscape:
+      return "escape";
+    case PlanAction::kKeep:
+      return "keep";
+    case PlanAction::kBrake:
+      return "brake";
+    case PlanAction::kStop:
+      return "stop";
+    case PlanAction::kStopInUnknown:
+      return "stop_in_unknown";
+    case PlanAction::kBrakeUnchecked:
+      return "brake_unchecked";
+    case PlanAction::kHold:
+      return "hold";
+  }
+  QUADLOOP_CHECK(false, "ToString(PlanAction): not a PlanAction");
+  return "";
+}
+
 ScenarioConfig ResolveScenario(const ScenarioConfig& config) {
   ScenarioConfig resolved = config;
   const Simulator sim(config);
@@ -270,7 +293,7 @@ void ClosedLoop::Replan(FlightSummary* summary, const PlanFn& on_plan) {
   // Already on a trajectory that comes to rest at the goal and is still safe to keep.
   if (cycle.latest->ends_at_goal && KeepIsSafe(cycle)) {
     rec.status = "at_goal";
-    rec.action = "hold";
+    rec.action = PlanAction::kHold;
     rec.target = goal_;
   } else {
     double wall_ms = 0.0;
@@ -389,6 +412,7 @@ void ClosedLoop::EscapeInflation(const Cycle& cycle, planner::PlanResult* result
   *result = std::move(escape);
   rec->target = exit;
   rec->status = "escape";
+  rec->escape = true;
   summary->escapes++;
 }
 
@@ -430,13 +454,13 @@ void ClosedLoop::Decide(const planner::PlanResult& result, double wall_ms, const
   }
   if (usable) {
     ScheduleReplacement(result.trajectory, cycle, rec->target);
-    rec->action = rec->status == "escape" ? "escape" : "replace";
+    rec->action = rec->escape ? PlanAction::kEscape : PlanAction::kReplace;
     return;
   }
   summary->plan_failures++;
   if (KeepIsSafe(cycle)) {
     summary->keeps++;
-    rec->action = "keep";
+    rec->action = PlanAction::kKeep;
   } else {
     ScheduleStop(cycle, rec, summary);
   }
@@ -444,7 +468,7 @@ void ClosedLoop::Decide(const planner::PlanResult& result, double wall_ms, const
 
 // The mask an accepted plan was planned against (an escape plan: the hull-inflated map's).
 const std::vector<std::uint8_t>& ClosedLoop::KnownFreeFor(const PlanRecord& rec) const {
-  return rec.status == "escape" ? escape_known_free_ : known_free_;
+  return rec.escape ? escape_known_free_ : known_free_;
 }
 
 // Keeping the trajectory flown at t_s is safe while it is free in the latest map and either its own
@@ -498,7 +522,7 @@ void ClosedLoop::ScheduleStop(const Cycle& cycle, PlanRecord* rec, FlightSummary
   const bool at_rest = cycle.start.v.norm() < 1e-3 && cycle.start.a.norm() < 1e-3;
   if (at_rest || InKnownFree(stop.traj, 0.0)) {
     summary->brakes++;
-    rec->action = "brake";
+    rec->action = PlanAction::kBrake;
   } else {
     const planner::PlanRequest from = Request(cycle, cycle.start_ref.p_W, &known_free_);
     planner::PlanResult planned =
@@ -517,11 +541,11 @@ void ClosedLoop::ScheduleStop(const Cycle& cycle, PlanRecord* rec, FlightSummary
       stop.traj.yaw = cycle.latest->traj.yaw;
       summary->stops++;
       summary->stops_in_unknown += in_unknown ? 1 : 0;
-      rec->action = in_unknown ? "stop_in_unknown" : "stop";
+      rec->action = in_unknown ? PlanAction::kStopInUnknown : PlanAction::kStop;
     } else {
       summary->brakes++;
       summary->unchecked_brakes++;
-      rec->action = "brake_unchecked";
+      rec->action = PlanAction::kBrakeUnchecked;
     }
   }
   queue_.push_back(std::move(stop));

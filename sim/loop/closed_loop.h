@@ -47,6 +47,20 @@ class Lidar;
 struct LidarScan;
 class WorldGeometry;
 
+/// What a re-planning cycle did with the trajectory flown (plans.csv's `action`).
+enum class PlanAction {
+  kReplace,         // a new plan takes over
+  kEscape,          // a plan out of the inflation (PlanRecord::escape) takes over
+  kKeep,            // no usable plan; the current trajectory is still safe to keep
+  kBrake,           // no usable plan; the straight brake, inside the known free space
+  kStop,            // ... a planned stop manoeuvre on known-free cells
+  kStopInUnknown,   // ... a planned stop through unknown cells (none on known-free cells)
+  kBrakeUnchecked,  // ... the straight brake, no stop found
+  kHold,            // already on a safe trajectory to rest at the goal: nothing planned
+};
+/// "replace", "escape", "keep", "brake", "stop", "stop_in_unknown", "brake_unchecked", "hold".
+const char* ToString(PlanAction action);
+
 /// One re-planning cycle, a row of plans.csv.
 struct PlanRecord {
   double time = 0.0;         // s, cycle start t_c
@@ -56,9 +70,8 @@ struct PlanRecord {
   double cost = 0.0;
   double collision_cost = 0.0;
   double min_clearance_m = 0.0;  // of the plan, on the planner's map
-  // "replace" | "escape" | "keep" | "brake" | "stop" | "stop_in_unknown" | "brake_unchecked" |
-  // "hold"
-  std::string action;
+  PlanAction action = PlanAction::kKeep;
+  bool escape = false;  // the plan is an escape from the inflation (EscapeInflation)
   Eigen::Vector3d target{Eigen::Vector3d::Zero()};  // goal given to the planner
   double known_free_ahead_m = 0.0;  // known-free range from the start state along its velocity
   bool stop_known_free = false;     // a brake from the start state stays in known-free space
