@@ -183,6 +183,11 @@ DrydenParameters DrydenLowAltitude(const WindConfig& config, double altitude_m) 
   return out;
 }
 
+Eigen::Vector3d MeanWind_W(const WindConfig& config, double /*altitude_m*/) {
+  if (!ComponentsOf(config.model).mean) return Eigen::Vector3d::Zero();
+  return config.mean;
+}
+
 Eigen::Vector3d TurbulenceSigma(const WindConfig& config, double altitude_m) {
   if (!ComponentsOf(config.model).turbulence) return Eigen::Vector3d::Zero();
   return DrydenLowAltitude(config, altitude_m).sigma_mps;

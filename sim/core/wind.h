@@ -69,6 +69,11 @@ struct DrydenParameters {
 /// Independent of config.model.
 DrydenParameters DrydenLowAltitude(const WindConfig& config, double altitude_m);
 
+/// Mean air velocity (world, m/s) the model produces at `altitude_m` (replaced by
+/// config.altitude_m when that is > 0): zero for model none. (Being extended to the W20 log
+/// profile: see the wind presets.)
+Eigen::Vector3d MeanWind_W(const WindConfig& config, double altitude_m);
+
 /// Nominal turbulence sigmas [su, sv, sw] (m/s) the model produces at `altitude_m`: zero unless
 /// model == WindModelKind::kDryden. The sigmas grow as the altitude drops, so an altitude
 /// below 3.048 m (or 0) gives the worst case over the whole low-altitude range.
