@@ -36,19 +36,39 @@ wind:                          # air velocity = mean + gusts + turbulence, plus 
   model: none                  # none | constant | gusts | dryden; components used: none: no wind;
                                # constant: mean; gusts: mean + gusts; dryden: mean + gusts + Dryden
                                # turbulence. The force disturbance applies whatever the model
-  mean: [0.0, 0.0, 0.0]        # m/s; steady air velocity, world
+  mean: [0.0, 0.0, 0.0]        # m/s; steady air velocity, world. Turbulence models (dryden,
+                               # dryden_field) with mean_profile and this all zero: the W20 log
+                               # profile instead
+  mean_profile: true           # turbulence models with `mean` all zero: the mean is W20 ln(h / z0)
+                               # / ln(20 ft / z0) at the altitude h, toward direction_deg
+                               # (MIL-F-8785C wind shear); false: the mean is `mean` as given, zero
+                               # included
+  direction_deg: 0.0           # deg, [-360, 360]; direction the profile's mean wind blows toward,
+                               # counter-clockwise from world +x (90: toward +y)
+  roughness_length_m: 0.04572  # m, (0, 0.9144); surface roughness z0 of the log profile; default
+                               # 0.15 ft, MIL-F-8785C's value for Category C (terminal, near-ground)
+                               # flight phases (2 ft for the others)
   gusts: []                    # discrete 1-cosine gusts (models gusts and dryden)
   #   start_s: 0.0             # s, >= 0; window start
   #   duration_s: 1.0          # s, > 0; window length
   #   amplitude: [0.0, 0.0, 0.0]  # m/s; peak air velocity (at mid-window), world
-  preset: light                # light | moderate | severe; Dryden intensity: W20 = 15 | 30 | 45 kt
-                               # (wind speed 20 ft above ground)
-  w20_mps: 0.0                 # m/s, >= 0 (0: use the preset); overrides the preset's W20 when > 0
+  preset: light_breeze         # light_air | light_breeze | gentle_breeze | moderate_breeze |
+                               # fresh_breeze | mil_light_15kt | mil_moderate_30kt |
+                               # mil_severe_45kt; the wind by its W20 (speed 20 ft above ground),
+                               # m/s: light_air 1.5, light_breeze 3, gentle_breeze 5,
+                               # moderate_breeze 7, fresh_breeze 9.5 (Beaufort bands);
+                               # mil_light_15kt 7.72, mil_moderate_30kt 15.43, mil_severe_45kt 23.15
+                               # (MIL-F-8785C turbulence intensities). Sets the turbulence sigmas
+                               # and the profile mean
+  w20_mps: 0.0                 # m/s, >= 0 (0: use the preset); overrides the preset's W20 (sigmas
+                               # and profile mean) when > 0
   sigma_override: [0.0, 0.0, 0.0]  # m/s, each >= 0 (all 0: use the formula); turbulence sigmas [su,
                                    # sv, sw]; all zero: the low-altitude formula; otherwise used as
                                    # given (a zero component switches that axis off)
-  altitude_m: 0.0              # m, >= 0 (0: the vehicle's altitude); altitude for the scale lengths
-                               # and sigmas (0: p_W.z at each sample); clamped to [3.048, 304.8] m
+  altitude_m: 0.0              # m, >= 0 (0: the vehicle's altitude); altitude for the scale
+                               # lengths, sigmas and profile mean (0: p_W.z at each sample); clamped
+                               # to [3.048, 304.8] m for the turbulence, [0.9144, 304.8] m for the
+                               # mean
   airspeed_min_mps: 2.0        # m/s, > 0; floor on the airspeed V of the spatial-to-temporal
                                # conversion of the Dryden filters
   force_constant_N: [0.0, 0.0, 0.0]  # N; constant direct force on the body CoM, world

@@ -10,4 +10,4 @@ variants:
   - {name: search, sets: [planner.variant=search]}
   - {name: search_collision_cost, sets: [planner.variant=search_collision_cost]}
 levels:
-  - {name: severe, sets: [wind.model=dryden, wind.preset=severe, "wind.mean=[0,2,0]"]}
+  - {name: severe, sets: [wind.model=dryden, wind.preset=mil_severe_45kt, "wind.mean=[0,2,0]"]}

@@ -27,6 +27,6 @@ levels:
   # Dryden turbulence presets (MIL-F-8785C, W20 = 15 / 30 / 45 kt) on a 2 m/s crosswind (+y,
   # across the corridor) in the windy levels.
   - {name: calm, sets: [wind.model=none]}
-  - {name: light, sets: [wind.model=dryden, wind.preset=light, "wind.mean=[0,2,0]"]}
-  - {name: moderate, sets: [wind.model=dryden, wind.preset=moderate, "wind.mean=[0,2,0]"]}
-  - {name: severe, sets: [wind.model=dryden, wind.preset=severe, "wind.mean=[0,2,0]"]}
+  - {name: light, sets: [wind.model=dryden, wind.preset=mil_light_15kt, "wind.mean=[0,2,0]"]}
+  - {name: moderate, sets: [wind.model=dryden, wind.preset=mil_moderate_30kt, "wind.mean=[0,2,0]"]}
+  - {name: severe, sets: [wind.model=dryden, wind.preset=mil_severe_45kt, "wind.mean=[0,2,0]"]}

@@ -18,4 +18,4 @@ variants:
   - {name: cc_rho50, sets: [planner.variant=search_collision_cost, planner.collision_cost.rho_c=50]}
   - {name: cc_rho100, sets: [planner.variant=search_collision_cost, planner.collision_cost.rho_c=100]}
 levels:
-  - {name: moderate, sets: [wind.model=dryden, wind.preset=moderate, "wind.mean=[0,2,0]"]}
+  - {name: moderate, sets: [wind.model=dryden, wind.preset=mil_moderate_30kt, "wind.mean=[0,2,0]"]}

@@ -7,6 +7,7 @@
 #include "sim/app/commands.h"
 #include "sim/app/common_options.h"
 #include "sim/core/simulator.h"
+#include "sim/loop/authority_report.h"
 #include "sim/scenario/config.h"
 
 namespace quadloop::app {
@@ -29,7 +30,35 @@ void RegisterCheckCommand(CLI::App& app) {
     const auto& s = simulator.mission_start();
     const auto& g = simulator.mission_goal();
     out["mission"] = {{"start", {s.x(), s.y(), s.z()}}, {"goal", {g.x(), g.y(), g.z()}}};
+    const sim::AuthorityReport r = sim::MakeAuthorityReport(config, v, s);
+    auto vec = [](const Eigen::Vector3d& x) { return std::vector<double>{x.x(), x.y(), x.z()}; };
+    out["wind"] = {{"altitude_m", r.altitude_m},
+                   {"w20_mps", r.w20_mps},
+                   {"mean_W_mps", vec(r.mean_W)},
+                   {"mean_speed_mps", r.mean_W.norm()},
+                   {"sigma_uvw_mps", vec(r.sigma_mps)},
+                   {"scale_length_uvw_m", vec(r.scale_length_m)},
+                   {"wind_air_speed_bound_mps", r.wind_air_speed_bound_mps},
+                   {"vehicle_speed_max_mps", r.vehicle_speed_max_mps},
+                   {"air_speed_bound_mps", r.air_speed_bound_mps},
+                   {"force_bound_N", r.force_bound_N},
+                   {"disturbance_accel_max_mps2", r.w_max_mps2}};
+    const auto& a = r.authority;
+    out["authority"] = {{"a_horizontal_max_mps2", a.a_horizontal_max_mps2},
+                        {"tilt_max_deg", a.tilt_max_rad * 180.0 / 3.14159265358979323846},
+                        {"tilt_hold_deg", a.tilt_hold_rad * 180.0 / 3.14159265358979323846},
+                        {"thrust_limited", a.thrust_limited},
+                        {"thrust_margin", a.thrust_margin},
+                        {"a_up_max_mps2", a.a_up_max_mps2},
+                        {"air_speed_max_mps", a.air_speed_max_mps},
+                        {"reference_accel_max_mps2", r.a_ref_max_mps2},
+                        {"horizontal_margin_mps2", r.horizontal_margin_mps2},
+                        {"inside_authority", r.inside_authority},
+                        {"warnings", r.warnings}};
     std::cout << out.dump(2) << std::endl;
+    for (const std::string& w : r.warnings) {
+      std::cerr << "quadloop check: warning: " << config.source << ": " << w << std::endl;
+    }
   });
 }
 

@@ -17,6 +17,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kLowAltitudeMinFt = 10.0;
 constexpr double kLowAltitudeMaxFt = 1000.0;
+// MIL-F-8785C states the wind-shear log profile for 3 ft <= h <= 1000 ft.
+constexpr double kProfileMinFt = 3.0;
 
 // The components of the air velocity a model adds up (a new WindModelKind belongs here).
 struct WindComponents {
@@ -87,7 +89,7 @@ class StandardWindModel final : public WindModel {
         use_mean_(ComponentsOf(config.model).mean),
         use_gusts_(ComponentsOf(config.model).gusts),
         use_turbulence_(ComponentsOf(config.model).turbulence),
-        axes_W_(TurbulenceAxes_W(config.mean)),
+        axes_W_(TurbulenceAxes_W(MeanWind_W(config, 20.0 * kFootToMeter))),
         turbulence_noise_(StreamSeed(seed, 0)),
         force_noise_(StreamSeed(seed, 1)) {
     using Form = DrydenShapingFilter::Form;
@@ -107,7 +109,7 @@ class StandardWindModel final : public WindModel {
                    "WindModel::Step needs a finite t and dt >= 0");
     WindSample out;
     Eigen::Vector3d deterministic_W = Eigen::Vector3d::Zero();
-    if (use_mean_) deterministic_W += config_.mean;
+    if (use_mean_) deterministic_W += MeanWind_W(config_, p_W.z());
     if (use_gusts_) deterministic_W += GustVelocity_W(config_.gusts, t_s);
 
     if (use_turbulence_) {
@@ -155,14 +157,50 @@ class StandardWindModel final : public WindModel {
 
 double PresetW20Mps(WindPreset preset) {
   switch (preset) {
-    case WindPreset::kLight:
+    case WindPreset::kLightAir:
+      return 1.5;
+    case WindPreset::kLightBreeze:
+      return 3.0;
+    case WindPreset::kGentleBreeze:
+      return 5.0;
+    case WindPreset::kModerateBreeze:
+      return 7.0;
+    case WindPreset::kFreshBreeze:
+      return 9.5;
+    case WindPreset::kMilLight:
       return 15.0 * kKnotToMps;
-    case WindPreset::kModerate:
+    case WindPreset::kMilModerate:
       return 30.0 * kKnotToMps;
-    case WindPreset::kSevere:
+    case WindPreset::kMilSevere:
       return 45.0 * kKnotToMps;
   }
   config::FailValue("preset", config::ToString(preset), config::ChoicesText<WindPreset>());
+}
+
+double W20Mps(const WindConfig& config) {
+  return config.w20_mps > 0.0 ? config.w20_mps : PresetW20Mps(config.preset);
+}
+
+double LogProfileFactor(double altitude_m, double roughness_length_m) {
+  const double h_ft = std::clamp(std::isfinite(altitude_m) ? altitude_m / kFootToMeter : 0.0,
+                                 kProfileMinFt, kLowAltitudeMaxFt);
+  const double z0_ft = roughness_length_m / kFootToMeter;
+  return std::log(h_ft / z0_ft) / std::log(20.0 / z0_ft);
+}
+
+namespace {
+bool MeanFromProfile(const WindConfig& config) {
+  return ComponentsOf(config.model).turbulence && config.mean_profile && config.mean.isZero(0.0);
+}
+}  // namespace
+
+Eigen::Vector3d MeanWind_W(const WindConfig& config, double altitude_m) {
+  if (!ComponentsOf(config.model).mean) return Eigen::Vector3d::Zero();
+  if (!MeanFromProfile(config)) return config.mean;
+  const double h = config.altitude_m > 0.0 ? config.altitude_m : altitude_m;
+  const double speed = W20Mps(config) * LogProfileFactor(h, config.roughness_length_m);
+  const double heading = config.direction_deg * kPi / 180.0;
+  return speed * Eigen::Vector3d(std::cos(heading), std::sin(heading), 0.0);
 }
 
 DrydenParameters DrydenLowAltitude(const WindConfig& config, double altitude_m) {
@@ -173,19 +211,13 @@ DrydenParameters DrydenLowAltitude(const WindConfig& config, double altitude_m) 
   const double l_uv = out.altitude_m / std::pow(k, 1.2);
   out.scale_length_m = Eigen::Vector3d(l_uv, l_uv, out.altitude_m);
   if (config.sigma_override.isZero(0.0)) {
-    const double w20 = config.w20_mps > 0.0 ? config.w20_mps : PresetW20Mps(config.preset);
-    const double sigma_w = 0.1 * w20;
+    const double sigma_w = 0.1 * W20Mps(config);
     const double sigma_uv = sigma_w / std::pow(k, 0.4);
     out.sigma_mps = Eigen::Vector3d(sigma_uv, sigma_uv, sigma_w);
   } else {
     out.sigma_mps = config.sigma_override;
   }
   return out;
-}
-
-Eigen::Vector3d MeanWind_W(const WindConfig& config, double /*altitude_m*/) {
-  if (!ComponentsOf(config.model).mean) return Eigen::Vector3d::Zero();
-  return config.mean;
 }
 
 Eigen::Vector3d TurbulenceSigma(const WindConfig& config, double altitude_m) {
@@ -212,7 +244,8 @@ double MaxAirSpeedBound(const WindConfig& config, double altitude_m) {
       gust_bound = std::max(gust_bound, active);
     }
   }
-  return config.mean.norm() + gust_bound + 3.0 * TurbulenceSigma(config, altitude_m).norm();
+  return MeanWind_W(config, altitude_m).norm() + gust_bound +
+         3.0 * TurbulenceSigma(config, altitude_m).norm();
 }
 
 double MaxDisturbanceForceBound(const WindConfig& config) {

@@ -3,9 +3,17 @@
 // WindConfig is the `wind:` section of a scenario YAML; its keys (unit, default, range, help) are
 // declared in WindConfig::Serialize and listed in config/default.yaml. A discrete 1-cosine gust
 // adds v(t) = A/2 (1 - cos(2 pi (t - start)/duration)) inside [start, start + duration], zero
-// outside; gusts add up. Presets: W20 = 15 | 30 | 45 kt (wind speed 20 ft above ground,
-// MIL-F-8785C). The Dryden altitude is clamped to the low-altitude range [10 ft, 1000 ft] =
-// [3.048, 304.8] m.
+// outside; gusts add up. A preset names a W20 (wind speed 20 ft above ground): the Beaufort
+// breezes a Pelican can fly in, and MIL-F-8785C's light / moderate / severe (15 / 30 / 45 kt).
+// One W20 gives both the turbulence sigmas (below) and, for the turbulence models, the mean
+// wind at the flight altitude h by the MIL-F-8785C wind-shear (log) profile
+//   u_mean(h) = W20 ln(h / z0) / ln(20 ft / z0),  3 ft <= h <= 1000 ft,
+// z0 = 0.15 ft for Category C (terminal, near-ground) flight phases, 2 ft otherwise (key
+// roughness_length_m), toward direction_deg; `mean` overrides it, `w20_mps` overrides the W20,
+// `sigma_override` the sigmas. At 1.5 m the default profile gives 0.714 W20, while
+// sigma_u = sigma_v = 0.196 W20 at the 10 ft clamp: sigma / V ~ 0.27, so Taylor's frozen
+// turbulence (sigma << V) holds only roughly for a hovering vehicle. The Dryden altitude is
+// clamped to the low-altitude range [10 ft, 1000 ft] = [3.048, 304.8] m.
 // The force disturbance is applied whatever the model (it is independent of the air velocity).
 //
 // Dryden turbulence, MIL-F-8785C low-altitude form (h < 1000 ft), also in MIL-HDBK-1797 and the
@@ -53,9 +61,16 @@ namespace quadloop::sim {
 constexpr double kFootToMeter = 0.3048;
 constexpr double kKnotToMps = 1852.0 / 3600.0;
 
-/// W20 of a preset in m/s (light 15 kt, moderate 30 kt, severe 45 kt); throws
-/// std::invalid_argument for a value outside WindPreset's names.
+/// W20 of a preset in m/s (see WindPreset); throws std::invalid_argument for a value outside
+/// WindPreset's names.
 double PresetW20Mps(WindPreset preset);
+
+/// The W20 in effect: w20_mps when > 0, else the preset's.
+double W20Mps(const WindConfig& config);
+
+/// MIL-F-8785C wind shear: mean speed at altitude h over W20, ln(h / z0) / ln(20 ft / z0), h in
+/// m clamped to [3, 1000] ft, z0 = roughness_length_m.
+double LogProfileFactor(double altitude_m, double roughness_length_m);
 
 /// Dryden parameters in turbulence axes (u, v, w).
 struct DrydenParameters {
@@ -70,8 +85,9 @@ struct DrydenParameters {
 DrydenParameters DrydenLowAltitude(const WindConfig& config, double altitude_m);
 
 /// Mean air velocity (world, m/s) the model produces at `altitude_m` (replaced by
-/// config.altitude_m when that is > 0): zero for model none. (Being extended to the W20 log
-/// profile: see the wind presets.)
+/// config.altitude_m when that is > 0): zero for model none; `mean` as given unless the model
+/// is turbulent, mean_profile is set and `mean` is all zero; then W20 * LogProfileFactor toward
+/// direction_deg (horizontal).
 Eigen::Vector3d MeanWind_W(const WindConfig& config, double altitude_m);
 
 /// Nominal turbulence sigmas [su, sv, sw] (m/s) the model produces at `altitude_m`: zero unless

@@ -46,7 +46,7 @@ void SweepAxisEntry::Validate() const {
     const size_t eq = sets[i].find('=');
     if (eq == std::string::npos || eq == 0) {
       config::FailValue("sets[" + std::to_string(i) + "]", "\"" + sets[i] + "\"",
-                        "key.path=value, e.g. wind.preset=light");
+                        "key.path=value, e.g. wind.preset=mil_light_15kt");
     }
   }
 }

@@ -26,12 +26,32 @@ inline const auto& EnumNames(WindModelKind) {
   return kNames;
 }
 
-/// `wind.preset`: the Dryden intensity, W20 = 15 | 30 | 45 kt (MIL-F-8785C).
-enum class WindPreset { kLight, kModerate, kSevere };
+/// `wind.preset`: a wind by its W20 (mean wind speed 20 ft above ground), from which the
+/// low-altitude model derives the mean at the flight altitude (log profile) and the turbulence.
+/// The breezes are the Beaufort scale's bands (defined at 10 m; W20 at 6.1 m is inside each
+/// band's range up to the log profile's few per cent) at the speeds a Pelican can hold; the
+/// mil_ presets are MIL-F-8785C's light / moderate / severe turbulence, W20 = 15 / 30 / 45 kt,
+/// far beyond a small quadrotor's authority at low altitude (`quadloop check` prints it).
+enum class WindPreset {
+  kLightAir,        // W20 1.5 m/s (Beaufort 1: 0.5 to 1.5 m/s)
+  kLightBreeze,     // W20 3.0 m/s (Beaufort 2: 1.6 to 3.3 m/s)
+  kGentleBreeze,    // W20 5.0 m/s (Beaufort 3: 3.4 to 5.4 m/s)
+  kModerateBreeze,  // W20 7.0 m/s (Beaufort 4: 5.5 to 7.9 m/s)
+  kFreshBreeze,     // W20 9.5 m/s (Beaufort 5: 8.0 to 10.7 m/s)
+  kMilLight,        // W20 15 kt = 7.72 m/s (MIL-F-8785C light)
+  kMilModerate,     // W20 30 kt = 15.43 m/s (MIL-F-8785C moderate)
+  kMilSevere,       // W20 45 kt = 23.15 m/s (MIL-F-8785C severe)
+};
 inline const auto& EnumNames(WindPreset) {
-  static constexpr config::EnumName<WindPreset> kNames[] = {{WindPreset::kLight, "light"},
-                                                            {WindPreset::kModerate, "moderate"},
-                                                            {WindPreset::kSevere, "severe"}};
+  static constexpr config::EnumName<WindPreset> kNames[] = {
+      {WindPreset::kLightAir, "light_air"},
+      {WindPreset::kLightBreeze, "light_breeze"},
+      {WindPreset::kGentleBreeze, "gentle_breeze"},
+      {WindPreset::kModerateBreeze, "moderate_breeze"},
+      {WindPreset::kFreshBreeze, "fresh_breeze"},
+      {WindPreset::kMilLight, "mil_light_15kt"},
+      {WindPreset::kMilModerate, "mil_moderate_30kt"},
+      {WindPreset::kMilSevere, "mil_severe_45kt"}};
   return kNames;
 }
 
@@ -57,8 +77,11 @@ struct GustConfig {
 struct WindConfig {
   WindModelKind model = WindModelKind::kNone;
   Eigen::Vector3d mean{Eigen::Vector3d::Zero()};
+  bool mean_profile = true;
+  double direction_deg = 0.0;
+  double roughness_length_m = 0.04572;  // 0.15 ft
   std::vector<GustConfig> gusts;
-  WindPreset preset = WindPreset::kLight;
+  WindPreset preset = WindPreset::kLightBreeze;
   double w20_mps = 0.0;
   Eigen::Vector3d sigma_override{Eigen::Vector3d::Zero()};
   double altitude_m = 0.0;
@@ -74,20 +97,42 @@ struct WindConfig {
               "components used: none: no wind; constant: mean; gusts: mean + gusts; dryden: "
               "mean + gusts + Dryden turbulence. The force disturbance applies whatever the "
               "model"});
-    a->Visit("mean", &mean, {"m/s", "", "steady air velocity, world"});
+    a->Visit("mean", &mean,
+             {"m/s", "",
+              "steady air velocity, world. Turbulence models (dryden, dryden_field) with "
+              "mean_profile and this all zero: the W20 log profile instead"});
+    a->Visit("mean_profile", &mean_profile,
+             {"", "",
+              "turbulence models with `mean` all zero: the mean is W20 ln(h / z0) / ln(20 ft / "
+              "z0) at the altitude h, toward direction_deg (MIL-F-8785C wind shear); false: the "
+              "mean is `mean` as given, zero included"});
+    a->Visit("direction_deg", &direction_deg,
+             {"deg", "[-360, 360]",
+              "direction the profile's mean wind blows toward, counter-clockwise from world +x "
+              "(90: toward +y)"});
+    a->Visit("roughness_length_m", &roughness_length_m,
+             {"m", "(0, 0.9144)",
+              "surface roughness z0 of the log profile; default 0.15 ft, MIL-F-8785C's value for "
+              "Category C (terminal, near-ground) flight phases (2 ft for the others)"});
     a->Visit("gusts", &gusts, {"", "", "discrete 1-cosine gusts (models gusts and dryden)"});
     a->Visit("preset", &preset,
-             {"", "", "Dryden intensity: W20 = 15 | 30 | 45 kt (wind speed 20 ft above ground)"});
+             {"", "",
+              "the wind by its W20 (speed 20 ft above ground), m/s: light_air 1.5, light_breeze "
+              "3, gentle_breeze 5, moderate_breeze 7, fresh_breeze 9.5 (Beaufort bands); "
+              "mil_light_15kt 7.72, mil_moderate_30kt 15.43, mil_severe_45kt 23.15 (MIL-F-8785C "
+              "turbulence intensities). Sets the turbulence sigmas and the profile mean"});
     a->Visit("w20_mps", &w20_mps,
-             {"m/s", ">= 0 (0: use the preset)", "overrides the preset's W20 when > 0"});
+             {"m/s", ">= 0 (0: use the preset)",
+              "overrides the preset's W20 (sigmas and profile mean) when > 0"});
     a->Visit("sigma_override", &sigma_override,
              {"m/s", "each >= 0 (all 0: use the formula)",
               "turbulence sigmas [su, sv, sw]; all zero: the low-altitude formula; otherwise "
               "used as given (a zero component switches that axis off)"});
     a->Visit("altitude_m", &altitude_m,
              {"m", ">= 0 (0: the vehicle's altitude)",
-              "altitude for the scale lengths and sigmas (0: p_W.z at each sample); clamped to "
-              "[3.048, 304.8] m"});
+              "altitude for the scale lengths, sigmas and profile mean (0: p_W.z at each "
+              "sample); clamped to [3.048, 304.8] m for the turbulence, [0.9144, 304.8] m for "
+              "the mean"});
     a->Visit("airspeed_min_mps", &airspeed_min_mps,
              {"m/s", "> 0",
               "floor on the airspeed V of the spatial-to-temporal conversion of the Dryden "

@@ -273,20 +273,21 @@ TEST(ControllerClosedLoopTest, ConstantWindErrorInsideFunnel) {
 
 TEST(ControllerClosedLoopTest, DrydenModerateTurbulenceErrorInsideFunnel) {
   for (int seed = 1; seed <= 3; ++seed) {
-    ExpectInsideFunnel(
-        {"hold, Dryden moderate, seed " + std::to_string(seed),
-         {"wind.model=dryden", "wind.preset=moderate", "seed=" + std::to_string(seed)},
-         false,
-         60.0});
+    ExpectInsideFunnel({"hold, Dryden moderate, seed " + std::to_string(seed),
+                        {"wind.model=dryden", "wind.preset=mil_moderate_30kt",
+                         "wind.mean_profile=false", "seed=" + std::to_string(seed)},
+                        false,
+                        60.0});
   }
   ExpectInsideFunnel({"hold, Dryden moderate + mean 3 m/s +x",
-                      {"wind.model=dryden", "wind.preset=moderate", "wind.mean=[3, 0, 0]"},
+                      {"wind.model=dryden", "wind.preset=mil_moderate_30kt", "wind.mean=[3, 0, 0]"},
                       false,
                       60.0});
-  ExpectInsideFunnel({"figure-eight, Dryden moderate",
-                      {"wind.model=dryden", "wind.preset=moderate"},
-                      true,
-                      2.0 * FigureEightPeriod()});
+  ExpectInsideFunnel(
+      {"figure-eight, Dryden moderate",
+       {"wind.model=dryden", "wind.preset=mil_moderate_30kt", "wind.mean_profile=false"},
+       true,
+       2.0 * FigureEightPeriod()});
 }
 
 // References far beyond the rotors (huge steps, accelerations, jerks, yaw rates): every command

@@ -183,7 +183,8 @@ std::vector<AxisStats> MeasureTurbulence(const WindConfig& config, double dt, do
 WindConfig StatisticsConfig() {
   WindConfig c;
   c.model = WindModelKind::kDryden;
-  c.preset = WindPreset::kLight;
+  c.preset = WindPreset::kMilLight;
+  c.mean_profile = false;     // zero mean: the statistics of the turbulence alone
   c.altitude_m = 3.048;       // 10 ft: L_w = 3.05 m, L_u = L_v = 23.05 m
   c.airspeed_min_mps = 20.0;  // correlation times L/V: 1.15 s (u, v), 0.15 s (w)
   return c;
@@ -289,9 +290,11 @@ TEST(DrydenParameters, PresetsGiveSigmaWOfTenPercentOfW20) {
   WindConfig config;
   config.model = WindModelKind::kDryden;
   const double kt = 1852.0 / 3600.0;
-  const std::vector<std::pair<WindPreset, double>> presets = {{WindPreset::kLight, 15 * kt},
-                                                              {WindPreset::kModerate, 30 * kt},
-                                                              {WindPreset::kSevere, 45 * kt}};
+  const std::vector<std::pair<WindPreset, double>> presets = {
+      {WindPreset::kLightAir, 1.5},        {WindPreset::kLightBreeze, 3.0},
+      {WindPreset::kGentleBreeze, 5.0},    {WindPreset::kModerateBreeze, 7.0},
+      {WindPreset::kFreshBreeze, 9.5},     {WindPreset::kMilLight, 15 * kt},
+      {WindPreset::kMilModerate, 30 * kt}, {WindPreset::kMilSevere, 45 * kt}};
   for (const auto& [preset, w20] : presets) {
     const std::string name = config::ToString(preset);
     config.preset = preset;
@@ -307,7 +310,7 @@ TEST(DrydenParameters, PresetsGiveSigmaWOfTenPercentOfW20) {
 TEST(DrydenParameters, LowAltitudeFormulasAndClamping) {
   WindConfig config;
   config.model = WindModelKind::kDryden;
-  config.preset = WindPreset::kModerate;
+  config.preset = WindPreset::kMilModerate;
   const double sigma_w = 0.1 * 30 * 1852.0 / 3600.0;
   // h = 100 ft: L_u = 100 / 0.2593^1.2 ft = 153.98 m, sigma_u / sigma_w = 1.71585.
   DrydenParameters p = DrydenLowAltitude(config, 30.48);
@@ -352,6 +355,70 @@ TEST(DrydenParameters, MaxAirSpeedBound) {
   EXPECT_NEAR(MaxAirSpeedBound(config, 2.0), 5.0, 1e-12);
   config.model = WindModelKind::kNone;
   EXPECT_EQ(MaxAirSpeedBound(config, 2.0), 0.0);
+}
+
+// MIL-F-8785C wind shear: u(h) = W20 ln(h / z0) / ln(20 ft / z0), z0 = 0.15 ft by default.
+TEST(MeanWindProfile, LogProfileFromW20) {
+  WindConfig config;
+  config.model = WindModelKind::kDryden;
+  config.preset = WindPreset::kGentleBreeze;  // W20 = 5 m/s
+  const double ft = 0.3048;
+  // At 20 ft the profile gives W20 itself; toward +x by default.
+  EXPECT_TRUE(MeanWind_W(config, 20.0 * ft).isApprox(Eigen::Vector3d(5.0, 0.0, 0.0), 1e-12));
+  // At 1.5 m = 4.9213 ft: ln(4.9213 / 0.15) / ln(20 / 0.15) = 3.49067 / 4.89285 = 0.713425.
+  EXPECT_NEAR(LogProfileFactor(1.5, 0.15 * ft), 0.713425, 1e-6);
+  EXPECT_NEAR(MeanWind_W(config, 1.5).norm(), 5.0 * 0.713425, 1e-5);
+  // 2 ft roughness (the other flight phases): ln(4.9213 / 2) / ln(10) = 0.391046.
+  EXPECT_NEAR(LogProfileFactor(1.5, 2.0 * ft), 0.391046, 1e-6);
+  // Clamped to [3, 1000] ft: the ground and the vehicle below 3 ft see the 3 ft value.
+  EXPECT_EQ(LogProfileFactor(0.0, 0.15 * ft), LogProfileFactor(3.0 * ft, 0.15 * ft));
+  EXPECT_EQ(LogProfileFactor(0.5, 0.15 * ft), LogProfileFactor(3.0 * ft, 0.15 * ft));
+  EXPECT_EQ(LogProfileFactor(1e4, 0.15 * ft), LogProfileFactor(1000.0 * ft, 0.15 * ft));
+  // The mean grows with altitude; the direction is a key; w20_mps overrides the preset.
+  EXPECT_LT(MeanWind_W(config, 1.0).norm(), MeanWind_W(config, 3.0).norm());
+  config.direction_deg = 90.0;
+  config.w20_mps = 2.0;
+  const Eigen::Vector3d m = MeanWind_W(config, 20.0 * ft);
+  EXPECT_NEAR(m.x(), 0.0, 1e-12);
+  EXPECT_NEAR(m.y(), 2.0, 1e-12);
+  EXPECT_EQ(m.z(), 0.0);
+  // A fixed wind.altitude_m replaces the vehicle's altitude.
+  config.altitude_m = 20.0 * ft;
+  EXPECT_NEAR(MeanWind_W(config, 100.0).y(), 2.0, 1e-12);
+}
+
+TEST(MeanWindProfile, ExplicitMeanAndNonTurbulentModelsOverrideIt) {
+  WindConfig config;
+  config.model = WindModelKind::kDryden;
+  config.preset = WindPreset::kGentleBreeze;
+  config.mean = Eigen::Vector3d(0.0, 2.0, 0.0);  // given: used as it is
+  EXPECT_EQ(MeanWind_W(config, 1.5), config.mean);
+  config.mean.setZero();
+  config.mean_profile = false;  // zero mean with turbulence
+  EXPECT_EQ(MeanWind_W(config, 1.5), Eigen::Vector3d::Zero());
+  config.mean_profile = true;
+  config.model = WindModelKind::kConstant;  // no turbulence: `mean` as given, zero here
+  EXPECT_EQ(MeanWind_W(config, 1.5), Eigen::Vector3d::Zero());
+  config.model = WindModelKind::kNone;
+  config.mean = Eigen::Vector3d(1.0, 0.0, 0.0);
+  EXPECT_EQ(MeanWind_W(config, 1.5), Eigen::Vector3d::Zero());
+}
+
+TEST(MeanWindProfile, ModelFliesTheProfileAndTheBoundIncludesIt) {
+  WindConfig config;
+  config.model = WindModelKind::kDryden;
+  config.preset = WindPreset::kLightBreeze;  // W20 = 3 m/s
+  config.direction_deg = 90.0;
+  config.sigma_override = Eigen::Vector3d(1e-9, 1e-9, 1e-9);  // turbulence negligible
+  auto model = MakeWindModel(config, 3);
+  for (double z : {1.0, 1.5, 4.0}) {
+    const WindSample s = model->Step(0.0, 0.0, Eigen::Vector3d(0, 0, z), Eigen::Vector3d::Zero());
+    EXPECT_NEAR((s.v_air_W - s.turbulence_W - MeanWind_W(config, z)).norm(), 0.0, 1e-12);
+    EXPECT_NEAR(s.v_air_W.y(), 3.0 * LogProfileFactor(z, config.roughness_length_m), 1e-6);
+  }
+  EXPECT_NEAR(MaxAirSpeedBound(config, 1.5),
+              3.0 * LogProfileFactor(1.5, config.roughness_length_m) + 3.0 * std::sqrt(3e-18),
+              1e-9);
 }
 
 // ---------- Deterministic models ----------
@@ -469,10 +536,15 @@ TEST(WindConfig, ValidateReportsKeyValueAndAllowed) {
     config::ParseChoice<WindPreset>("preset", "extreme");
     ADD_FAILURE() << "extreme parsed";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "preset: extreme: allowed light | moderate | severe");
+    EXPECT_STREQ(e.what(),
+                 "preset: extreme: allowed light_air | light_breeze | gentle_breeze | "
+                 "moderate_breeze | fresh_breeze | mil_light_15kt | mil_moderate_30kt | "
+                 "mil_severe_45kt");
   }
-  c.preset = static_cast<WindPreset>(5);
-  ExpectInvalid(c, "preset: 5: allowed light | moderate | severe");
+  c.preset = static_cast<WindPreset>(17);
+  ExpectInvalid(c,
+                "preset: 17: allowed light_air | light_breeze | gentle_breeze | moderate_breeze | "
+                "fresh_breeze | mil_light_15kt | mil_moderate_30kt | mil_severe_45kt");
   EXPECT_THROW(PresetW20Mps(c.preset), std::invalid_argument);
   c = ok;
   c.gusts.push_back(g);
@@ -521,6 +593,9 @@ TEST(WindConfig, SerializeKeys) {
   c.Serialize(&r);
   const std::vector<std::string> expected = {"model",
                                              "mean",
+                                             "mean_profile",
+                                             "direction_deg",
+                                             "roughness_length_m",
                                              "gusts",
                                              "preset",
                                              "w20_mps",

@@ -88,7 +88,8 @@ TEST(ClosedLoopTest, UnreachableGoalEndsAsGoalUnreachableNotACrash) {
 
 TEST(ClosedLoopTest, SameSeedSameFlightUnderTurbulence) {
   const std::vector<std::string> sets = {"world=worlds/single_obstacle.xml", "wind.model=dryden",
-                                         "wind.preset=light", "seed=7"};
+                                         "wind.preset=mil_light_15kt", "wind.mean_profile=false",
+                                         "seed=7"};
   const FlightSummary a = ClosedLoop(LoadScenario(DefaultConfigPath(), sets)).Run();
   const FlightSummary b = ClosedLoop(LoadScenario(DefaultConfigPath(), sets)).Run();
   EXPECT_EQ(a.outcome, b.outcome);

@@ -73,7 +73,8 @@ SweepConfig SmallSweep(int trials) {
   s.seed = 7;
   s.variants = {{"search", {"planner.variant=search"}},
                 {"cc", {"planner.variant=search_collision_cost"}}};
-  s.levels = {{"gusty", {"wind.model=dryden", "wind.preset=moderate", "wind.mean=[0,1,0]"}}};
+  s.levels = {
+      {"gusty", {"wind.model=dryden", "wind.preset=mil_moderate_30kt", "wind.mean=[0,1,0]"}}};
   return s;
 }
 
@@ -100,7 +101,7 @@ TEST(Sweep, ShippedSweepsLoadAndResolve) {
   const std::vector<SweepCell> cells = ResolveCells(corridor, {});
   ASSERT_EQ(cells.size(), 12u);
   EXPECT_EQ(cells[1 * 4 + 0].config.planner.variant, planner::PlannerVariant::kSearchCollisionCost);
-  EXPECT_EQ(cells[2 * 4 + 3].config.wind.preset, WindPreset::kSevere);
+  EXPECT_EQ(cells[2 * 4 + 3].config.wind.preset, WindPreset::kMilSevere);
   EXPECT_EQ(cells[0].config.wind.model, WindModelKind::kNone);
   const SweepConfig ci = LoadSweep(root + "/config/montecarlo_ci.yaml", {"trials=3"});
   EXPECT_EQ(ci.trials, 3);
@@ -318,7 +319,7 @@ TEST_F(Batch, RefusesMismatchedOrExistingBatches) {
   MonteCarloOptions o = Options(*root_ / "j1", 1);
   o.resume = true;
   EXPECT_THROW(RunMonteCarlo(SmallSweep(4), "test", o), UserError);
-  o.sets = {"wind.preset=severe"};
+  o.sets = {"wind.preset=mil_severe_45kt"};
   EXPECT_THROW(RunMonteCarlo(SmallSweep(3), "test", o), UserError);
   o.sets.clear();
   o.shard_count = 2;

@@ -23,7 +23,8 @@ namespace {
 TEST(FlightVideoTest, SummaryIsIdenticalWithAndWithoutRendering) {
   const std::vector<std::string> sets = {"world=worlds/single_obstacle.xml",
                                          "wind.model=dryden",
-                                         "wind.preset=light",
+                                         "wind.preset=mil_light_15kt",
+                                         "wind.mean_profile=false",
                                          "render.width=160",
                                          "render.height=120",
                                          "render.fps=10"};

@@ -67,7 +67,7 @@ std::vector<BadInput> Cases() {
        "c.yaml",
        "wind:\n  preset: extreme\n",
        "check --config {dir}/c.yaml",
-       {"wind.preset", "extreme", "moderate"}},
+       {"wind.preset", "extreme", "gentle_breeze"}},
       {"bad_planner_variant",
        "c.yaml",
        "planner:\n  variant: rrt\n",
