@@ -16,6 +16,10 @@ sets:
   # The A* wall-time budget (250 ms by default) would make a flight depend on machine load; lift
   # it so the expansion budget (planner.max_expansions) binds and every flight is reproducible.
   - planner.max_time_ms=60000
+  # Per-axis acceleration 2 m/s^2 (default 3) leaves the controller room for the wind: the linear
+  # funnel analyses hold while reference (sqrt(2) a_max) + disturbance stay inside the 35 degree
+  # tilt authority of 6.87 m/s^2 (`quadloop check` prints the margin of each level).
+  - planner.a_max=2
 trials: 100
 seed: 1
 path_sample_s: 0.2
@@ -24,9 +28,14 @@ variants:
   - {name: search_collision_cost, sets: [planner.variant=search_collision_cost]}
   - {name: path_based, sets: [planner.variant=path_based]}
 levels:
-  # Dryden turbulence presets (MIL-F-8785C, W20 = 15 / 30 / 45 kt) on a 2 m/s crosswind (+y,
-  # across the corridor) in the windy levels.
+  # Low-altitude winds by their W20 (MIL-F-8785C: Dryden sigmas and the log-profile mean at the
+  # 1.5 m flight altitude), blowing across the corridor (+y). Margin: authority left at 3 sigma,
+  # `quadloop check --set ...` with the level's sets: light_air (W20 1.5 m/s, mean 1.07 m/s)
+  # +1.08 m/s^2, breeze_2.5 (W20 2.5 m/s, mean 1.78 m/s) +0.11 m/s^2: inside authority;
+  # gentle_breeze (W20 5 m/s, mean 3.57 m/s) -2.76 m/s^2: beyond it, where the funnel bound does
+  # not apply and the controller saturates.
   - {name: calm, sets: [wind.model=none]}
-  - {name: light, sets: [wind.model=dryden, wind.preset=mil_light_15kt, "wind.mean=[0,2,0]"]}
-  - {name: moderate, sets: [wind.model=dryden, wind.preset=mil_moderate_30kt, "wind.mean=[0,2,0]"]}
-  - {name: severe, sets: [wind.model=dryden, wind.preset=mil_severe_45kt, "wind.mean=[0,2,0]"]}
+  - {name: light_air, sets: [wind.model=dryden, wind.preset=light_air, wind.direction_deg=90]}
+  - {name: breeze_2.5, sets: [wind.model=dryden, wind.w20_mps=2.5, wind.direction_deg=90]}
+  - name: gentle_breeze_beyond_authority
+    sets: [wind.model=dryden, wind.preset=gentle_breeze, wind.direction_deg=90]

@@ -101,7 +101,9 @@ TEST(Sweep, ShippedSweepsLoadAndResolve) {
   const std::vector<SweepCell> cells = ResolveCells(corridor, {});
   ASSERT_EQ(cells.size(), 12u);
   EXPECT_EQ(cells[1 * 4 + 0].config.planner.variant, planner::PlannerVariant::kSearchCollisionCost);
-  EXPECT_EQ(cells[2 * 4 + 3].config.wind.preset, WindPreset::kMilSevere);
+  EXPECT_EQ(cells[2 * 4 + 3].config.wind.preset, WindPreset::kGentleBreeze);
+  EXPECT_EQ(cells[2 * 4 + 2].config.wind.w20_mps, 2.5);
+  EXPECT_EQ(cells[0].config.planner.a_max, 2.0);
   EXPECT_EQ(cells[0].config.wind.model, WindModelKind::kNone);
   const SweepConfig ci = LoadSweep(root + "/config/montecarlo_ci.yaml", {"trials=3"});
   EXPECT_EQ(ci.trials, 3);
