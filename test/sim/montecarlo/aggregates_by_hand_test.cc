@@ -46,7 +46,16 @@ struct Line {
 // One more line of a cell that sweep.json does not hold.
 std::vector<Line> Lines() {
   std::vector<Line> v;
-  v.push_back({"A", "calm", "goal", "none", 10, 0.02, 0.05, 0.80, 0.10, {0.01, 0.02, kNull},
+  v.push_back({"A",
+               "calm",
+               "goal",
+               "none",
+               10,
+               0.02,
+               0.05,
+               0.80,
+               0.10,
+               {0.01, 0.02, kNull},
                {1.0, 0.9, 0.7}});
   v.push_back(
       {"A", "calm", "goal", "none", 14, 0.04, 0.09, 0.60, 0.12, {0.03, 0.04, 0.05}, {0.5, 0.6}});
