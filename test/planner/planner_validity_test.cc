@@ -112,8 +112,8 @@ World MakeWorld(int dim, const Eigen::Vector3d& origin, const Eigen::Vector3i& s
 // The cell of p, computed here; false if outside the grid.
 bool CellHere(const OccupancyGrid& g, const Eigen::Vector3d& p, Eigen::Vector3i* c) {
   for (int i = 0; i < 3; ++i) {
-    (*c)[i] = i < g.dim() ? static_cast<int>(std::floor((p[i] - g.origin()[i]) / g.resolution()))
-                          : 0;
+    (*c)[i] =
+        i < g.dim() ? static_cast<int>(std::floor((p[i] - g.origin()[i]) / g.resolution())) : 0;
   }
   return g.InBounds(*c);
 }
@@ -184,8 +184,7 @@ size_t ExpectValid(const World& w, const PlannerConfig& c, const Query& q, const
     for (int i = 0; i < dim; ++i) {
       if ((std::abs(sm.s.v[i]) > c.v_max + 1e-6 || std::abs(sm.s.a[i]) > c.a_max + 1e-6) &&
           bad_limit++ == 0) {
-        ADD_FAILURE() << "t " << sm.t << " axis " << i << " v " << sm.s.v[i] << " a "
-                      << sm.s.a[i];
+        ADD_FAILURE() << "t " << sm.t << " axis " << i << " v " << sm.s.v[i] << " a " << sm.s.a[i];
       }
     }
   }
@@ -223,7 +222,8 @@ double Potential(double d, const CollisionCostConfig& cc) {
 }
 
 // U at p: the inflated distance field at p's cell (looked up here), 0 outside.
-double PotentialAt(const PlanningMap& map, const Eigen::Vector3d& p, const CollisionCostConfig& cc) {
+double PotentialAt(const PlanningMap& map, const Eigen::Vector3d& p,
+                   const CollisionCostConfig& cc) {
   Eigen::Vector3i cell;
   if (!CellHere(map.inflated, p, &cell)) return cc.f_max;
   return Potential(map.inflated_distance_m[static_cast<size_t>(map.inflated.Index(cell))], cc);
@@ -260,8 +260,8 @@ Integral FineCollisionCost(const Trajectory& traj, const PlanningMap& map,
         u_max = std::max(u_max, u);
       }
       out.jc += piece;
-      out.bound += u_max * std::abs(length - speed(seg, (j + 1) * h) * h) +
-                   (u_max - u_min) * length + 1e-9;
+      out.bound +=
+          u_max * std::abs(length - speed(seg, (j + 1) * h) * h) + (u_max - u_min) * length + 1e-9;
     }
   }
   return out;
@@ -280,30 +280,30 @@ std::vector<Case> Cases(double radius) {
     return Shape{true, c, Eigen::Vector3d(r, 0, 0)};
   };
   std::vector<Case> cases;
-  cases.push_back({"walls",
-                   MakeWorld(2, {-0.3, -0.2, 0}, {70, 40, 1}, 0.1,
-                             {box({1.5, -0.2, 0}, {1.8, 2.3, 0}), box({3.6, 1.3, 0}, {3.9, 3.8, 0})},
-                             radius),
-                   {{{0.3, 0.5, 0}, {0, 0, 0}, {6.2, 3.1, 0}},
-                    {{0.3, 3.1, 0}, {0.8, -0.3, 0}, {6.0, 0.4, 0}}}});
-  cases.push_back({"discs",
-                   MakeWorld(2, {0.05, 0.0, 0}, {45, 30, 1}, 0.15,
-                             {ball({1.7, 1.2, 0}, 0.45), ball({3.3, 3.1, 0}, 0.6),
-                              ball({4.6, 1.4, 0}, 0.35), ball({2.9, 0.0, 0}, 0.3)},
-                             radius),
-                   {{{0.5, 0.6, 0}, {0, 0, 0}, {6.1, 3.9, 0}},
-                    {{0.6, 3.8, 0}, {0.5, 0.5, 0}, {5.9, 0.7, 0}}}});
+  cases.push_back(
+      {"walls",
+       MakeWorld(2, {-0.3, -0.2, 0}, {70, 40, 1}, 0.1,
+                 {box({1.5, -0.2, 0}, {1.8, 2.3, 0}), box({3.6, 1.3, 0}, {3.9, 3.8, 0})}, radius),
+       {{{0.3, 0.5, 0}, {0, 0, 0}, {6.2, 3.1, 0}},
+        {{0.3, 3.1, 0}, {0.8, -0.3, 0}, {6.0, 0.4, 0}}}});
+  cases.push_back(
+      {"discs",
+       MakeWorld(2, {0.05, 0.0, 0}, {45, 30, 1}, 0.15,
+                 {ball({1.7, 1.2, 0}, 0.45), ball({3.3, 3.1, 0}, 0.6), ball({4.6, 1.4, 0}, 0.35),
+                  ball({2.9, 0.0, 0}, 0.3)},
+                 radius),
+       {{{0.5, 0.6, 0}, {0, 0, 0}, {6.1, 3.9, 0}}, {{0.6, 3.8, 0}, {0.5, 0.5, 0}, {5.9, 0.7, 0}}}});
   cases.push_back({"slalom",
                    MakeWorld(2, {0.0, 0.0, 0}, {60, 35, 1}, 0.1,
-                             {box({1.6, 0.0, 0}, {1.75, 2.4, 0}), box({3.1, 1.1, 0}, {3.25, 3.5, 0}),
-                              ball({4.5, 1.0, 0}, 0.3)},
+                             {box({1.6, 0.0, 0}, {1.75, 2.4, 0}),
+                              box({3.1, 1.1, 0}, {3.25, 3.5, 0}), ball({4.5, 1.0, 0}, 0.3)},
                              radius),
                    {{{0.5, 0.5, 0}, {0, 0, 0}, {5.5, 3.0, 0}}}});
-  cases.push_back({"3d",
-                   MakeWorld(3, {0.0, 0.1, 0.0}, {20, 14, 9}, 0.2,
-                             {ball({1.9, 1.5, 0.8}, 0.45), box({2.6, 0.1, 0.0}, {2.8, 1.9, 1.8})},
-                             radius),
-                   {{{0.5, 0.6, 0.9}, {0, 0, 0}, {3.5, 2.2, 0.9}}}});
+  cases.push_back(
+      {"3d",
+       MakeWorld(3, {0.0, 0.1, 0.0}, {20, 14, 9}, 0.2,
+                 {ball({1.9, 1.5, 0.8}, 0.45), box({2.6, 0.1, 0.0}, {2.8, 1.9, 1.8})}, radius),
+       {{{0.5, 0.6, 0.9}, {0, 0, 0}, {3.5, 2.2, 0.9}}}});
   return cases;
 }
 

@@ -105,23 +105,42 @@ const std::vector<std::pair<std::string, char>>& SummaryKeys() {
   return keys;
 }
 
-const std::vector<std::string> kLogColumns = {
-    "t",       "px",      "py",      "pz",      "vx",      "vy",
-    "vz",      "qw",      "qx",      "qy",      "qz",      "roll",
-    "pitch",   "yaw",     "ref_px",  "ref_py",  "ref_pz",  "ref_vx",
-    "ref_vy",  "ref_vz",  "ref_ax",  "ref_ay",  "ref_az",  "tracking_error_m",
-    "clearance_m", "ref_clearance_m", "air_vx", "air_vy", "air_vz", "thrust0",
-    "thrust1", "thrust2", "thrust3"};
-const std::vector<std::string> kPlanColumns = {
-    "time",     "status",   "action",   "expanded",          "cost",
-    "collision_cost", "min_clearance_m", "target_x", "target_y", "target_z",
-    "known_free_ahead_m", "stop_known_free"};
+const std::vector<std::string> kLogColumns = {"t",           "px",
+                                              "py",          "pz",
+                                              "vx",          "vy",
+                                              "vz",          "qw",
+                                              "qx",          "qy",
+                                              "qz",          "roll",
+                                              "pitch",       "yaw",
+                                              "ref_px",      "ref_py",
+                                              "ref_pz",      "ref_vx",
+                                              "ref_vy",      "ref_vz",
+                                              "ref_ax",      "ref_ay",
+                                              "ref_az",      "tracking_error_m",
+                                              "clearance_m", "ref_clearance_m",
+                                              "air_vx",      "air_vy",
+                                              "air_vz",      "thrust0",
+                                              "thrust1",     "thrust2",
+                                              "thrust3"};
+const std::vector<std::string> kPlanColumns = {"time",
+                                               "status",
+                                               "action",
+                                               "expanded",
+                                               "cost",
+                                               "collision_cost",
+                                               "min_clearance_m",
+                                               "target_x",
+                                               "target_y",
+                                               "target_z",
+                                               "known_free_ahead_m",
+                                               "stop_known_free"};
 // planner::ToString of every PlanStatus, and what the loop writes in their place.
 const std::set<std::string> kStatuses = {
-    "success",   "invalid_start", "invalid_goal", "no_path",      "budget_exhausted",
-    "outruns_known_free", "rest_tail_blocked", "at_goal", "escape", "dropped_late"};
-const std::set<std::string> kActions = {"replace", "escape", "keep",            "brake",
-                                        "stop",    "stop_in_unknown", "brake_unchecked", "hold"};
+    "success",          "invalid_start",      "invalid_goal",      "no_path",
+    "budget_exhausted", "outruns_known_free", "rest_tail_blocked", "at_goal",
+    "escape",           "dropped_late"};
+const std::set<std::string> kActions = {
+    "replace", "escape", "keep", "brake", "stop", "stop_in_unknown", "brake_unchecked", "hold"};
 
 // A flight's files, checked against each other; returns summary.json.
 json CheckRunFiles(const fs::path& out, double log_period_s, double replan_period_s) {
@@ -136,11 +155,21 @@ json CheckRunFiles(const fs::path& out, double log_period_s, double replan_perio
     }
     const json& v = s[key];
     switch (type) {
-      case 's': EXPECT_TRUE(v.is_string()); break;
-      case 'n': EXPECT_TRUE(v.is_number()); break;
-      case 'i': EXPECT_TRUE(v.is_number_integer()); break;
-      case 'o': EXPECT_TRUE(v.is_object()); break;
-      case '?': EXPECT_TRUE(v.is_number() || v.is_null()); break;
+      case 's':
+        EXPECT_TRUE(v.is_string());
+        break;
+      case 'n':
+        EXPECT_TRUE(v.is_number());
+        break;
+      case 'i':
+        EXPECT_TRUE(v.is_number_integer());
+        break;
+      case 'o':
+        EXPECT_TRUE(v.is_object());
+        break;
+      case '?':
+        EXPECT_TRUE(v.is_number() || v.is_null());
+        break;
     }
   }
   for (const char* k : {"wall_time_s", "real_time_factor", "planning_ms_mean", "planning_ms_max",
@@ -161,8 +190,8 @@ json CheckRunFiles(const fs::path& out, double log_period_s, double replan_perio
   }
   // Counters that bound each other.
   EXPECT_LE(s["plan_failures"].get<int>(), s["replans"].get<int>());
-  EXPECT_EQ(s["plan_keeps"].get<int>() + s["plan_brakes"].get<int>() +
-                s["plan_stops"].get<int>() + s["unchecked_brakes"].get<int>(),
+  EXPECT_EQ(s["plan_keeps"].get<int>() + s["plan_brakes"].get<int>() + s["plan_stops"].get<int>() +
+                s["unchecked_brakes"].get<int>(),
             s["plan_failures"].get<int>());
   EXPECT_LE(s["plan_stops_in_unknown"].get<int>(), s["plan_stops"].get<int>());
   EXPECT_LE(s["tracking_error_rms_m"].get<double>(), s["tracking_error_max_m"].get<double>());
@@ -234,22 +263,24 @@ json CheckRunFiles(const fs::path& out, double log_period_s, double replan_perio
 TEST(RunOutputs, GoalTimeoutAndCrashFlights) {
   const fs::path dir = test::TempDir("run_outputs");
   // A near goal in the corridor (default: log every update at 500 Hz, re-plan at 3 Hz).
-  const test::CommandResult goal = test::RunQuadloop(
-      "run --set mission.goal=[4,0,1.5] --set mission.max_time=15 --out '" +
-      (dir / "goal").string() + "'");
+  const test::CommandResult goal =
+      test::RunQuadloop("run --set mission.goal=[4,0,1.5] --set mission.max_time=15 --out '" +
+                        (dir / "goal").string() + "'");
   ASSERT_EQ(goal.status, 0) << goal.output;
   const json g = CheckRunFiles(dir / "goal", 1.0 / 500.0, 1.0 / 3.0);
   EXPECT_EQ(g["outcome"], "goal");
   EXPECT_GT(g["sim_time_s"].get<double>(), 1.0);
   const Csv glog = ReadCsv(dir / "goal" / "log.csv");
   const size_t last = glog.rows.size() - 1;
-  EXPECT_LE(std::hypot(glog.Num(last, "px") - 4.0, glog.Num(last, "py"), glog.Num(last, "pz") - 1.5),
-            g["config"]["mission"]["goal_radius"].get<double>() + 0.01);
+  EXPECT_LE(
+      std::hypot(glog.Num(last, "px") - 4.0, glog.Num(last, "py"), glog.Num(last, "pz") - 1.5),
+      g["config"]["mission"]["goal_radius"].get<double>() + 0.01);
 
   // A timeout, with every 5th update logged and re-planning at 4 Hz.
   const test::CommandResult timeout = test::RunQuadloop(
       "run --set mission.max_time=2 --set loop.log_every=5 --set loop.replan_hz=4 --seed 9 "
-      "--out '" + (dir / "timeout").string() + "'");
+      "--out '" +
+      (dir / "timeout").string() + "'");
   ASSERT_EQ(timeout.status, 0) << timeout.output;
   const json t = CheckRunFiles(dir / "timeout", 5.0 / 500.0, 0.25);
   EXPECT_EQ(t["outcome"], "timeout");
@@ -261,9 +292,11 @@ TEST(RunOutputs, GoalTimeoutAndCrashFlights) {
       dir / "wall.xml",
       test::WorldXml("<geom type=\"plane\" size=\"30 30 .1\"/><geom name=\"glass\" type=\"box\" "
                      "rgba=\"0 0 0 0\" pos=\"3 0 1.5\" size=\"0.1 3 1.5\"/>"));
-  const test::CommandResult crash = test::RunQuadloop(
-      "run --world '" + world + "' --set mission.start=[0,0,1.5] --set mission.goal=[6,0,1.5] "
-      "--set mission.max_time=15 --out '" + (dir / "crash").string() + "'");
+  const test::CommandResult crash =
+      test::RunQuadloop("run --world '" + world +
+                        "' --set mission.start=[0,0,1.5] --set mission.goal=[6,0,1.5] "
+                        "--set mission.max_time=15 --out '" +
+                        (dir / "crash").string() + "'");
   ASSERT_EQ(crash.status, 0) << crash.output;
   const json c = CheckRunFiles(dir / "crash", 1.0 / 500.0, 1.0 / 3.0);
   EXPECT_EQ(c["outcome"], "crash");
@@ -292,12 +325,13 @@ json LastJson(const std::string& output) {
 TEST(RunOutputs, PlanJsonOfEveryVariant) {
   for (const char* variant : {"search", "search_collision_cost", "path_based"}) {
     SCOPED_TRACE(variant);
-    const test::CommandResult r = test::RunQuadloop(
-        std::string("plan --set planner.variant=") + variant + " --set planner.robot_radius=0.3");
+    const test::CommandResult r = test::RunQuadloop(std::string("plan --set planner.variant=") +
+                                                    variant + " --set planner.robot_radius=0.3");
     ASSERT_EQ(r.status, 0) << r.output;
     const json j = LastJson(r.output);
     for (const char* k : {"status", "variant"}) EXPECT_TRUE(j[k].is_string()) << k;
-    for (const char* k : {"cost", "duration_s", "planning_ms", "collision_cost", "min_clearance_m"}) {
+    for (const char* k :
+         {"cost", "duration_s", "planning_ms", "collision_cost", "min_clearance_m"}) {
       EXPECT_TRUE(j[k].is_number()) << k;
     }
     EXPECT_TRUE(j["expanded"].is_number_integer());

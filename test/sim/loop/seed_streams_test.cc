@@ -32,10 +32,11 @@ struct Flight {
 
 // The first 1.5 s of the corridor flight with every random stream off, then `sets`.
 Flight Fly(std::vector<std::string> sets, std::uint64_t seed) {
-  std::vector<std::string> all = {"mission.max_time=1.5",       "wind.model=none",
-                                  "wind.force_sigma_N=0",       "lidar.noise_sigma_near=0",
-                                  "lidar.noise_sigma_far=0",    "controller.estimate_noise.position_sigma_m=0",
-                                  "seed=" + std::to_string(seed)};
+  std::vector<std::string> all = {
+      "mission.max_time=1.5",        "wind.model=none",
+      "wind.force_sigma_N=0",        "lidar.noise_sigma_near=0",
+      "lidar.noise_sigma_far=0",     "controller.estimate_noise.position_sigma_m=0",
+      "seed=" + std::to_string(seed)};
   all.insert(all.end() - 1, sets.begin(), sets.end());
   const ScenarioConfig config = LoadScenario(DefaultConfigPath(), all);
   const fs::path dir = test::TempDir("seed_streams_" + std::to_string(seed));
