@@ -141,7 +141,8 @@ TEST(LatticeSearchOptionsTest, AStarEqualsBruteForceWithEveryOptionAtNonDyadicSt
   for (const Setting& st : settings) {
     // The jerk lattice has an acceleration per axis too: a nearer goal keeps the brute force small.
     const bool jrk = st.order == ControlOrder::kJrk;
-    const Eigen::Vector3d goal = jrk ? Eigen::Vector3d(1.4, 1.05, 0.0) : Eigen::Vector3d(0.8, 1.75, 0.0);
+    const Eigen::Vector3d goal =
+        jrk ? Eigen::Vector3d(1.4, 1.05, 0.0) : Eigen::Vector3d(0.8, 1.75, 0.0);
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       SCOPED_TRACE(std::string(st.name) + " seed " + std::to_string(seed));
       const OccupancyGrid raw = RandomGrid(seed, start_p, goal);
