@@ -80,7 +80,7 @@ struct Stream {
 
 TEST(SeedStreams, EachStreamFollowsTheSeed) {
   const std::vector<Stream> streams = {
-      {"dryden", {"wind.model=dryden", "wind.preset=moderate"}, true, false},
+      {"dryden", {"wind.model=dryden", "wind.preset=light_breeze"}, true, false},
       {"force", {"wind.force_sigma_N=0.5"}, false, false},
       // Range noise large enough that the map, and so the plans, differ within 1.5 s (at the
       // default 1 to 3 cm the first scans differ but the first plans need not).
