@@ -56,7 +56,8 @@ void RenderTrialVideos(const sim::SweepConfig& sweep, const std::vector<std::str
   for (const nlohmann::json& t : trials) {
     if (!t.contains("index") || !t.contains("outcome")) continue;
     const sim::TrialId id = sim::TrialOf(sweep, t["index"].get<std::int64_t>());
-    const bool crashed = t["outcome"] == "crash";
+    const sim::TrialOutcome recorded = sim::TrialOutcomeOf(t);
+    const bool crashed = recorded.Is(sim::Outcome::kCrash);
     if (!(id.trial < first_k || (crashes && crashed))) continue;
     const sim::SweepCell& cell = cells[id.variant * sweep.levels.size() + id.level];
     sim::ScenarioConfig config = cell.config;
@@ -69,7 +70,7 @@ void RenderTrialVideos(const sim::SweepConfig& sweep, const std::vector<std::str
     const sim::FlightSummary s = loop.Run();
     video.Close();
     ++rendered;
-    const bool same = t["outcome"] == sim::ToString(s.outcome) &&
+    const bool same = recorded.Is(s.outcome) &&
                       (!t.contains("sim_time_s") || t["sim_time_s"].get<double>() == s.sim_time_s);
     std::fprintf(stderr, "video %d: %s/%s (%s%s)\n", rendered, dir.c_str(), name.c_str(),
                  sim::ToString(s.outcome), same ? "" : ", DIFFERS from the recorded trial");

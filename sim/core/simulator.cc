@@ -232,6 +232,18 @@ const char* ToString(Outcome outcome) {
   return "unknown";
 }
 
+bool ParseOutcome(const std::string& name, Outcome* outcome) {
+  for (Outcome o :
+       {Outcome::kRunning, Outcome::kGoal, Outcome::kCrash, Outcome::kFlyAway, Outcome::kDiverged,
+        Outcome::kTimeout, Outcome::kStuck, Outcome::kGoalUnreachable}) {
+    if (name == ToString(o)) {
+      *outcome = o;
+      return true;
+    }
+  }
+  return false;
+}
+
 Simulator::Simulator(const ScenarioConfig& config) : config_(config) {
   const std::string model_path = ResolveDataPath(config.model, "model");
   const std::string world_path = ResolveDataPath(config.world, "world");

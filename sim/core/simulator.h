@@ -36,6 +36,8 @@ enum class Outcome {
 /// "running", "goal", "crash", "fly_away", "diverged", "timeout", "stuck", "goal_unreachable"
 /// (stuck while the mission goal lies inside an obstacle of the map, inflation included).
 const char* ToString(Outcome outcome);
+/// The Outcome named `name` (ToString's names); false for any other name.
+bool ParseOutcome(const std::string& name, Outcome* outcome);
 
 /// What a world file says about itself (custom numerics quadloop_start/goal/bounds).
 struct WorldInfo {

@@ -57,6 +57,28 @@ std::unique_ptr<controller::Controller> MakeController(const controller::Control
 
 }  // namespace
 
+const char* ToString(PlanVerdict verdict) {
+  switch (verdict) {
+    case PlanVerdict::kPlanner:
+      return "planner";
+    case PlanVerdict::kAtGoal:
+      return "at_goal";
+    case PlanVerdict::kEscape:
+      return "escape";
+    case PlanVerdict::kDroppedLate:
+      return "dropped_late";
+    case PlanVerdict::kOutrunsKnownFree:
+      return "outruns_known_free";
+  }
+  QUADLOOP_CHECK(false, "a PlanVerdict outside its names");
+  return "";
+}
+
+const char* StatusText(const PlanRecord& record) {
+  return record.verdict == PlanVerdict::kPlanner ? planner::ToString(record.planner_status)
+                                                 : ToString(record.verdict);
+}
+
 const char* ToString(PlanAction action) {
   switch (action) {
     case PlanAction::kReplace:
@@ -292,7 +314,7 @@ void ClosedLoop::Replan(FlightSummary* summary, const PlanFn& on_plan) {
   RecordKnownFree(cycle, &rec, summary);
   // Already on a trajectory that comes to rest at the goal and is still safe to keep.
   if (cycle.latest->ends_at_goal && KeepIsSafe(cycle)) {
-    rec.status = "at_goal";
+    rec.verdict = PlanVerdict::kAtGoal;
     rec.action = PlanAction::kHold;
     rec.target = goal_;
   } else {
@@ -411,7 +433,7 @@ void ClosedLoop::EscapeInflation(const Cycle& cycle, planner::PlanResult* result
   if (!escape) return;
   *result = std::move(escape);
   rec->target = exit;
-  rec->status = "escape";
+  rec->verdict = PlanVerdict::kEscape;
   rec->escape = true;
   summary->escapes++;
 }
@@ -424,12 +446,12 @@ void ClosedLoop::RecordPlan(const planner::PlanResult& result, double wall_ms, c
   summary->timing.planning_ms_mean += wall_ms;  // divided at the end
   summary->timing.planning_ms_max = std::max(summary->timing.planning_ms_max, wall_ms);
   rec->planning_ms = wall_ms;
-  rec->status = planner::ToString(result.status);
+  rec->planner_status = result.status;
   rec->expanded = result.expanded;
   rec->cost = result.cost;
   rec->collision_cost = result.collision_cost;
   rec->min_clearance_m = result.min_clearance_m;
-  last_status_ = rec->status;
+  last_status_ = StatusText(*rec);
   if (wall_ms / 1000.0 > config_.loop.planning_budget_s) summary->timing.deadline_overruns++;
 }
 
@@ -441,7 +463,7 @@ void ClosedLoop::Decide(const planner::PlanResult& result, double wall_ms, const
   if (usable && config_.loop.charge_measured_latency &&
       wall_ms / 1000.0 > config_.loop.planning_budget_s) {
     usable = false;
-    rec->status = "dropped_late";
+    rec->verdict = PlanVerdict::kDroppedLate;
   }
   // Every variant's plan is checked here as well, by the loop's own samples.
   if (usable && !planner::TrajectoryStopsInKnownFree(
@@ -449,7 +471,7 @@ void ClosedLoop::Decide(const planner::PlanResult& result, double wall_ms, const
                     planning_map_.raw, KnownFreeFor(*rec), nullptr,
                     config_.planner.control == planner::ControlOrder::kJrk)) {
     usable = false;
-    rec->status = "outruns_known_free";
+    rec->verdict = PlanVerdict::kOutrunsKnownFree;
     summary->outruns++;
   }
   if (usable) {

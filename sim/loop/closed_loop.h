@@ -61,10 +61,22 @@ enum class PlanAction {
 /// "replace", "escape", "keep", "brake", "stop", "stop_in_unknown", "brake_unchecked", "hold".
 const char* ToString(PlanAction action);
 
+/// What the loop made of a cycle's plan where the planner's own status does not say it.
+enum class PlanVerdict {
+  kPlanner,           // the planner's status stands
+  kAtGoal,            // nothing planned: on a safe trajectory to rest at the goal
+  kEscape,            // the plan is an escape from the inflation
+  kDroppedLate,       // the plan came after the planning budget (charge_measured_latency)
+  kOutrunsKnownFree,  // the loop's own check: the plan cannot stop inside known-free space
+};
+/// "planner", "at_goal", "escape", "dropped_late", "outruns_known_free".
+const char* ToString(PlanVerdict verdict);
+
 /// One re-planning cycle, a row of plans.csv.
 struct PlanRecord {
-  double time = 0.0;         // s, cycle start t_c
-  std::string status;        // planner::ToString, or "dropped_late"
+  double time = 0.0;                                                  // s, cycle start t_c
+  planner::PlanStatus planner_status = planner::PlanStatus::kNoPath;  // what Plan() returned
+  PlanVerdict verdict = PlanVerdict::kPlanner;
   double planning_ms = 0.0;  // wall time of Plan() (measured: timing.csv, not plans.csv)
   std::int64_t expanded = 0;
   double cost = 0.0;
@@ -76,6 +88,9 @@ struct PlanRecord {
   double known_free_ahead_m = 0.0;  // known-free range from the start state along its velocity
   bool stop_known_free = false;     // a brake from the start state stays in known-free space
 };
+
+/// The plans.csv status of a cycle: the verdict's name, or the planner's status under kPlanner.
+const char* StatusText(const PlanRecord& record);
 
 /// One controller step, a row of log.csv.
 struct LogRow {

@@ -162,10 +162,10 @@ PlanWriter::~PlanWriter() {
 }
 
 void PlanWriter::Write(const PlanRecord& r) {
-  std::fprintf(f_, "%.4f,%s,%s,%lld,%.6g,%.6g,%.4f,%.3f,%.3f,%.3f,%.3f,%d\n", r.time,
-               r.status.c_str(), ToString(r.action), static_cast<long long>(r.expanded), r.cost,
-               r.collision_cost, r.min_clearance_m, r.target.x(), r.target.y(), r.target.z(),
-               r.known_free_ahead_m, r.stop_known_free ? 1 : 0);
+  std::fprintf(f_, "%.4f,%s,%s,%lld,%.6g,%.6g,%.4f,%.3f,%.3f,%.3f,%.3f,%d\n", r.time, StatusText(r),
+               ToString(r.action), static_cast<long long>(r.expanded), r.cost, r.collision_cost,
+               r.min_clearance_m, r.target.x(), r.target.y(), r.target.z(), r.known_free_ahead_m,
+               r.stop_known_free ? 1 : 0);
   std::fflush(f_);
 }
 

@@ -107,16 +107,16 @@ std::vector<CellTrials> GroupByCell(const nlohmann::json& sweep,
     const auto it = at.find({t.value("variant", ""), t.value("level", "")});
     if (it == at.end()) continue;
     CellTrials& c = cells[it->second];
-    const std::string outcome = t.value("outcome", "");
-    c.outcomes[outcome]++;
-    if (outcome == "error") {
+    const TrialOutcome outcome = TrialOutcomeOf(t);
+    c.outcomes[outcome.error ? "error" : ToString(outcome.outcome)]++;
+    if (outcome.error) {
       ++c.errors;
       continue;
     }
     ++c.n;
-    c.crashes += outcome == "crash";
-    if (outcome == "crash") CountCause(t, &c);
-    if (outcome == "goal") {
+    c.crashes += outcome.Is(Outcome::kCrash);
+    if (outcome.Is(Outcome::kCrash)) CountCause(t, &c);
+    if (outcome.Is(Outcome::kGoal)) {
       ++c.goals;
       c.time_to_goal.push_back(ToDouble(t["sim_time_s"]));
     }

@@ -11,6 +11,7 @@
 #include "sim/core/seed.h"
 #include "sim/loop/crash_cause.h"
 #include "sim/loop/flight_io.h"
+#include "sim/montecarlo/trial.h"
 #include "sim/scenario/config.h"
 #include "sim/scenario/errors.h"
 
@@ -32,6 +33,17 @@ bool ParseTrialLine(const std::string& line, nlohmann::json* j) {
   }
 }
 
+// A trial line's outcome: a flight outcome other than running, or "error".
+void CheckOutcome(const nlohmann::json& j, const std::string& path, int line_no) {
+  TrialOutcome outcome;
+  if (!ParseTrialOutcome(j, &outcome)) {
+    throw UserError(path + ":" + std::to_string(line_no) + ": outcome " +
+                    (j.contains("outcome") ? j["outcome"].dump() : std::string("missing")) +
+                    ": allowed goal, crash, fly_away, diverged, timeout, stuck, goal_unreachable "
+                    "or error");
+  }
+}
+
 // A trial line's crash_cause, where it has one (lines of older versions do not): a known cause,
 // "none" exactly when the outcome is not a crash.
 void CheckCrashCause(const nlohmann::json& j, const std::string& path, int line_no) {
@@ -42,7 +54,7 @@ void CheckCrashCause(const nlohmann::json& j, const std::string& path, int line_
   if (!it->is_string() || !ParseCrashCause(it->get<std::string>(), &cause)) {
     throw UserError(where + ": allowed none, fallback, reference_unsafe, overpowered or tracking");
   }
-  const bool crash = j.value("outcome", "") == "crash";
+  const bool crash = TrialOutcomeOf(j).Is(Outcome::kCrash);
   if (crash != (cause != CrashCause::kNone)) {
     throw UserError(where + " with outcome " + j.value("outcome", "") +
                     ": allowed none exactly when the outcome is not a crash");
@@ -86,7 +98,7 @@ RecordedTrials ReadRecordedTrials(const std::string& dir, const SweepConfig& swe
     if (!done.indices.insert(i).second) {
       throw UserError(trials_path + ": trial index " + std::to_string(i) + " recorded twice");
     }
-    if (t.value("outcome", "") == "crash") ++done.crashes;
+    if (TrialOutcomeOf(t).Is(Outcome::kCrash)) ++done.crashes;
   }
   return done;
 }
@@ -202,6 +214,7 @@ std::vector<nlohmann::json> ReadTrialsFile(const std::string& path, bool repair)
       break;
     }
     if (!line.empty()) {
+      CheckOutcome(j, path, line_no);
       CheckCrashCause(j, path, line_no);
       out.push_back(std::move(j));
     }

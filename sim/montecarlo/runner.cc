@@ -83,9 +83,9 @@ class Pool {
       if (result_.first_write_error.empty()) result_.first_write_error = e.what();
     }
     ++result_.finished;
-    const std::string outcome = line["outcome"].get<std::string>();
-    result_.crashes += outcome == "crash";
-    result_.errors += outcome == "error";
+    const TrialOutcome outcome = TrialOutcomeOf(line);
+    result_.crashes += outcome.Is(Outcome::kCrash);
+    result_.errors += outcome.error;
     cv_.notify_all();
   }
 

@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 
+#include "config/check.h"
 #include "sim/loop/closed_loop.h"
 #include "sim/loop/flight_io.h"
 
@@ -151,6 +152,24 @@ ojson RunTrial(const SweepConfig& sweep, const SweepCell& cell, const TrialId& i
   const TrialTrace& finished = trace.Finish();
   AppendTrace(finished, trace.last_xy(), &j);
   return j;
+}
+
+bool ParseTrialOutcome(const nlohmann::json& line, TrialOutcome* out) {
+  const auto it = line.find("outcome");
+  if (it == line.end() || !it->is_string()) return false;
+  const std::string name = it->get<std::string>();
+  *out = TrialOutcome{};
+  if (name == "error") {
+    out->error = true;
+    return true;
+  }
+  return ParseOutcome(name, &out->outcome) && out->outcome != Outcome::kRunning;
+}
+
+TrialOutcome TrialOutcomeOf(const nlohmann::json& line) {
+  TrialOutcome out;
+  QUADLOOP_CHECK(ParseTrialOutcome(line, &out), "a trial line with an unchecked outcome");
+  return out;
 }
 
 }  // namespace quadloop::sim

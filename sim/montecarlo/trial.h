@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "sim/core/simulator.h"
 #include "sim/montecarlo/cells.h"
 #include "sim/scenario/sweep_config.h"
 
@@ -19,6 +20,21 @@ struct TrialTrace {
   std::vector<double> ref_clearance_min_m;     // kFunnelBins, NaN: bin not visited
   std::vector<std::array<double, 2>> path_xy;  // every path_sample_s, plus the last point
 };
+
+/// A trial line's outcome: the flight's Outcome, or `error` (the trial threw before its flight
+/// ended; RunTrial writes "error").
+struct TrialOutcome {
+  bool error = false;
+  Outcome outcome = Outcome::kRunning;  // when !error
+  bool Is(Outcome o) const { return !error && outcome == o; }
+};
+
+/// line["outcome"] parsed; false for a missing, non-string or unknown name.
+bool ParseTrialOutcome(const nlohmann::json& line, TrialOutcome* out);
+
+/// The outcome of a line already checked (ReadTrials, or RunTrial's own); an always-on check
+/// fails for an unknown name.
+TrialOutcome TrialOutcomeOf(const nlohmann::json& line);
 
 /// Flies trial `id` of `cell` and returns its jsonl record (never throws for a failing flight:
 /// a std::exception becomes outcome "error" with its message).
