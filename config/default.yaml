@@ -33,9 +33,12 @@ vehicle:                       # drag on the air-relative velocity (sim/core/dra
 
 wind:                          # air velocity = mean + gusts + turbulence, plus a direct force
                                # (sim/core/wind.h)
-  model: none                  # none | constant | gusts | dryden; components used: none: no wind;
-                               # constant: mean; gusts: mean + gusts; dryden: mean + gusts + Dryden
-                               # turbulence. The force disturbance applies whatever the model
+  model: none                  # none | constant | gusts | dryden | dryden_field; components used:
+                               # none: no wind; constant: mean; gusts: mean + gusts; dryden: mean +
+                               # gusts + Dryden turbulence; dryden_field: mean + gusts + a frozen
+                               # Dryden turbulence field advected by the mean
+                               # (sim/core/dryden_field.h). The force disturbance applies whatever
+                               # the model
   mean: [0.0, 0.0, 0.0]        # m/s; steady air velocity, world
   gusts: []                    # discrete 1-cosine gusts (models gusts and dryden)
   #   start_s: 0.0             # s, >= 0; window start
@@ -55,6 +58,11 @@ wind:                          # air velocity = mean + gusts + turbulence, plus 
   force_sigma_N: 0.0           # N, >= 0; stationary std dev (per world axis) of a random force:
                                # first-order Gauss-Markov process
   force_tau_s: 1.0             # s, > 0; correlation time of that random force
+  field_points_per_scale: 12.0  # [4, 64]; dryden_field: grid points per scale length (spacing L_i /
+                                # this, per component)
+  field_margin_scales: 4.0     # [1, 20]; dryden_field: period of the field per axis = the world
+                               # box's extent + this many scale lengths (two points of the box are
+                               # never closer than that in the wrap)
 
 lidar:                         # Hokuyo UTM-30LX-class planar scanner on top (sim/sensors/lidar.h)
   rate_hz: 40.0                # Hz, (0, 1000]; scans per second; the closed loop scans at this rate

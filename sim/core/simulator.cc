@@ -494,7 +494,9 @@ void Simulator::Reset(const Eigen::Vector3d& p_W, const Eigen::Vector3d& v_W, do
   thrust_.setConstant(rotors_at_hover ? hover : 0.0);
   command_ = thrust_;
   for (int i = 0; i < 4; ++i) data_->ctrl[rotor_actuator_[i]] = thrust_[i];
-  wind_ = MakeWindModel(config_.wind, DeriveSeed(config_.seed, kSeedWind));
+  // A spatial wind (dryden_field) covers the world's box, parameters at the start's altitude.
+  wind_ = MakeWindModel(config_.wind, DeriveSeed(config_.seed, kSeedWind),
+                        WindDomain{world_.bounds_min, world_.bounds_max, start_.z()});
   air_W_.setZero();
   applied_force_W_.setZero();
   outcome_ = Outcome::kRunning;

@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "config/check.h"
+#include "sim/core/dryden_field.h"
 
 namespace quadloop::sim {
 namespace {
@@ -33,6 +34,7 @@ WindComponents ComponentsOf(WindModelKind model) {
     case WindModelKind::kGusts:
       return {true, true, false};
     case WindModelKind::kDryden:
+    case WindModelKind::kDrydenField:
       return {true, true, true};
   }
   QUADLOOP_CHECK(false, "a WindModelKind outside its names (validate the config first)");
@@ -315,8 +317,12 @@ double DrydenShapingFilter::Autocorrelation(Form form, double x) {
   return std::exp(-ax) * (1.0 - 0.5 * ax);
 }
 
-std::unique_ptr<WindModel> MakeWindModel(const WindConfig& config, std::uint64_t seed) {
+std::unique_ptr<WindModel> MakeWindModel(const WindConfig& config, std::uint64_t seed,
+                                         const WindDomain& domain) {
   config.Validate();
+  if (config.model == WindModelKind::kDrydenField) {
+    return MakeDrydenFieldWindModel(config, seed, domain);
+  }
   return std::make_unique<StandardWindModel>(config, seed);
 }
 

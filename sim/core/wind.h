@@ -70,8 +70,8 @@ struct DrydenParameters {
 DrydenParameters DrydenLowAltitude(const WindConfig& config, double altitude_m);
 
 /// Nominal turbulence sigmas [su, sv, sw] (m/s) the model produces at `altitude_m`: zero unless
-/// model == WindModelKind::kDryden. The sigmas grow as the altitude drops, so an altitude
-/// below 3.048 m (or 0) gives the worst case over the whole low-altitude range.
+/// the model has turbulence (dryden, dryden_field). The sigmas grow as the altitude drops, so an
+/// altitude below 3.048 m (or 0) gives the worst case over the whole low-altitude range.
 Eigen::Vector3d TurbulenceSigma(const WindConfig& config, double altitude_m);
 
 /// Bound on |air velocity| for funnel design, m/s: max over t of |mean| + sum of |amplitude| of
@@ -155,8 +155,18 @@ class WindModel {
                           const Eigen::Vector3d& v_W) = 0;
 };
 
+/// What a spatial model (dryden_field) needs of the flight: the box it must cover and the
+/// altitude of its turbulence parameters when config.altitude_m is 0.
+struct WindDomain {
+  Eigen::Vector3d min_W{Eigen::Vector3d::Constant(-50.0)};  // box corner, world, m
+  Eigen::Vector3d max_W{Eigen::Vector3d::Constant(50.0)};   // box corner, world, m
+  double altitude_m = 0.0;                                  // reference altitude, m
+};
+
 /// The model selected by config.model (config must be valid: Validate() is called, and throws).
-/// Streams derived from `seed`: the same seed gives the same sequence.
-std::unique_ptr<WindModel> MakeWindModel(const WindConfig& config, std::uint64_t seed);
+/// Streams derived from `seed`: the same seed gives the same sequence. `domain` is used by
+/// dryden_field only.
+std::unique_ptr<WindModel> MakeWindModel(const WindConfig& config, std::uint64_t seed,
+                                         const WindDomain& domain = {});
 
 }  // namespace quadloop::sim

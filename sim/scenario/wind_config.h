@@ -12,17 +12,19 @@ namespace quadloop::sim {
 /// `wind.model`: which components make the air velocity (the force disturbance applies whatever
 /// the model).
 enum class WindModelKind {
-  kNone,      // no wind
-  kConstant,  // mean
-  kGusts,     // mean + gusts
-  kDryden,    // mean + gusts + Dryden turbulence
+  kNone,         // no wind
+  kConstant,     // mean
+  kGusts,        // mean + gusts
+  kDryden,       // mean + gusts + Dryden turbulence
+  kDrydenField,  // mean + gusts + frozen Dryden turbulence field (sim/core/dryden_field.h)
 };
 inline const auto& EnumNames(WindModelKind) {
   static constexpr config::EnumName<WindModelKind> kNames[] = {
       {WindModelKind::kNone, "none"},
       {WindModelKind::kConstant, "constant"},
       {WindModelKind::kGusts, "gusts"},
-      {WindModelKind::kDryden, "dryden"}};
+      {WindModelKind::kDryden, "dryden"},
+      {WindModelKind::kDrydenField, "dryden_field"}};
   return kNames;
 }
 
@@ -66,14 +68,17 @@ struct WindConfig {
   Eigen::Vector3d force_constant_N{Eigen::Vector3d::Zero()};
   double force_sigma_N = 0.0;
   double force_tau_s = 1.0;
+  double field_points_per_scale = 12.0;
+  double field_margin_scales = 4.0;
 
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("model", &model,
              {"", "",
               "components used: none: no wind; constant: mean; gusts: mean + gusts; dryden: "
-              "mean + gusts + Dryden turbulence. The force disturbance applies whatever the "
-              "model"});
+              "mean + gusts + Dryden turbulence; dryden_field: mean + gusts + a frozen Dryden "
+              "turbulence field advected by the mean (sim/core/dryden_field.h). The force "
+              "disturbance applies whatever the model"});
     a->Visit("mean", &mean, {"m/s", "", "steady air velocity, world"});
     a->Visit("gusts", &gusts, {"", "", "discrete 1-cosine gusts (models gusts and dryden)"});
     a->Visit("preset", &preset,
@@ -99,6 +104,13 @@ struct WindConfig {
               "stationary std dev (per world axis) of a random force: first-order Gauss-Markov "
               "process"});
     a->Visit("force_tau_s", &force_tau_s, {"s", "> 0", "correlation time of that random force"});
+    a->Visit("field_points_per_scale", &field_points_per_scale,
+             {"", "[4, 64]",
+              "dryden_field: grid points per scale length (spacing L_i / this, per component)"});
+    a->Visit("field_margin_scales", &field_margin_scales,
+             {"", "[1, 20]",
+              "dryden_field: period of the field per axis = the world box's extent + this many "
+              "scale lengths (two points of the box are never closer than that in the wrap)"});
   }
   /// Throws std::invalid_argument "<key>: <value>: <allowed>"; gusts as "gusts[i].duration_s".
   void Validate() const { config::CheckParams(*this); }

@@ -459,10 +459,11 @@ TEST(WindConfig, ValidateReportsKeyValueAndAllowed) {
     config::ParseChoice<WindModelKind>("model", "breeze");
     ADD_FAILURE() << "breeze parsed";
   } catch (const std::invalid_argument& e) {
-    EXPECT_STREQ(e.what(), "model: breeze: allowed none | constant | gusts | dryden");
+    EXPECT_STREQ(e.what(),
+                 "model: breeze: allowed none | constant | gusts | dryden | dryden_field");
   }
   c.model = static_cast<WindModelKind>(17);
-  ExpectInvalid(c, "model: 17: allowed none | constant | gusts | dryden");
+  ExpectInvalid(c, "model: 17: allowed none | constant | gusts | dryden | dryden_field");
   EXPECT_THROW(MakeWindModel(c, 0), std::invalid_argument);
   c = ok;
   try {
@@ -529,7 +530,9 @@ TEST(WindConfig, SerializeKeys) {
                                              "airspeed_min_mps",
                                              "force_constant_N",
                                              "force_sigma_N",
-                                             "force_tau_s"};
+                                             "force_tau_s",
+                                             "field_points_per_scale",
+                                             "field_margin_scales"};
   EXPECT_EQ(r.keys, expected);
   GustConfig g;
   KeyRecorder rg;
