@@ -1,5 +1,7 @@
 #include "controller/funnel.h"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -21,6 +23,22 @@ void RequireGains(double kp, double kd) {
   }
 }
 
+// Spectral norm of a 3 x 3 matrix.
+double SpectralNorm(const Eigen::Matrix3d& m) {
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(m.transpose() * m, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, eig.eigenvalues().maxCoeff()));
+}
+
+// Trapezoid of |f| over one step from f0 to f1, split at a sign change.
+double AbsTrapezoid(double f0, double f1, double dt) {
+  if ((f0 >= 0.0) == (f1 >= 0.0)) return 0.5 * dt * (std::abs(f0) + std::abs(f1));
+  const double frac = std::abs(f0) / (std::abs(f0) + std::abs(f1));
+  return 0.5 * dt * (frac * std::abs(f0) + (1.0 - frac) * std::abs(f1));
+}
+
+double NormalCdf(double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); }
+
 }  // namespace
 
 double ImpulseL1Norm(double kp, double kd) {
@@ -36,94 +54,166 @@ double ImpulseL1Norm(double kp, double kd) {
   return 1.0 / (std::tanh(x) * kp);
 }
 
-double ImpulseL1NormWithLag(double kp, double kd, double lag_s) {
-  RequireGains(kp, kd);
-  if (!(lag_s >= 0.0) || !std::isfinite(lag_s)) {
-    throw std::invalid_argument("lag_s: " + std::to_string(lag_s) + ": allowed >= 0");
+ErrorGains ComputeErrorGains(const LinearLoop& loop, const Eigen::Vector3d& ref_axes,
+                             double window_s, double dt_s) {
+  if (!(dt_s > 0.0) || !(window_s > 0.0)) {
+    throw std::invalid_argument("ComputeErrorGains: dt " + std::to_string(dt_s) + " s, window " +
+                                std::to_string(window_s) + " s: allowed > 0");
   }
-  if (lag_s == 0.0) return ImpulseL1Norm(kp, kd);
-  // tau s^3 + s^2 + kd s + kp: Routh-Hurwitz needs kd > tau kp.
-  if (!(kd > lag_s * kp)) return kInf;
+  ErrorGains g;
+  if (!IsHurwitz(loop.A)) {
+    g.impulse_l1_axis.setConstant(kInf);
+    g.step_peak_axis.setConstant(kInf);
+    g.impulse_l1 = g.step_window_sum = kInf;
+    return g;
+  }
+  const int n = static_cast<int>(loop.A.rows());
+  // Impulse: x(0) = B_w, x+ = Phi x; step: x+ = Phi x + Gamma (unit step per column).
+  const Discretised d = Discretise(loop.A, loop.B_a, dt_s);
+  Eigen::MatrixXd x_imp = loop.B_w;
+  Eigen::MatrixXd x_step = Eigen::MatrixXd::Zero(n, 3);
+  const Eigen::DiagonalMatrix<double, 3> mask(ref_axes.cwiseAbs().cwiseMin(1.0));
 
-  // x = [e, e', u]: e'' = w - u, tau u' = kp e + kd e' - u; impulse: e'(0) = 1.
-  const auto deriv = [&](const Eigen::Vector3d& x) {
-    return Eigen::Vector3d(x[1], -x[2], (kp * x[0] + kd * x[1] - x[2]) / lag_s);
+  // Horizon: every mode decayed by e^-30 (1e-13, polynomial factors of repeated poles included
+  // with room to spare).
+  const double slowest =
+      Eigen::EigenSolver<Eigen::MatrixXd>(loop.A, false).eigenvalues().real().cwiseAbs().minCoeff();
+  const long steps = static_cast<long>(std::ceil(30.0 / slowest / dt_s));
+  Eigen::Matrix3d h_prev = loop.C * x_imp;
+  double norm_prev = SpectralNorm(h_prev);
+  double window_max = 0.0;
+  long window_index = 0;
+  for (long k = 1; k <= steps; ++k) {
+    x_imp = d.Phi * x_imp;
+    x_step = d.Phi * x_step + d.Gamma;
+    const Eigen::Matrix3d h = loop.C * x_imp;
+    const double norm = SpectralNorm(h);
+    for (int i = 0; i < 3; ++i) g.impulse_l1_axis[i] += AbsTrapezoid(h_prev(i, i), h(i, i), dt_s);
+    g.impulse_l1 += 0.5 * dt_s * (norm_prev + norm);
+    h_prev = h;
+    norm_prev = norm;
+
+    const Eigen::Matrix3d s = loop.C * x_step;
+    for (int i = 0; i < 3; ++i) {
+      g.step_peak_axis[i] = std::max(g.step_peak_axis[i], std::abs(s(i, i)));
+    }
+    const long w = static_cast<long>(std::floor(k * dt_s / window_s));
+    if (w != window_index) {
+      g.step_window_sum += window_max;
+      window_max = 0.0;
+      window_index = w;
+    }
+    window_max = std::max(window_max, SpectralNorm(s * mask));
+  }
+  g.step_window_sum += window_max;
+  return g;
+}
+
+WorstCaseFunnel ComputeWorstCaseFunnel(LinearLoopParams params, const WorstCaseInputs& in,
+                                       const std::vector<double>& rotor_taus_s) {
+  if (!(in.w_max_mps2 >= 0.0) || !(in.ref_step_mps2 >= 0.0) || in.steps_per_window < 0) {
+    throw std::invalid_argument("ComputeWorstCaseFunnel: w_max " + std::to_string(in.w_max_mps2) +
+                                ", ref step " + std::to_string(in.ref_step_mps2) + ", steps " +
+                                std::to_string(in.steps_per_window) + ": allowed >= 0");
+  }
+  if (rotor_taus_s.empty()) throw std::invalid_argument("ComputeWorstCaseFunnel: no rotor lag");
+  params.drag_damping.setZero();
+  WorstCaseFunnel best;
+  best.radius_m = -1.0;
+  for (double tau : rotor_taus_s) {
+    params.rotor_tau_s = tau;
+    WorstCaseFunnel f;
+    f.rotor_tau_s = tau;
+    f.gains = ComputeErrorGains(MakeLinearLoop(params), in.ref_axes, in.window_s);
+    f.wind_term_m = in.w_max_mps2 == 0.0 ? 0.0 : in.w_max_mps2 * f.gains.impulse_l1;
+    const double steps = in.steps_per_window * in.ref_step_mps2;
+    f.ref_step_term_m = steps == 0.0 ? 0.0 : steps * f.gains.step_window_sum;
+    f.radius_m = f.wind_term_m + f.ref_step_term_m;
+    if (!(f.radius_m <= best.radius_m)) best = f;
+  }
+  return best;
+}
+
+StatisticalFunnel PredictStatisticalFunnel(const LinearLoop& loop, const ShapingFilter& filter,
+                                           const Eigen::Vector3d& w_mean) {
+  const int n = static_cast<int>(loop.A.rows());
+  const int m = static_cast<int>(filter.A.rows());
+  if (filter.A.cols() != m || filter.B.rows() != m || filter.C.rows() != 3 ||
+      filter.C.cols() != m) {
+    throw std::invalid_argument("PredictStatisticalFunnel: shaping filter shapes do not match");
+  }
+  if (!IsHurwitz(loop.A)) throw std::invalid_argument("PredictStatisticalFunnel: loop unstable");
+  StatisticalFunnel out;
+  out.bias_m = -loop.C * loop.A.partialPivLu().solve(loop.B_w * w_mean);
+  // Augmented [x; z]' = [[A, B_w C_f], [0, A_f]] [x; z] + [0; B_f] xi.
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n + m, n + m);
+  A.topLeftCorner(n, n) = loop.A;
+  A.topRightCorner(n, m) = loop.B_w * filter.C;
+  A.bottomRightCorner(m, m) = filter.A;
+  Eigen::MatrixXd B = Eigen::MatrixXd::Zero(n + m, filter.B.cols());
+  B.bottomRows(m) = filter.B;
+  const Eigen::MatrixXd P = SolveLyapunov(A, B * B.transpose());
+  out.covariance_m2 = loop.C * P.topLeftCorner(n, n) * loop.C.transpose();
+  out.sigma_m = out.covariance_m2.diagonal().cwiseMax(0.0).cwiseSqrt();
+  out.radius_3sigma_m = GaussianNormQuantile(out.bias_m, out.covariance_m2, kThreeSigmaProbability);
+  return out;
+}
+
+double GaussianNormQuantile(const Eigen::Vector3d& mean, const Eigen::Matrix3d& cov, double p) {
+  if (!(p > 0.0 && p < 1.0)) {
+    throw std::invalid_argument("GaussianNormQuantile: p " + std::to_string(p) +
+                                ": allowed (0, 1)");
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(0.5 * (cov + cov.transpose()));
+  // Descending: axis 0 the widest, integrated in closed form.
+  Eigen::Vector3d s;
+  Eigen::Vector3d mu;
+  for (int i = 0; i < 3; ++i) {
+    s[i] = std::sqrt(std::max(0.0, eig.eigenvalues()[2 - i]));
+    mu[i] = eig.eigenvectors().col(2 - i).dot(mean);
+  }
+  if (!(s[0] > 1e-15 * std::max(1.0, mean.norm()))) return mean.norm();
+  // Nodes and weights of the outer axes (a single node where the axis has no spread).
+  struct Node {
+    double offset, weight;
   };
-  // Step: fine against the loop's own time scales, and below the lag for RK4 accuracy.
-  const double dt = std::min(2e-4 / std::max(std::sqrt(kp), kd), lag_s / 8.0);
-  Eigen::Vector3d x(0.0, 1.0, 0.0);
-  double l1 = 0.0;
-  double t = 0.0;
-  double prev = 0.0;
-  const double t_max = 1e4 / std::min({std::sqrt(kp), 1.0 / lag_s, kp / kd});
-  // Decay test on the energy-like norm, checked once per characteristic time.
-  while (t < t_max) {
-    const Eigen::Vector3d k1 = deriv(x);
-    const Eigen::Vector3d k2 = deriv(x + 0.5 * dt * k1);
-    const Eigen::Vector3d k3 = deriv(x + 0.5 * dt * k2);
-    const Eigen::Vector3d k4 = deriv(x + dt * k3);
-    x += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-    t += dt;
-    const double cur = x[0];
-    // Trapezoid on |e|, split exactly at a sign change (linear interpolation).
-    if ((prev >= 0.0) == (cur >= 0.0)) {
-      l1 += 0.5 * dt * (std::abs(prev) + std::abs(cur));
-    } else {
-      const double frac = std::abs(prev) / (std::abs(prev) + std::abs(cur));
-      l1 += 0.5 * dt * (frac * std::abs(prev) + (1.0 - frac) * std::abs(cur));
+  const auto nodes = [](double mu_i, double s_i) {
+    std::vector<Node> out;
+    if (!(s_i > 0.0)) {
+      out.push_back({mu_i, 1.0});
+      return out;
     }
-    prev = cur;
-    if (std::abs(x[0]) * kp + std::abs(x[1]) + std::abs(x[2]) < 1e-9 * kp * l1 + 1e-300 &&
-        t > 10.0 * (kd / kp + lag_s)) {
-      break;
+    constexpr int kIntervals = 80;
+    constexpr double kHalfWidth = 8.0;
+    const double h = 2.0 * kHalfWidth / kIntervals;
+    for (int k = 0; k <= kIntervals; ++k) {
+      const double z = -kHalfWidth + k * h;
+      const double simpson = (k == 0 || k == kIntervals) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+      out.push_back({mu_i + s_i * z, simpson * h / 3.0 * std::exp(-0.5 * z * z) /
+                                         std::sqrt(2.0 * kPi)});
     }
-  }
-  return l1;
-}
-
-Eigen::Vector3d FunnelBound(const Eigen::Vector3d& kp, const Eigen::Vector3d& kd,
-                            const Eigen::Vector3d& w_max) {
-  Eigen::Vector3d bound;
-  for (int i = 0; i < 3; ++i) {
-    if (!(w_max[i] >= 0.0)) {
-      throw std::invalid_argument("w_max: " + std::to_string(w_max[i]) + ": allowed >= 0");
+    return out;
+  };
+  const std::vector<Node> n1 = nodes(mu[1], s[1]), n2 = nodes(mu[2], s[2]);
+  const auto cdf = [&](double r) {
+    double sum = 0.0;
+    for (const Node& a : n1) {
+      for (const Node& b : n2) {
+        const double rho2 = r * r - a.offset * a.offset - b.offset * b.offset;
+        if (rho2 <= 0.0) continue;
+        const double rho = std::sqrt(rho2);
+        sum += a.weight * b.weight *
+               (NormalCdf((rho - mu[0]) / s[0]) - NormalCdf((-rho - mu[0]) / s[0]));
+      }
     }
-    bound[i] = w_max[i] == 0.0 ? 0.0 : w_max[i] * ImpulseL1Norm(kp[i], kd[i]);
+    return sum;
+  };
+  double lo = 0.0, hi = mean.norm() + 10.0 * s.norm();
+  for (int it = 0; it < 60 && hi - lo > 1e-7 * hi; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (cdf(mid) < p ? lo : hi) = mid;
   }
-  return bound;
-}
-
-Eigen::Vector3d DisturbanceBound(const WindDisturbance& wind, const Eigen::Vector3d& kp,
-                                 const Eigen::Vector3d& kd, const LagMargin& margin) {
-  if (!(wind.mass_kg > 0.0)) {
-    throw std::invalid_argument("mass_kg: " + std::to_string(wind.mass_kg) + ": allowed > 0");
-  }
-  if (!(wind.air_speed_bound_mps >= 0.0)) {
-    throw std::invalid_argument("air_speed_bound_mps: " + std::to_string(wind.air_speed_bound_mps) +
-                                ": allowed >= 0");
-  }
-  if (!(wind.k_lin.array() >= 0.0).all() || !(wind.c_quad.array() >= 0.0).all()) {
-    throw std::invalid_argument("k_lin/c_quad: negative coefficient: allowed >= 0");
-  }
-  if (!(margin.relative_margin >= 0.0)) {
-    throw std::invalid_argument("relative_margin: " + std::to_string(margin.relative_margin) +
-                                ": allowed >= 0");
-  }
-  const double v = wind.air_speed_bound_mps;
-  Eigen::Vector3d w;
-  for (int i = 0; i < 3; ++i) {
-    const double drag = (wind.k_lin[i] * v + wind.c_quad[i] * v * v) / wind.mass_kg;
-    const double lag_factor =
-        ImpulseL1NormWithLag(kp[i], kd[i], margin.lag_s[i]) / ImpulseL1Norm(kp[i], kd[i]);
-    w[i] = drag * std::max(1.0, lag_factor) * (1.0 + margin.relative_margin);
-  }
-  return w;
-}
-
-Eigen::Vector3d EffectiveLag(const Eigen::Vector3d& k_R, const Eigen::Vector3d& k_w,
-                             double rotor_lag_s) {
-  const double tilt_lag = 0.5 * (k_w.x() / k_R.x() + k_w.y() / k_R.y());
-  return Eigen::Vector3d(rotor_lag_s + tilt_lag, rotor_lag_s + tilt_lag, rotor_lag_s);
+  return 0.5 * (lo + hi);
 }
 
 }  // namespace quadloop::controller

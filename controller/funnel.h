@@ -1,74 +1,104 @@
-// Funnel bound: a guaranteed bound on the position error of the PD loop under a bounded
-// disturbance acceleration.
+// Funnels of the tracking error e = p_ref - p, from the linearised closed loop
+// (controller/linear_model.h).
 //
-// Per world axis the position loop makes the error e = p_ref - p obey
-//     e'' + kd e' + kp e = w(t),        |w(t)| <= w_max,
-// where w collects everything the controller does not model: drag from wind and from the
-// vehicle's own speed, the thrust the lagging rotors have not delivered yet, the tilt the attitude
-// loop has not reached yet. With zero initial error, e = h * w (convolution with the impulse
-// response h), so
-//     |e(t)| <= w_max * integral_0^inf |h(t)| dt = w_max * ||h||_1,
-// and the bound is attained by the bang-bang disturbance w(s) = w_max sign(h(t - s)): it is
-// tight. ||h||_1 = 1/kp when the loop is critically or over-damped (h >= 0), and
-// coth(pi sigma / (2 omega_d)) / kp when under-damped (sigma = kd/2,
-// omega_d = sqrt(kp - sigma^2)), summing the exponentially decaying half-periods of h.
+// Worst-case bound (WorstCaseFunnel). By superposition, e = H * w + S * da: H the impulse
+// response from the disturbance acceleration w to e, S the step response to a step da of the
+// reference acceleration. With |w(t)| <= w_max (vector norm) for all t, Minkowski's inequality
+// gives |H * w| <= w_max * int_0^inf ||H(t)||_2 dt (spectral norm; for decoupled axes the
+// largest axis' |h_ii(t)|), attained by the bang-bang disturbance on a single axis. The
+// reference steps: acceleration-controlled lattice primitives jump a_ref at their boundaries
+// and at re-plan switches; the attitude loop and the rotor lag cannot follow a step, so each
+// leaves an error transient S(t) da (S -> 0: the feed-forward makes the steady error zero). If
+// every step has |da| <= da_max and any window of length T holds at most n steps, the steps
+// at t - tau_k satisfy |sum_k S(tau_k) da_k| <= n da_max sum_m max_{tau in [mT, (m+1)T)}
+// ||S(tau)||_2. Both integrals are numerical: exact discretisation (matrix exponential) of the
+// state-space model at a fine step, until its slowest mode has decayed by e^-30.
+// The rotor lag is asymmetric in the simulator (0.0125 s up, 0.025 s down); the bound is the
+// larger of the two LTI bounds. It holds for the linear loop; the nonlinear loop stays close
+// to it only inside the authority (controller/authority.h), which the caller checks.
 //
-// Deriving w_max from the wind (DisturbanceBound): drag force per axis is
-//     F = k_lin V + c_quad V^2   for an air-relative speed V,
-// and V <= |mean wind| + 3 sigma_turbulence + vehicle speed covers the turbulence with 99.7 %
-// probability per sample (Dryden gusts are Gaussian). Dividing by the mass gives the disturbance
-// acceleration. The controller's own lag (rotor spin-up/down, attitude loop) acts like a
-// first-order lag tau on the commanded acceleration: it lowers the damping of the error dynamics,
-// so the L1 gain of the real loop is larger than that of the ideal one. DisturbanceBound
-// inflates w_max by the ratio ||h_lag||_1 / ||h||_1 (computed numerically for that tau) plus a
-// fixed relative margin, so FunnelBound(kp, kd, w_max) keeps the ideal-ODE form and still bounds
-// the lagging loop. Drag axes are taken as world axes (small tilt; the fixed margin covers the
-// cos^2/sin^2 mixing at moderate tilt).
+// Predicted statistical funnel (PredictStatisticalFunnel): the same loop driven by a shaping
+// filter (white noise -> disturbance acceleration, e.g. the Dryden filters through the
+// linearised drag), stationary covariance from the continuous Lyapunov equation of the
+// augmented system, plus the steady bias of a constant mean disturbance. The 3-sigma radius is
+// the radius of the ball around the reference holding the error with the 3-sigma probability
+// 0.9973 under e ~ N(bias, Sigma): the quantity the empirical p99.7 of |e| estimates.
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
+
+#include "controller/linear_model.h"
 
 namespace quadloop::controller {
 
-// ||h||_1 for h'' + kd h' + kp h = delta (kp > 0, kd >= 0); +inf for kd == 0. Analytic.
+// The two-sided 3-sigma probability, erf(3 / sqrt(2)).
+constexpr double kThreeSigmaProbability = 0.99730020393673979;
+
+// ||h||_1 for h'' + kd h' + kp h = delta (kp > 0, kd >= 0); +inf for kd == 0. Analytic: the
+// ideal PD loop (no attitude or rotor dynamics), the limit of the linear loop with fast
+// attitude and rotors.
 double ImpulseL1Norm(double kp, double kd);
 
-// ||h||_1 for the same loop with the control acceleration (kp e + kd e') passed through a
-// first-order lag with time constant lag_s >= 0 (state: e, e', delivered acceleration).
-// Numerical (RK4 with a step far below every time constant, integrated until the response has
-// decayed by 1e-9); +inf if the lagging loop is unstable. Returns ImpulseL1Norm for lag_s == 0
-// and tends to it as lag_s -> 0; the cost grows like 1/lag_s for lags far below the loop's
-// time scales.
-double ImpulseL1NormWithLag(double kp, double kd, double lag_s);
-
-// Per-axis guaranteed bound on |e| (m) for zero initial error: w_max_i * ImpulseL1Norm(kp_i, kd_i).
-Eigen::Vector3d FunnelBound(const Eigen::Vector3d& kp, const Eigen::Vector3d& kd,
-                            const Eigen::Vector3d& w_max);
-
-// A description of the wind and the vehicle's drag, for DisturbanceBound.
-struct WindDisturbance {
-  Eigen::Vector3d k_lin{Eigen::Vector3d::Zero()};   // linear drag per axis, N/(m/s)
-  Eigen::Vector3d c_quad{Eigen::Vector3d::Zero()};  // quadratic drag per axis, N/(m/s)^2
-  double air_speed_bound_mps = 0.0;  // |mean wind| + 3 sigma_turbulence + vehicle speed, m/s
-  double mass_kg = 0.0;              // vehicle mass, kg
+// Impulse- and step-response gains of a linear loop (its B_w and B_a columns to C).
+struct ErrorGains {
+  Eigen::Vector3d impulse_l1_axis{Eigen::Vector3d::Zero()};  // int |h_ii| dt per axis, s^2
+  double impulse_l1 = 0.0;  // int ||H(t)||_2 dt, s^2: |e| <= impulse_l1 sup |w|
+  Eigen::Vector3d step_peak_axis{Eigen::Vector3d::Zero()};  // max_t |s_ii(t)| per axis, s^2
+  double step_window_sum = 0.0;  // sum_m max over [mT, (m+1)T) of ||S restricted||_2, s^2
 };
 
-// Effective lag of the loop and the extra safety factor (see the header comment).
-struct LagMargin {
-  Eigen::Vector3d lag_s{Eigen::Vector3d::Zero()};  // per axis effective lag, s (>= 0)
-  double relative_margin = 0.2;                    // extra fraction on w_max (>= 0)
+// Gains of `loop` sampled every dt_s (> 0). The step response is restricted to the reference
+// axes with ref_axes[i] != 0 (e.g. x, y for a 2-D flight), windows of window_s (> 0). +inf
+// everywhere if loop.A is not Hurwitz.
+ErrorGains ComputeErrorGains(const LinearLoop& loop, const Eigen::Vector3d& ref_axes,
+                             double window_s, double dt_s = 1e-4);
+
+// What the worst-case bound assumes about the disturbance and the reference.
+struct WorstCaseInputs {
+  double w_max_mps2 = 0.0;         // bound on |w(t)|, m/s^2
+  double ref_step_mps2 = 0.0;      // bound on |da| of one reference acceleration step, m/s^2
+  int steps_per_window = 0;        // at most this many steps in any window of window_s
+  double window_s = 1.0;           // s
+  Eigen::Vector3d ref_axes{1.0, 1.0, 1.0};  // axes the reference accelerates along (1 / 0)
 };
 
-// w_max per axis (m/s^2) = (k_lin V + c_quad V^2) / m * ||h_lag||_1/||h||_1 * (1 + margin).
-// Throws std::invalid_argument for mass <= 0, V < 0 or negative coefficients.
-Eigen::Vector3d DisturbanceBound(const WindDisturbance& wind, const Eigen::Vector3d& kp,
-                                 const Eigen::Vector3d& kd, const LagMargin& margin = {});
+struct WorstCaseFunnel {
+  double radius_m = 0.0;          // wind_term_m + ref_step_term_m: bound on |e|, m
+  double wind_term_m = 0.0;       // w_max * impulse_l1
+  double ref_step_term_m = 0.0;   // steps_per_window * ref_step * step_window_sum
+  double rotor_tau_s = 0.0;       // the rotor lag of the larger bound
+  ErrorGains gains;               // of that rotor lag
+};
 
-// Effective lag of the horizontal and vertical axes for a cascade whose attitude loop has the
-// given inertia-scaled gains (k_R, k_w) and rotors with time constant rotor_lag_s: the rotor lag
-// on every axis, plus the attitude loop's step-response lag k_w / k_R (time constant of its
-// first moment) on x and y, where the acceleration comes from tilting.
-Eigen::Vector3d EffectiveLag(const Eigen::Vector3d& k_R, const Eigen::Vector3d& k_w,
-                             double rotor_lag_s);
+// The larger bound over the rotor lags in rotor_taus_s (params.drag_damping must be zero: drag
+// is part of w). Throws std::invalid_argument for negative inputs or an empty tau list.
+WorstCaseFunnel ComputeWorstCaseFunnel(LinearLoopParams params, const WorstCaseInputs& inputs,
+                                       const std::vector<double>& rotor_taus_s);
+
+// A linear shaping filter of the disturbance: z' = A z + B xi, w = C z, xi unit-intensity
+// white noise (E[xi(t) xi(s)^T] = I delta(t - s)), w the disturbance acceleration (world).
+struct ShapingFilter {
+  Eigen::MatrixXd A;  // m x m, Hurwitz
+  Eigen::MatrixXd B;  // m x k
+  Eigen::MatrixXd C;  // 3 x m
+};
+
+struct StatisticalFunnel {
+  Eigen::Vector3d bias_m{Eigen::Vector3d::Zero()};             // steady error of w_mean, m
+  Eigen::Matrix3d covariance_m2{Eigen::Matrix3d::Zero()};      // stationary Cov(e), m^2
+  Eigen::Vector3d sigma_m{Eigen::Vector3d::Zero()};            // sqrt of its diagonal, m
+  double radius_3sigma_m = 0.0;  // P(|e| <= r) = kThreeSigmaProbability, e ~ N(bias, Cov)
+};
+
+// Stationary statistics of e for `loop` driven by w = w_mean + filter output. Throws
+// std::invalid_argument if the loop or the filter is not stable or the shapes do not match.
+StatisticalFunnel PredictStatisticalFunnel(const LinearLoop& loop, const ShapingFilter& filter,
+                                           const Eigen::Vector3d& w_mean);
+
+// The radius r with P(|e| <= r) = p for e ~ N(mean, cov) (cov symmetric positive semi-definite,
+// 0 < p < 1): eigen-axes of cov, the largest one integrated in closed form, the other two by
+// composite Simpson over +-8 sigma, bisection on r.
+double GaussianNormQuantile(const Eigen::Vector3d& mean, const Eigen::Matrix3d& cov, double p);
 
 }  // namespace quadloop::controller

@@ -1,9 +1,10 @@
-// Funnel bound vs brute-force simulation of the error ODE under worst-case disturbances.
+// Funnel bounds vs brute-force simulation of the error dynamics under worst-case disturbances.
 #include "controller/funnel.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <functional>
 #include <random>
 #include <stdexcept>
@@ -64,8 +65,6 @@ TEST(FunnelTest, AnalyticMatchesNumericalL1Norm) {
     for (double v : h) l1 += std::abs(v) * dt;
     EXPECT_NEAR(l1, ImpulseL1Norm(g.kp, g.kd), 2e-3 * ImpulseL1Norm(g.kp, g.kd))
         << g.kp << " " << g.kd;
-    EXPECT_NEAR(ImpulseL1NormWithLag(g.kp, g.kd, 1e-4), ImpulseL1Norm(g.kp, g.kd),
-                5e-3 * ImpulseL1Norm(g.kp, g.kd));
   }
 }
 
@@ -75,9 +74,7 @@ TEST(FunnelTest, BoundIsTightAndNeverExceeded) {
   const double w_max = 2.0;
   std::mt19937_64 rng(17);
   for (const Gains& g : kCases) {
-    const Eigen::Vector3d bound =
-        FunnelBound(Eigen::Vector3d::Constant(g.kp), Eigen::Vector3d::Constant(g.kd),
-                    Eigen::Vector3d::Constant(w_max));
+    const Eigen::Vector3d bound = Eigen::Vector3d::Constant(w_max * ImpulseL1Norm(g.kp, g.kd));
     const double sigma = 0.5 * g.kd;
     const double omega_sq = g.kp - sigma * sigma;
     const auto h = [&](double t) {
@@ -113,54 +110,86 @@ TEST(FunnelTest, BoundIsTightAndNeverExceeded) {
   }
 }
 
-// With a lag in the loop: the numerical L1 norm is attained by the worst-case disturbance built
-// from the lagged impulse response, and never exceeded.
-TEST(FunnelTest, LagL1NormIsTightForLaggingLoop) {
-  const double w_max = 1.5;
-  for (const Gains& g : {Gains{25, 10}, Gains{30, 11}, Gains{16, 8}}) {
-    for (double lag : {0.025, 0.1}) {
-      const double l1 = ImpulseL1NormWithLag(g.kp, g.kd, lag);
-      ASSERT_TRUE(std::isfinite(l1));
-      // A lag never helps: h may change sign, and H(0) = 1/kp is unchanged.
-      EXPECT_GE(l1, ImpulseL1Norm(g.kp, g.kd) * (1.0 - 1e-6));
-      const double dt = 1e-4;
-      const double t_end = 12.0;
-      const std::vector<double> h = Simulate(
-          g.kp, g.kd, lag, t_end, dt, [](double) { return 0.0; }, 1.0);
-      const std::vector<double> e = Simulate(g.kp, g.kd, lag, t_end, dt, [&](double s) {
-        const std::size_t i = static_cast<std::size_t>((t_end - s) / dt);
-        return (i < h.size() ? h[i] : 0.0) >= 0.0 ? w_max : -w_max;
-      });
-      double e_max = 0.0;
-      for (double v : e) e_max = std::max(e_max, std::abs(v));
-      EXPECT_LE(e_max, w_max * l1 * 1.005) << g.kp << " " << g.kd << " " << lag;
-      EXPECT_GE(std::abs(e.back()), 0.99 * w_max * l1) << g.kp << " " << g.kd << " " << lag;
-    }
+// The worst-case funnel of the full linear loop: the bang-bang disturbance along x built from
+// its impulse response attains w_max ||h_xx||_1 (within 1 %), which the wind term (the
+// envelope over the axes) bounds within 10 %; no disturbance of that size plus reference steps
+// of the assumed size and spacing exceeds the bound.
+TEST(FunnelTest, WorstCaseFunnelIsTightAndNeverExceeded) {
+  const LinearLoopParams params = LinearLoopParamsFrom(ControllerConfig{}, 9.81, 0.025);
+  WorstCaseInputs in;
+  in.w_max_mps2 = 1.5;
+  in.ref_step_mps2 = 2.0;
+  in.steps_per_window = 2;
+  in.window_s = 1.0 / 3.0;
+  in.ref_axes = Eigen::Vector3d(1, 0, 0);
+  const WorstCaseFunnel f = ComputeWorstCaseFunnel(params, in, {0.025});
+  ASSERT_TRUE(std::isfinite(f.radius_m));
+  EXPECT_NEAR(f.radius_m, f.wind_term_m + f.ref_step_term_m, 1e-12);
+  const LinearLoop loop = MakeLinearLoop(params);
+  const double dt = 1e-3;
+  Eigen::MatrixXd B(kLinearLoopStates, 2);
+  B << loop.B_w.col(0), loop.B_a.col(0);
+  const Discretised d = Discretise(loop.A, B, dt);
+  // Impulse response of x, sampled.
+  const int steps = 8000;
+  std::vector<double> h(steps);
+  Eigen::VectorXd x = loop.B_w.col(0);
+  for (int k = 0; k < steps; ++k) {
+    h[k] = (loop.C * x)(0);
+    x = d.Phi * x;
   }
-  // Too much lag for the gains: unstable, no finite bound.
-  EXPECT_TRUE(std::isinf(ImpulseL1NormWithLag(25, 2, 0.1)));
-}
-
-TEST(FunnelTest, DisturbanceBoundFromWind) {
-  WindDisturbance wind;
-  wind.k_lin = Eigen::Vector3d(0.3, 0.3, 0.5);
-  wind.c_quad = Eigen::Vector3d(0.05, 0.05, 0.1);
-  wind.air_speed_bound_mps = 4.0;
-  wind.mass_kg = 1.27;
-  const Eigen::Vector3d kp(25, 25, 30), kd(10, 10, 11);
-  LagMargin none;
-  none.relative_margin = 0.0;
-  const Eigen::Vector3d w = DisturbanceBound(wind, kp, kd, none);
-  EXPECT_NEAR(w.x(), (0.3 * 4 + 0.05 * 16) / 1.27, 1e-12);
-  EXPECT_NEAR(w.z(), (0.5 * 4 + 0.1 * 16) / 1.27, 1e-12);
-  LagMargin lag;
-  lag.lag_s = EffectiveLag(Eigen::Vector3d(300, 300, 120), Eigen::Vector3d(36, 36, 24), 0.025);
-  lag.relative_margin = 0.2;
-  const Eigen::Vector3d w_lag = DisturbanceBound(wind, kp, kd, lag);
-  EXPECT_GT(w_lag.x(), 1.2 * w.x());
-  EXPECT_GE(w_lag.z(), 1.2 * w.z() * (1 - 1e-12));
-  wind.mass_kg = 0.0;
-  EXPECT_THROW(DisturbanceBound(wind, kp, kd), std::invalid_argument);
+  const auto fly = [&](const std::function<double(int)>& w, const std::function<double(int)>& a) {
+    Eigen::VectorXd s = Eigen::VectorXd::Zero(kLinearLoopStates);
+    double peak = 0.0, last = 0.0;
+    for (int k = 0; k < steps; ++k) {
+      s = d.Phi * s + d.Gamma * Eigen::Vector2d(w(k), a(k));
+      last = (loop.C * s)(0);
+      peak = std::max(peak, std::abs(last));
+    }
+    return std::make_pair(peak, last);
+  };
+  const auto zero = [](int) { return 0.0; };
+  // w(s) = w_max sign(h(T - s)) at T = the end.
+  const auto worst = fly([&](int k) { return h[steps - 1 - k] >= 0.0 ? in.w_max_mps2 : -1.0 * in.w_max_mps2; },
+                         zero);
+  const double x_term = in.w_max_mps2 * f.gains.impulse_l1_axis.x();
+  EXPECT_GE(std::abs(worst.second), 0.99 * x_term);
+  EXPECT_LE(worst.first, f.wind_term_m);
+  EXPECT_LE(f.wind_term_m, 1.1 * in.w_max_mps2 * f.gains.impulse_l1_axis.maxCoeff());
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 30; ++trial) {
+    // Telegraph disturbance and steps of +-2 m/s^2 jumps, two per window at random places.
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    std::vector<double> w(steps), a(steps);
+    double level = in.w_max_mps2, acc = 0.0;
+    const int window = static_cast<int>(in.window_s / dt);
+    std::vector<int> jumps;
+    for (int start = 0; start < steps; start += window) {
+      const int j1 = start + static_cast<int>(unit(rng) * window);
+      const int j2 = start + static_cast<int>(unit(rng) * window);
+      jumps.push_back(std::min(j1, j2));
+      jumps.push_back(std::max(j1, j2));
+    }
+    size_t next = 0;
+    const double rate = (0.5 + trial) * dt * 2.0;
+    for (int k = 0; k < steps; ++k) {
+      if (unit(rng) < rate) level = -level;
+      while (next < jumps.size() && jumps[next] <= k) {
+        acc = acc >= 0.0 ? acc - in.ref_step_mps2 * unit(rng) : acc + in.ref_step_mps2 * unit(rng);
+        ++next;
+      }
+      w[k] = level;
+      a[k] = acc;
+    }
+    const auto run = fly([&](int k) { return w[k]; }, [&](int k) { return a[k]; });
+    ASSERT_LE(run.first, f.radius_m) << trial;
+  }
+  // Of two rotor lags, the larger bound.
+  const WorstCaseFunnel up = ComputeWorstCaseFunnel(params, in, {0.0125});
+  const WorstCaseFunnel both = ComputeWorstCaseFunnel(params, in, {0.0125, 0.025});
+  EXPECT_EQ(both.radius_m, std::max(up.radius_m, f.radius_m));
+  in.w_max_mps2 = -1.0;
+  EXPECT_THROW(ComputeWorstCaseFunnel(params, in, {0.025}), std::invalid_argument);
 }
 
 }  // namespace
