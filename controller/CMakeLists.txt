@@ -1,4 +1,4 @@
-# quadloop_controller: PD position loop, SO(3) attitude loop, mixer, funnel bound. Eigen only.
+# quadloop_controller: position and attitude loops, mixer, linear model, funnels. Eigen only.
 file(GLOB QUADLOOP_CONTROLLER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(quadloop_controller STATIC ${QUADLOOP_CONTROLLER_SOURCES})
 add_library(quadloop::controller ALIAS quadloop_controller)

@@ -7,8 +7,11 @@ matplotlib; `quadloop montecarlo` and `quadloop plot DIR` call it):
                              the marker's shape giving the crash cause.
   montecarlo_funnels.png     per variant (side by side) and level: the tracking-error funnel
                              along the route (band p50..p99 over trials of the per-bin maximum
-                             error) against the mean reference clearance there and the computed
-                             funnel bound; where the band reaches the clearance, flights crash.
+                             error) against the mean reference clearance there; the cell's
+                             predicted 3-sigma radius and the empirical p99.7 of the error over
+                             all its samples; the worst-case bound where it applies
+                             (funnel_bound_valid). Where the band reaches the clearance, flights
+                             crash.
   montecarlo_crash_rate.png  crash rate per (variant, wind level) as bars stacked by crash cause
                              (sim/loop/crash_cause.h), with the Wilson 95 % interval of the total.
 
@@ -102,6 +105,7 @@ def main(out_dir):
 
     # (2) Funnels along the route.
     rows = list(csv.DictReader(open(os.path.join(out_dir, "funnels.csv"))))
+    cells_by_key = {(c["variant"], c["level"]): c for c in summary["cells"]}
     fig, axes = plt.subplots(len(levels), len(variants), figsize=(4.6 * len(variants),
                              2.6 * len(levels)), squeeze=False, sharex=True, sharey="row")
     for i, lv in enumerate(levels):
@@ -119,9 +123,23 @@ def main(out_dir):
             ax.plot(s, p90, color="tab:blue", lw=0.8, label="p90")
             ax.plot(s, clr, color="tab:green", lw=1.0,
                     label="mean ref. clearance - hull radius")
-            ax.plot(s, bound, "--", color="tab:red", lw=0.8, label="computed funnel bound")
+            cell = cells_by_key.get((v, lv), {})
+            valid = cell.get("funnel_bound_valid", False)
+            if valid:
+                ax.plot(s, bound, "--", color="tab:red", lw=0.8, label="worst-case bound (valid)")
+            else:
+                bound = []
+                ax.text(0.02, 0.92, "bound not valid (outside authority)", fontsize=6,
+                        color="tab:red", transform=ax.transAxes)
+            pred = cell.get("funnel_predicted_3sigma_m")
+            emp = cell.get("tracking_p997_m")
+            if pred is not None:
+                ax.axhline(pred, color="tab:orange", lw=1.0, ls=":", label="predicted 3-sigma")
+            if emp is not None:
+                ax.axhline(emp, color="tab:purple", lw=1.0, ls="-.",
+                           label="empirical p99.7 (all samples)")
             # Room for the bound and the clearance; a p99 spike beyond is clipped.
-            finite = [x for x in bound + clr if x == x]
+            finite = [x for x in bound + clr + [pred or 0.0, emp or 0.0] if x == x]
             ax.set_ylim(0, 1.15 * max(finite + [0.5]))
             if i == 0:
                 ax.set_title(v, fontsize=10)

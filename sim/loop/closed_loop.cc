@@ -9,7 +9,6 @@
 #include <limits>
 
 #include "config/check.h"
-#include "controller/funnel.h"
 #include "planner/planning_map.h"
 #include "planner/safe_stop.h"
 #include "sim/core/seed.h"
@@ -114,20 +113,13 @@ ClosedLoop::ClosedLoop(const ScenarioConfig& config, LoopParts parts)
   geometry_ = std::make_unique<WorldGeometry>(*sim_);
   a_brake_ = config_.planner.a_max;
 
-  // Funnel bound: drag on |wind| + vehicle speed, through the PD error dynamics
-  // (controller/funnel.h).
-  controller::WindDisturbance w;
-  w.k_lin = Eigen::Vector3d(config_.vehicle.rotor_drag_xy, config_.vehicle.rotor_drag_xy,
-                            config_.vehicle.rotor_drag_z);
-  w.c_quad = Eigen::Vector3d::Constant(config_.vehicle.body_drag_quadratic);
-  w.air_speed_bound_mps = MaxAirSpeedBound(config_.wind, z) + config_.planner.v_max;
-  w.mass_kg = sim_->vehicle().mass_kg;
-  controller::LagMargin lag;
-  lag.lag_s =
-      controller::EffectiveLag(config_.controller.k_R, config_.controller.k_w, kRotorTauDown);
-  const Eigen::Vector3d w_max =
-      controller::DisturbanceBound(w, config_.controller.kp, config_.controller.kd, lag);
-  funnel_bound_ = controller::FunnelBound(config_.controller.kp, config_.controller.kd, w_max);
+  // The funnels of this scenario: worst-case bound and its validity, predicted statistical
+  // funnel (sim/loop/funnel_analysis.h).
+  try {
+    funnel_ = AnalyseFunnel(config_, sim_->vehicle(), z, start, goal_);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(config_.source + ": funnel analysis: " + e.what());
+  }
 
   Eigen::Vector3d hold = start;
   if (config_.loop.planning_dim == 2) hold.z() = config_.loop.altitude_m;
@@ -775,7 +767,12 @@ FlightSummary ClosedLoop::Finish(RunState* run) const {
       std::chrono::duration<double>(Clock::now() - run->wall_begin).count();
   summary.timing.real_time_factor = summary.sim_time_s / std::max(1e-9, summary.timing.wall_time_s);
   summary.tracking_error_rms_m = std::sqrt(run->err_sq / std::max(1L, run->control_steps));
-  summary.funnel_bound_m = funnel_bound_.norm();
+  summary.funnel_bound_m = funnel_.bound.radius_m;
+  summary.funnel_bound_valid = funnel_.bound_valid;
+  summary.funnel_bound_invalid_reason = funnel_.bound_invalid_reason;
+  summary.funnel_predicted_sigma_m = funnel_.predicted.sigma_m;
+  summary.funnel_predicted_bias_m = funnel_.predicted.bias_m;
+  summary.funnel_predicted_3sigma_m = funnel_.predicted.radius_3sigma_m;
   if (summary.replans > 0) summary.timing.planning_ms_mean /= summary.replans;
   if (summary.known_free_samples > 0) {
     summary.known_free_ahead_mean_m /= summary.known_free_samples;

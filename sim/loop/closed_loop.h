@@ -39,6 +39,7 @@
 #include "planner/planning_map.h"
 #include "sim/core/simulator.h"
 #include "sim/loop/crash_cause.h"
+#include "sim/loop/funnel_analysis.h"
 #include "sim/scenario/scenario.h"
 
 namespace quadloop::sim {
@@ -116,7 +117,14 @@ struct FlightSummary {
   double min_ref_clearance_m = 0.0;  // reference to obstacles, min over the flight
   double tracking_error_rms_m = 0.0;
   double tracking_error_max_m = 0.0;
-  double funnel_bound_m = 0.0;  // computed bound (norm of the per-axis bound)
+  // Funnels of the scenario (funnel_analysis.h): the worst-case bound on |p - p_ref| and whether
+  // it applies (the command inside the authority), and the predicted statistical funnel.
+  double funnel_bound_m = 0.0;        // m
+  bool funnel_bound_valid = false;    // HorizontalMargin >= 0
+  std::string funnel_bound_invalid_reason;  // why not; empty when valid
+  Eigen::Vector3d funnel_predicted_sigma_m{Eigen::Vector3d::Zero()};  // per world axis, m
+  Eigen::Vector3d funnel_predicted_bias_m{Eigen::Vector3d::Zero()};   // steady error, world, m
+  double funnel_predicted_3sigma_m = 0.0;  // radius holding |e| with probability 0.9973, m
   int replans = 0;
   int plan_failures = 0;
   int keeps = 0;                         // failures that kept the current trajectory
@@ -168,8 +176,8 @@ class ClosedLoop {
   const LidarScan* last_scan() const;
   const controller::Reference& reference() const { return ref_; }
   const std::vector<Eigen::Vector3d>& flown_path() const { return flown_; }
-  /// Per-axis funnel bound of the configured controller and wind, m.
-  const Eigen::Vector3d& funnel_bound() const { return funnel_bound_; }
+  /// The funnels of the configured controller, planner and wind.
+  const FunnelAnalysis& funnel() const { return funnel_; }
   const std::string& planner_status() const { return last_status_; }
   /// Reference of `traj` (started at t0) at time t, held at rest past its end; in 2-D flights
   /// z is the flight altitude.
@@ -250,7 +258,7 @@ class ClosedLoop {
 
   controller::Reference ref_;
   std::vector<Eigen::Vector3d> flown_;
-  Eigen::Vector3d funnel_bound_{Eigen::Vector3d::Zero()};
+  FunnelAnalysis funnel_;
   std::string last_status_ = "none";
   Eigen::Vector3d goal_{Eigen::Vector3d::Zero()};
   double a_brake_ = 1.0;

@@ -40,6 +40,13 @@ nlohmann::ordered_json SummaryToJson(const FlightSummary& s) {
   j["tracking_error_rms_m"] = s.tracking_error_rms_m;
   j["tracking_error_max_m"] = s.tracking_error_max_m;
   j["funnel_bound_m"] = s.funnel_bound_m;
+  j["funnel_bound_valid"] = s.funnel_bound_valid;
+  j["funnel_bound_invalid_reason"] = s.funnel_bound_invalid_reason;
+  j["funnel_predicted_sigma_m"] = {s.funnel_predicted_sigma_m.x(), s.funnel_predicted_sigma_m.y(),
+                                   s.funnel_predicted_sigma_m.z()};
+  j["funnel_predicted_bias_m"] = {s.funnel_predicted_bias_m.x(), s.funnel_predicted_bias_m.y(),
+                                  s.funnel_predicted_bias_m.z()};
+  j["funnel_predicted_3sigma_m"] = s.funnel_predicted_3sigma_m;
   j["replans"] = s.replans;
   j["plan_failures"] = s.plan_failures;
   j["plan_keeps"] = s.keeps;

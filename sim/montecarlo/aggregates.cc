@@ -62,6 +62,11 @@ struct CellTrials {
   std::int64_t crashes_unclassified = 0;  // crash lines without a known crash_cause (older lines)
   std::vector<double> time_to_goal, rms, max_err, min_clear, funnel_bound;
   std::vector<std::vector<double>> bin_te, bin_rc;  // per funnel bin, over trials
+  // Funnels: predicted 3-sigma radius and bound validity per trial, the error histogram summed
+  // over all samples of all trials (trial.h).
+  std::vector<double> predicted_3sigma;
+  std::int64_t bound_valid = 0, bound_known = 0;
+  std::vector<std::int64_t> error_hist;
 };
 
 // What summary.json and summary.csv say of one cell.
@@ -73,6 +78,9 @@ struct CellRates {
   double time_to_goal_mean = kNaN, rms_mean = kNaN, max_p95 = kNaN;
   double clear_min = kNaN, clear_p5 = kNaN, clear_p50 = kNaN, clear_p95 = kNaN;
   double funnel_bound = kNaN;  // the largest over trials
+  double predicted_3sigma = kNaN;  // mean over trials (one scenario: the same in every trial)
+  double tracking_p997 = kNaN;     // p99.7 of |p - p_ref| over all samples of the cell
+  double tracking_max = kNaN;      // the largest over trials of each trial's maximum
 };
 
 // The crash cause of crash line `t` into `c`'s counts.
@@ -87,6 +95,23 @@ void CountCause(const nlohmann::json& t, CellTrials* c) {
     }
   }
   ++c->crashes_unclassified;
+}
+
+// The funnel fields of trial line `t` into `c` (lines of older versions lack some).
+void AddFunnelFields(const nlohmann::json& t, CellTrials* c) {
+  if (t.contains("funnel_predicted_3sigma_m")) {
+    c->predicted_3sigma.push_back(ToDouble(t["funnel_predicted_3sigma_m"]));
+  }
+  if (t.contains("funnel_bound_valid") && t["funnel_bound_valid"].is_boolean()) {
+    ++c->bound_known;
+    c->bound_valid += t["funnel_bound_valid"].get<bool>();
+  }
+  const auto it = t.find("tracking_error_hist");
+  if (it == t.end() || !it->is_object()) return;
+  const size_t first = it->value("first_bin", 0);
+  const auto& counts = (*it)["counts"];
+  if (c->error_hist.size() < first + counts.size()) c->error_hist.resize(first + counts.size(), 0);
+  for (size_t k = 0; k < counts.size(); ++k) c->error_hist[first + k] += counts[k].get<std::int64_t>();
 }
 
 // One CellTrials per cell of sweep.json, in its order; trials of other cells are ignored.
@@ -124,6 +149,7 @@ std::vector<CellTrials> GroupByCell(const nlohmann::json& sweep,
     c.max_err.push_back(ToDouble(t["tracking_error_max_m"]));
     c.min_clear.push_back(ToDouble(t["min_clearance_m"]));
     c.funnel_bound.push_back(ToDouble(t["funnel_bound_m"]));
+    AddFunnelFields(t, &c);
     const auto& te = t["funnel_tracking_max_m"];
     const auto& rc = t["funnel_ref_clearance_min_m"];
     for (int b = 0; b < kFunnelBins && b < static_cast<int>(te.size()); ++b) {
@@ -158,6 +184,9 @@ CellRates Rates(const CellTrials& c) {
     if (!std::isfinite(b)) continue;
     r.funnel_bound = std::isfinite(r.funnel_bound) ? std::max(r.funnel_bound, b) : b;
   }
+  r.predicted_3sigma = Mean(c.predicted_3sigma);
+  r.tracking_p997 = ErrorHistQuantile(c.error_hist, 0.997);
+  r.tracking_max = Quantile(c.max_err, 1.0);
   return r;
 }
 
@@ -188,6 +217,10 @@ ojson CellJson(const CellTrials& c, const CellRates& r) {
                           {"p50", NumberOrNull(r.clear_p50)},
                           {"p95", NumberOrNull(r.clear_p95)}};
   j["funnel_bound_m"] = NumberOrNull(r.funnel_bound);
+  j["funnel_bound_valid"] = c.bound_known > 0 && c.bound_valid == c.bound_known;
+  j["funnel_predicted_3sigma_m"] = NumberOrNull(r.predicted_3sigma);
+  j["tracking_p997_m"] = NumberOrNull(r.tracking_p997);
+  j["tracking_max_m"] = NumberOrNull(r.tracking_max);
   j["outcomes"] = c.outcomes;
   return j;
 }
@@ -212,6 +245,17 @@ ojson SummaryJson(const nlohmann::json& sweep, size_t trials_recorded,
       {"time_to_goal_mean_s", "mean sim time of the trials that reached the goal"},
       {"tracking_rms_mean_m", "mean over trials of each trial's tracking-error RMS"},
       {"tracking_max_p95_m", "95th percentile over trials of each trial's maximum tracking error"},
+      {"funnel_bound_m",
+       "worst-case bound on the tracking error (largest over trials), applicable only where "
+       "funnel_bound_valid (every trial's command inside the tilt/thrust authority; "
+       "sim/loop/funnel_analysis.h)"},
+      {"funnel_predicted_3sigma_m",
+       "predicted radius holding the tracking error with probability 0.9973 (linearised loop "
+       "driven by the Dryden filters, bias of the mean drag at cruise)"},
+      {"tracking_p997_m",
+       "99.7th percentile of the tracking error over all logged samples of all trials (2 % "
+       "histogram bins)"},
+      {"tracking_max_m", "largest tracking error of any trial"},
       {"min_clearance",
        "distribution over trials of each trial's minimum clearance (vehicle "
        "centre to obstacle surface); quantiles by linear interpolation (type 7)"}};
@@ -231,7 +275,8 @@ std::string SummaryCsv(const std::vector<CellTrials>& cells, const std::vector<C
     const std::string key = std::string("crash_") + ToString(cause);
     csv += "," + key + "," + key + "_rate," + key + "_rate_lo95," + key + "_rate_hi95";
   }
-  csv += ",crash_unclassified\n";
+  csv += ",crash_unclassified,funnel_bound_valid,funnel_predicted_3sigma_m,tracking_p997_m,"
+         "tracking_max_m\n";
   for (size_t i = 0; i < cells.size(); ++i) {
     const CellTrials& c = cells[i];
     const CellRates& r = rates[i];
@@ -250,7 +295,10 @@ std::string SummaryCsv(const std::vector<CellTrials>& cells, const std::vector<C
       csv += "," + std::to_string(c.crashes_by_cause[k]) + "," + Fmt(r.cause_rate[k]) + "," +
              Fmt(r.cause_ci[k].first) + "," + Fmt(r.cause_ci[k].second);
     }
-    csv += "," + std::to_string(c.crashes_unclassified) + "\n";
+    csv += "," + std::to_string(c.crashes_unclassified) + "," +
+           (c.bound_known > 0 && c.bound_valid == c.bound_known ? "true" : "false") + "," +
+           Fmt(r.predicted_3sigma) + "," + Fmt(r.tracking_p997) + "," + Fmt(r.tracking_max) +
+           "\n";
   }
   return csv;
 }

@@ -51,6 +51,9 @@ class TraceCollector {
     const int bin = std::min(kFunnelBins - 1, static_cast<int>(progress * kFunnelBins));
     double& te = trace_.tracking_max_m[bin];
     if (!(te >= r.tracking_error_m)) te = r.tracking_error_m;
+    const int k = ErrorHistBin(r.tracking_error_m);
+    if (k >= static_cast<int>(trace_.error_hist.size())) trace_.error_hist.resize(k + 1, 0);
+    ++trace_.error_hist[k];
     double& rc = trace_.ref_clearance_min_m[bin];
     if (!(rc <= r.ref_clearance_m)) rc = r.ref_clearance_m;
     if (r.t >= next_sample_t_) {
@@ -130,12 +133,46 @@ void AppendTrace(const TrialTrace& trace, const Eigen::Vector2d& last_xy, ojson*
   for (const auto& xy : trace.path_xy) {
     path.push_back({std::round(xy[0] * 1e3) / 1e3, std::round(xy[1] * 1e3) / 1e3});
   }
+  // Sparse: the index of the first non-zero bin and the counts from there.
+  size_t first = 0;
+  while (first < trace.error_hist.size() && trace.error_hist[first] == 0) ++first;
+  ojson counts = ojson::array();
+  for (size_t k = first; k < trace.error_hist.size(); ++k) counts.push_back(trace.error_hist[k]);
+  (*j)["tracking_error_hist"] = {{"first_bin", first}, {"counts", std::move(counts)}};
   (*j)["funnel_tracking_max_m"] = std::move(te);
   (*j)["funnel_ref_clearance_min_m"] = std::move(rc);
   (*j)["path_xy"] = std::move(path);
 }
 
 }  // namespace
+
+int ErrorHistBin(double error_m) {
+  if (!(error_m >= kErrorHistMin_m)) return 0;
+  // Capped far beyond any flight (1e4 m), so a diverged flight does not allocate without end.
+  const double k = std::floor(std::log(error_m / kErrorHistMin_m) / std::log(kErrorHistRatio));
+  return 1 + static_cast<int>(std::min(k, 1200.0));
+}
+
+double ErrorHistEdge(int k) {
+  return k <= 0 ? 0.0 : kErrorHistMin_m * std::pow(kErrorHistRatio, k - 1);
+}
+
+double ErrorHistQuantile(const std::vector<std::int64_t>& counts, double q) {
+  std::int64_t total = 0;
+  for (std::int64_t c : counts) total += c;
+  if (total == 0) return kNaN;
+  const double target = std::clamp(q, 0.0, 1.0) * static_cast<double>(total);
+  double below = 0.0;
+  for (size_t k = 0; k < counts.size(); ++k) {
+    const double c = static_cast<double>(counts[k]);
+    if (c > 0.0 && below + c >= target) {
+      const double lo = ErrorHistEdge(static_cast<int>(k)), hi = ErrorHistEdge(static_cast<int>(k) + 1);
+      return lo + (hi - lo) * (target - below) / c;
+    }
+    below += c;
+  }
+  return ErrorHistEdge(static_cast<int>(counts.size()));
+}
 
 ojson RunTrial(const SweepConfig& sweep, const SweepCell& cell, const TrialId& id) {
   ojson j = TrialHeader(cell, id);

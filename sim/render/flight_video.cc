@@ -35,10 +35,13 @@ FlightVideo::~FlightVideo() = default;
 RenderOverlay FlightVideo::Overlay(const ClosedLoop& loop) const {
   RenderOverlay o;
   const double t = loop.simulator().time();
-  // The active plan from now on, and the funnel bound as a tube around the reference.
+  // The active plan from now on, and the funnel as a tube around the reference: the worst-case
+  // bound where it applies, else the predicted 3-sigma radius.
   const planner::Trajectory& traj = loop.trajectory();
   const double t0 = loop.trajectory_start();
-  const double bound = loop.funnel_bound().head<2>().norm();
+  const FunnelAnalysis& funnel = loop.funnel();
+  const double bound =
+      funnel.bound_valid ? funnel.bound.radius_m : funnel.predicted.radius_3sigma_m;
   for (double tau = std::max(0.0, t - t0); tau <= traj.duration() + 1e-9; tau += 0.1) {
     const Eigen::Vector3d p = loop.ReferenceAt(traj, t0, t0 + tau).p_W;
     o.planned_path.push_back(p);
@@ -73,10 +76,10 @@ RenderOverlay FlightVideo::Overlay(const ClosedLoop& loop) const {
   o.goal = loop.simulator().mission_goal();
   o.planner_status = loop.planner_status();
   char text[160];
-  std::snprintf(text, sizeof(text), "variant %s\ntracking error %.3f m (bound %.3f m)",
+  std::snprintf(text, sizeof(text), "variant %s\ntracking error %.3f m (%s %.3f m)",
                 config::NameOf(loop.config().planner.variant),
                 (loop.simulator().TrueState().p_W - loop.reference().p_W).norm(),
-                loop.funnel_bound().norm());
+                funnel.bound_valid ? "bound" : "3-sigma", bound);
   o.text = text;
   return o;
 }
