@@ -189,8 +189,8 @@ double GaussianNormQuantile(const Eigen::Vector3d& mean, const Eigen::Matrix3d& 
     for (int k = 0; k <= kIntervals; ++k) {
       const double z = -kHalfWidth + k * h;
       const double simpson = (k == 0 || k == kIntervals) ? 1.0 : (k % 2 ? 4.0 : 2.0);
-      out.push_back({mu_i + s_i * z, simpson * h / 3.0 * std::exp(-0.5 * z * z) /
-                                         std::sqrt(2.0 * kPi)});
+      out.push_back(
+          {mu_i + s_i * z, simpson * h / 3.0 * std::exp(-0.5 * z * z) / std::sqrt(2.0 * kPi)});
     }
     return out;
   };

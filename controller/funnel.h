@@ -56,19 +56,19 @@ ErrorGains ComputeErrorGains(const LinearLoop& loop, const Eigen::Vector3d& ref_
 
 // What the worst-case bound assumes about the disturbance and the reference.
 struct WorstCaseInputs {
-  double w_max_mps2 = 0.0;         // bound on |w(t)|, m/s^2
-  double ref_step_mps2 = 0.0;      // bound on |da| of one reference acceleration step, m/s^2
-  int steps_per_window = 0;        // at most this many steps in any window of window_s
-  double window_s = 1.0;           // s
+  double w_max_mps2 = 0.0;     // bound on |w(t)|, m/s^2
+  double ref_step_mps2 = 0.0;  // bound on |da| of one reference acceleration step, m/s^2
+  int steps_per_window = 0;    // at most this many steps in any window of window_s
+  double window_s = 1.0;       // s
   Eigen::Vector3d ref_axes{1.0, 1.0, 1.0};  // axes the reference accelerates along (1 / 0)
 };
 
 struct WorstCaseFunnel {
-  double radius_m = 0.0;          // wind_term_m + ref_step_term_m: bound on |e|, m
-  double wind_term_m = 0.0;       // w_max * impulse_l1
-  double ref_step_term_m = 0.0;   // steps_per_window * ref_step * step_window_sum
-  double rotor_tau_s = 0.0;       // the rotor lag of the larger bound
-  ErrorGains gains;               // of that rotor lag
+  double radius_m = 0.0;         // wind_term_m + ref_step_term_m: bound on |e|, m
+  double wind_term_m = 0.0;      // w_max * impulse_l1
+  double ref_step_term_m = 0.0;  // steps_per_window * ref_step * step_window_sum
+  double rotor_tau_s = 0.0;      // the rotor lag of the larger bound
+  ErrorGains gains;              // of that rotor lag
 };
 
 // The larger bound over the rotor lags in rotor_taus_s (params.drag_damping must be zero: drag
@@ -85,9 +85,9 @@ struct ShapingFilter {
 };
 
 struct StatisticalFunnel {
-  Eigen::Vector3d bias_m{Eigen::Vector3d::Zero()};             // steady error of w_mean, m
-  Eigen::Matrix3d covariance_m2{Eigen::Matrix3d::Zero()};      // stationary Cov(e), m^2
-  Eigen::Vector3d sigma_m{Eigen::Vector3d::Zero()};            // sqrt of its diagonal, m
+  Eigen::Vector3d bias_m{Eigen::Vector3d::Zero()};         // steady error of w_mean, m
+  Eigen::Matrix3d covariance_m2{Eigen::Matrix3d::Zero()};  // stationary Cov(e), m^2
+  Eigen::Vector3d sigma_m{Eigen::Vector3d::Zero()};        // sqrt of its diagonal, m
   double radius_3sigma_m = 0.0;  // P(|e| <= r) = kThreeSigmaProbability, e ~ N(bias, Cov)
 };
 

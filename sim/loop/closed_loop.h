@@ -119,9 +119,9 @@ struct FlightSummary {
   double tracking_error_max_m = 0.0;
   // Funnels of the scenario (funnel_analysis.h): the worst-case bound on |p - p_ref| and whether
   // it applies (the command inside the authority), and the predicted statistical funnel.
-  double funnel_bound_m = 0.0;        // m
-  bool funnel_bound_valid = false;    // HorizontalMargin >= 0
-  std::string funnel_bound_invalid_reason;  // why not; empty when valid
+  double funnel_bound_m = 0.0;                                        // m
+  bool funnel_bound_valid = false;                                    // HorizontalMargin >= 0
+  std::string funnel_bound_invalid_reason;                            // why not; empty when valid
   Eigen::Vector3d funnel_predicted_sigma_m{Eigen::Vector3d::Zero()};  // per world axis, m
   Eigen::Vector3d funnel_predicted_bias_m{Eigen::Vector3d::Zero()};   // steady error, world, m
   double funnel_predicted_3sigma_m = 0.0;  // radius holding |e| with probability 0.9973, m

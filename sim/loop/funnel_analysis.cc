@@ -35,8 +35,7 @@ Eigen::Vector3d DragAccelerationAt(const DragConfig& drag, double mass_kg,
 // and the drag damping, and the random force (f' = -f / tau + sqrt(2 / tau) sigma xi).
 controller::ShapingFilter DisturbanceFilter(const WindConfig& wind, const DrydenParameters& dryden,
                                             double airspeed, const Eigen::Matrix3d& axes_W,
-                                            const Eigen::Matrix3d& drag_damping,
-                                            double mass_kg) {
+                                            const Eigen::Matrix3d& drag_damping, double mass_kg) {
   const bool turbulence = !TurbulenceSigma(wind, dryden.altitude_m).isZero(0.0);
   const bool force = wind.force_sigma_N > 0.0;
   const int m = (turbulence ? 6 : 0) + (force ? 3 : 0);
@@ -54,8 +53,7 @@ controller::ShapingFilter DisturbanceFilter(const WindConfig& wind, const Dryden
       const Eigen::Vector2d c =
           DrydenShapingFilter::OutputVector(i == 0 ? Form::kLongitudinal : Form::kTransverse);
       // Turbulence axis i (world direction axes_W.col(i)) -> drag acceleration.
-      f.C.block<3, 2>(0, at) =
-          drag_damping * axes_W.col(i) * dryden.sigma_mps[i] * c.transpose();
+      f.C.block<3, 2>(0, at) = drag_damping * axes_W.col(i) * dryden.sigma_mps[i] * c.transpose();
       at += 2;
       ++noise;
     }
@@ -108,9 +106,10 @@ FunnelAnalysis AnalyseFunnel(const ScenarioConfig& config, const controller::Veh
   a.bound_valid = a.margin_mps2 >= 0.0;
   if (!a.bound_valid) {
     char buf[200];
-    std::snprintf(buf, sizeof(buf), "w_max %.2f m/s^2 + a_ref %.2f m/s^2 exceeds the %s authority "
-                  "%.2f m/s^2", a.w_max_mps2, a.a_ref_max_mps2,
-                  a.authority.thrust_limited ? "thrust" : "tilt",
+    std::snprintf(buf, sizeof(buf),
+                  "w_max %.2f m/s^2 + a_ref %.2f m/s^2 exceeds the %s authority "
+                  "%.2f m/s^2",
+                  a.w_max_mps2, a.a_ref_max_mps2, a.authority.thrust_limited ? "thrust" : "tilt",
                   a.authority.a_horizontal_max_mps2);
     a.bound_invalid_reason = buf;
   }
@@ -126,9 +125,8 @@ FunnelAnalysis AnalyseFunnel(const ScenarioConfig& config, const controller::Veh
   stat.drag_damping = DragDamping(config.vehicle, m, v_rel);
   const controller::LinearLoop loop = controller::MakeLinearLoop(stat);
   const DrydenParameters dryden = DrydenLowAltitude(config.wind, altitude_m);
-  const controller::ShapingFilter filter =
-      DisturbanceFilter(config.wind, dryden, a.airspeed_mps, TurbulenceAxes_W(a.mean_wind_W),
-                        stat.drag_damping, m);
+  const controller::ShapingFilter filter = DisturbanceFilter(
+      config.wind, dryden, a.airspeed_mps, TurbulenceAxes_W(a.mean_wind_W), stat.drag_damping, m);
   const Eigen::Vector3d w_mean =
       DragAccelerationAt(config.vehicle, m, v_rel) + config.wind.force_constant_N / m;
   a.predicted = controller::PredictStatisticalFunnel(loop, filter, w_mean);

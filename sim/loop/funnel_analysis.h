@@ -46,9 +46,9 @@ struct FunnelAnalysis {
   std::string bound_invalid_reason;  // empty when valid
   controller::WorstCaseFunnel bound;
   // Statistical.
-  Eigen::Vector3d v_op_W{Eigen::Vector3d::Zero()};     // operating flight velocity, m/s
+  Eigen::Vector3d v_op_W{Eigen::Vector3d::Zero()};       // operating flight velocity, m/s
   Eigen::Vector3d mean_wind_W{Eigen::Vector3d::Zero()};  // m/s
-  double airspeed_mps = 0.0;                           // V of the Dryden filters
+  double airspeed_mps = 0.0;                             // V of the Dryden filters
   controller::StatisticalFunnel predicted;
 };
 

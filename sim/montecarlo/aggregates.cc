@@ -77,7 +77,7 @@ struct CellRates {
   std::array<std::pair<double, double>, kCrashCauses.size()> cause_ci{};
   double time_to_goal_mean = kNaN, rms_mean = kNaN, max_p95 = kNaN;
   double clear_min = kNaN, clear_p5 = kNaN, clear_p50 = kNaN, clear_p95 = kNaN;
-  double funnel_bound = kNaN;  // the largest over trials
+  double funnel_bound = kNaN;      // the largest over trials
   double predicted_3sigma = kNaN;  // mean over trials (one scenario: the same in every trial)
   double tracking_p997 = kNaN;     // p99.7 of |p - p_ref| over all samples of the cell
   double tracking_max = kNaN;      // the largest over trials of each trial's maximum
@@ -111,7 +111,8 @@ void AddFunnelFields(const nlohmann::json& t, CellTrials* c) {
   const size_t first = it->value("first_bin", 0);
   const auto& counts = (*it)["counts"];
   if (c->error_hist.size() < first + counts.size()) c->error_hist.resize(first + counts.size(), 0);
-  for (size_t k = 0; k < counts.size(); ++k) c->error_hist[first + k] += counts[k].get<std::int64_t>();
+  for (size_t k = 0; k < counts.size(); ++k)
+    c->error_hist[first + k] += counts[k].get<std::int64_t>();
 }
 
 // One CellTrials per cell of sweep.json, in its order; trials of other cells are ignored.
@@ -275,8 +276,9 @@ std::string SummaryCsv(const std::vector<CellTrials>& cells, const std::vector<C
     const std::string key = std::string("crash_") + ToString(cause);
     csv += "," + key + "," + key + "_rate," + key + "_rate_lo95," + key + "_rate_hi95";
   }
-  csv += ",crash_unclassified,funnel_bound_valid,funnel_predicted_3sigma_m,tracking_p997_m,"
-         "tracking_max_m\n";
+  csv +=
+      ",crash_unclassified,funnel_bound_valid,funnel_predicted_3sigma_m,tracking_p997_m,"
+      "tracking_max_m\n";
   for (size_t i = 0; i < cells.size(); ++i) {
     const CellTrials& c = cells[i];
     const CellRates& r = rates[i];
@@ -297,8 +299,7 @@ std::string SummaryCsv(const std::vector<CellTrials>& cells, const std::vector<C
     }
     csv += "," + std::to_string(c.crashes_unclassified) + "," +
            (c.bound_known > 0 && c.bound_valid == c.bound_known ? "true" : "false") + "," +
-           Fmt(r.predicted_3sigma) + "," + Fmt(r.tracking_p997) + "," + Fmt(r.tracking_max) +
-           "\n";
+           Fmt(r.predicted_3sigma) + "," + Fmt(r.tracking_p997) + "," + Fmt(r.tracking_max) + "\n";
   }
   return csv;
 }

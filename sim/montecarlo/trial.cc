@@ -166,7 +166,8 @@ double ErrorHistQuantile(const std::vector<std::int64_t>& counts, double q) {
   for (size_t k = 0; k < counts.size(); ++k) {
     const double c = static_cast<double>(counts[k]);
     if (c > 0.0 && below + c >= target) {
-      const double lo = ErrorHistEdge(static_cast<int>(k)), hi = ErrorHistEdge(static_cast<int>(k) + 1);
+      const double lo = ErrorHistEdge(static_cast<int>(k)),
+                   hi = ErrorHistEdge(static_cast<int>(k) + 1);
       return lo + (hi - lo) * (target - below) / c;
     }
     below += c;

@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <random>
 #include <stdexcept>
@@ -150,8 +150,8 @@ TEST(FunnelTest, WorstCaseFunnelIsTightAndNeverExceeded) {
   };
   const auto zero = [](int) { return 0.0; };
   // w(s) = w_max sign(h(T - s)) at T = the end.
-  const auto worst = fly([&](int k) { return h[steps - 1 - k] >= 0.0 ? in.w_max_mps2 : -1.0 * in.w_max_mps2; },
-                         zero);
+  const auto worst = fly(
+      [&](int k) { return h[steps - 1 - k] >= 0.0 ? in.w_max_mps2 : -1.0 * in.w_max_mps2; }, zero);
   const double x_term = in.w_max_mps2 * f.gains.impulse_l1_axis.x();
   EXPECT_GE(std::abs(worst.second), 0.99 * x_term);
   EXPECT_LE(worst.first, f.wind_term_m);

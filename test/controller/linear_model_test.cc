@@ -32,7 +32,8 @@ LinearLoopParams DefaultParams(double tau = 0.025) {
 // exactly); the reference-step error vanishes likewise (the
 // feed-forward cancels a step the inner loops follow at once).
 TEST(LinearModelTest, FastInnerLoopsGiveTheIdealPdL1Norm) {
-  for (const auto& [kp, kd] : std::vector<std::pair<double, double>>{{25, 10}, {30, 11}, {16, 3.2}}) {
+  for (const auto& [kp, kd] :
+       std::vector<std::pair<double, double>>{{25, 10}, {30, 11}, {16, 3.2}}) {
     const double ideal = ImpulseL1Norm(kp, kd);
     // Inner loops at omega = 100 rad/s and 400 rad/s (critically damped), rotor lag 1/omega.
     ErrorGains g[2];
@@ -62,10 +63,10 @@ TEST(LinearModelTest, FastInnerLoopsGiveTheIdealPdL1Norm) {
 // 0.0125 s gives the larger gain on x than 0.025 s at the default gains).
 TEST(LinearModelTest, InnerLoopsRaiseTheL1Gain) {
   const double ideal = ImpulseL1Norm(25, 10);
-  const ErrorGains up = ComputeErrorGains(MakeLinearLoop(DefaultParams(0.0125)),
-                                          Eigen::Vector3d(1, 1, 0), 1.0 / 3.0);
-  const ErrorGains down = ComputeErrorGains(MakeLinearLoop(DefaultParams(0.025)),
-                                            Eigen::Vector3d(1, 1, 0), 1.0 / 3.0);
+  const ErrorGains up =
+      ComputeErrorGains(MakeLinearLoop(DefaultParams(0.0125)), Eigen::Vector3d(1, 1, 0), 1.0 / 3.0);
+  const ErrorGains down =
+      ComputeErrorGains(MakeLinearLoop(DefaultParams(0.025)), Eigen::Vector3d(1, 1, 0), 1.0 / 3.0);
   EXPECT_GT(up.impulse_l1_axis.x(), 1.2 * ideal);
   EXPECT_GT(down.impulse_l1_axis.x(), 1.2 * ideal);
   EXPECT_GT(down.step_window_sum, 0.0);
@@ -76,8 +77,8 @@ TEST(LinearModelTest, InnerLoopsRaiseTheL1Gain) {
   LinearLoopParams bad = DefaultParams();
   bad.k_R = Eigen::Vector2d(3, 3);
   bad.k_w = Eigen::Vector2d(0.1, 0.1);
-  EXPECT_TRUE(std::isinf(ComputeErrorGains(MakeLinearLoop(bad), Eigen::Vector3d(1, 1, 0), 0.3)
-                             .impulse_l1));
+  EXPECT_TRUE(
+      std::isinf(ComputeErrorGains(MakeLinearLoop(bad), Eigen::Vector3d(1, 1, 0), 0.3).impulse_l1));
 }
 
 // x'' + c x' + k x = noise of intensity q: P = diag(q / (2 c k), q / (2 c)).
@@ -107,11 +108,9 @@ TEST(LinearModelTest, BiasOfAConstantDisturbance) {
   LinearLoopParams p = DefaultParams();
   p.drag_damping = 0.3 * Eigen::Matrix3d::Identity();
   const Eigen::Vector3d w(1.0, -2.0, 0.5);
-  const StatisticalFunnel f =
-      PredictStatisticalFunnel(MakeLinearLoop(p), ShapingFilter{Eigen::MatrixXd(0, 0),
-                                                                Eigen::MatrixXd(0, 0),
-                                                                Eigen::MatrixXd(3, 0)},
-                               w);
+  const StatisticalFunnel f = PredictStatisticalFunnel(
+      MakeLinearLoop(p),
+      ShapingFilter{Eigen::MatrixXd(0, 0), Eigen::MatrixXd(0, 0), Eigen::MatrixXd(3, 0)}, w);
   EXPECT_NEAR(f.bias_m.x(), -1.0 / 25, 1e-12);
   EXPECT_NEAR(f.bias_m.y(), 2.0 / 25, 1e-12);
   EXPECT_NEAR(f.bias_m.z(), -0.5 / 30, 1e-12);
@@ -162,8 +161,7 @@ TEST(LinearModelTest, StationaryVarianceMatchesASimulation) {
 TEST(LinearModelTest, GaussianNormQuantile) {
   Eigen::Matrix3d c1 = Eigen::Matrix3d::Zero();
   c1(0, 0) = 0.04;
-  EXPECT_NEAR(GaussianNormQuantile(Eigen::Vector3d::Zero(), c1, kThreeSigmaProbability), 0.6,
-              1e-5);
+  EXPECT_NEAR(GaussianNormQuantile(Eigen::Vector3d::Zero(), c1, kThreeSigmaProbability), 0.6, 1e-5);
   Eigen::Matrix3d c;
   c << 0.04, 0.01, 0.0, 0.01, 0.02, 0.0, 0.0, 0.0, 0.001;
   const Eigen::Vector3d mean(0.1, -0.05, 0.0);
@@ -203,8 +201,9 @@ class RigidBody {
     s_.w_B += wdot * dt;
     const Eigen::Vector3d dtheta = s_.w_B * dt;
     if (dtheta.norm() > 0) {
-      s_.q_WB = (s_.q_WB * Eigen::Quaterniond(Eigen::AngleAxisd(dtheta.norm(), dtheta.normalized())))
-                    .normalized();
+      s_.q_WB =
+          (s_.q_WB * Eigen::Quaterniond(Eigen::AngleAxisd(dtheta.norm(), dtheta.normalized())))
+              .normalized();
     }
   }
   const VehicleState& state() const { return s_; }

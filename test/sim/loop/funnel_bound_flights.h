@@ -31,8 +31,8 @@ struct BoundRun {
   int flights = 0;
   int goals = 0;
   long samples = 0;
-  long exceed = 0;              // samples above the bound
-  double worst_ratio = 0.0;     // max over samples of error / bound
+  long exceed = 0;           // samples above the bound
+  double worst_ratio = 0.0;  // max over samples of error / bound
   double bound_m = 0.0;
   bool valid = false;
   std::string invalid_reason;
@@ -60,8 +60,8 @@ inline BoundRun FlyBoundFlights(int flights) {
         loop = std::make_unique<ClosedLoop>(config);
       }
       funnels[k] = loop->funnel();
-      const FlightSummary s =
-          loop->Run([&](const LogRow& r) { errors[k].push_back(static_cast<float>(r.tracking_error_m)); });
+      const FlightSummary s = loop->Run(
+          [&](const LogRow& r) { errors[k].push_back(static_cast<float>(r.tracking_error_m)); });
       goal[k] = s.outcome == Outcome::kGoal;
     }
   };
@@ -102,8 +102,8 @@ inline BoundRun FlyBoundFlights(int flights) {
       f.bound.wind_term_m, f.bound.ref_step_term_m, f.bound.rotor_tau_s, f.w_max_mps2,
       f.air_speed_bound_mps, f.margin_mps2, r.max_error_m, 100.0 * r.worst_ratio,
       f.predicted.sigma_m.x(), f.predicted.sigma_m.y(), f.predicted.sigma_m.z(),
-      f.predicted.bias_m.x(), f.predicted.bias_m.y(), f.predicted.bias_m.z(),
-      r.predicted_3sigma_m, r.empirical_p997_m, r.empirical_p997_m / r.predicted_3sigma_m);
+      f.predicted.bias_m.x(), f.predicted.bias_m.y(), f.predicted.bias_m.z(), r.predicted_3sigma_m,
+      r.empirical_p997_m, r.empirical_p997_m / r.predicted_3sigma_m);
   return r;
 }
 

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <set>
 #include <string>
 #include <thread>
@@ -54,6 +55,27 @@ TEST(Quantile, LinearInterpolationLikeNumpy) {
   EXPECT_NEAR(Quantile(v, 0.9), 3.7, 1e-12);
   EXPECT_DOUBLE_EQ(Quantile(v, 1.0), 4.0);
   EXPECT_TRUE(std::isnan(Quantile({}, 0.5)));
+}
+
+// The error histogram's quantile is within its 2 % bins of the exact quantile of the samples.
+TEST(ErrorHist, QuantileWithinOneBin) {
+  std::mt19937_64 rng(7);
+  std::lognormal_distribution<double> dist(std::log(0.03), 0.8);
+  std::vector<double> v;
+  std::vector<std::int64_t> counts;
+  for (int k = 0; k < 200000; ++k) {
+    v.push_back(dist(rng));
+    const int b = ErrorHistBin(v.back());
+    if (b >= static_cast<int>(counts.size())) counts.resize(b + 1, 0);
+    ++counts[b];
+    EXPECT_LE(ErrorHistEdge(b), v.back());
+    EXPECT_GT(ErrorHistEdge(b + 1), v.back());
+  }
+  for (double q : {0.5, 0.9, 0.997}) {
+    const double exact = Quantile(v, q);
+    EXPECT_NEAR(ErrorHistQuantile(counts, q), exact, (kErrorHistRatio - 1.0) * exact) << q;
+  }
+  EXPECT_TRUE(std::isnan(ErrorHistQuantile({}, 0.5)));
 }
 
 TEST(Shard, ParsesAndValidates) {
@@ -194,6 +216,12 @@ TEST_F(Batch, RecordsEveryTrialWithFunnelAndPath) {
     EXPECT_EQ(t["funnel_ref_clearance_min_m"].size(), static_cast<size_t>(kFunnelBins));
     EXPECT_TRUE(t["funnel_tracking_max_m"][0].is_number());  // the start bin is always visited
     EXPECT_GT(t["path_xy"].size(), 5u);
+    // The error histogram holds every logged sample: 500 Hz over the flight.
+    std::int64_t samples = 0;
+    for (const auto& c : t["tracking_error_hist"]["counts"]) samples += c.get<std::int64_t>();
+    EXPECT_NEAR(static_cast<double>(samples), 500.0 * t["sim_time_s"].get<double>(), 2.0);
+    EXPECT_TRUE(t["funnel_bound_valid"].is_boolean());
+    EXPECT_GT(t["funnel_predicted_3sigma_m"].get<double>(), 0.0);
     // Every flight names its crash cause: "none" exactly when it did not crash.
     ASSERT_TRUE(t.contains("crash_cause"));
     EXPECT_EQ(t["outcome"] == "crash", t["crash_cause"] != "none") << t["crash_cause"];
@@ -210,6 +238,15 @@ TEST_F(Batch, RecordsEveryTrialWithFunnelAndPath) {
   EXPECT_EQ(seen.size(), 6u);
   for (const char* f : {"sweep.json", "summary.json", "summary.csv", "funnels.csv"}) {
     EXPECT_TRUE(fs::is_regular_file(*root_ / "j1" / f)) << f;
+  }
+  // Predicted vs empirical per cell: the p99.7 over all samples lies below the largest error.
+  std::ifstream summary_in(*root_ / "j1" / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(summary_in);
+  for (const auto& c : summary["cells"]) {
+    EXPECT_GT(c["funnel_predicted_3sigma_m"].get<double>(), 0.0);
+    EXPECT_GT(c["tracking_p997_m"].get<double>(), 0.0);
+    EXPECT_LE(c["tracking_p997_m"].get<double>(), c["tracking_max_m"].get<double>() * 1.02);
+    EXPECT_TRUE(c["funnel_bound_valid"].is_boolean());
   }
   std::ifstream funnels(*root_ / "j1" / "funnels.csv");
   int lines = 0;
