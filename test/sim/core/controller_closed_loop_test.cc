@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "controller/authority.h"
 #include "controller/funnel.h"
 #include "controller/state_noise.h"
 #include "controller/tracking_controller.h"
@@ -203,22 +204,29 @@ TEST(ControllerClosedLoopTest, FigureEightAt3mpsRmsUnder5cm) {
   EXPECT_GT(max_speed, 2.9);
 }
 
-// The funnel bound for a scenario's wind: drag at |wind| + 3 sigma + vehicle speed, inflated for
-// the loop's lag (controller/funnel.h).
-Eigen::Vector3d FunnelBoundFor(const sim::ScenarioConfig& config, const sim::Simulator& sim,
-                               double altitude_m, double vehicle_speed_mps) {
-  controller::WindDisturbance wind;
-  wind.k_lin = Eigen::Vector3d(config.vehicle.rotor_drag_xy, config.vehicle.rotor_drag_xy,
-                               config.vehicle.rotor_drag_z);
-  wind.c_quad = Eigen::Vector3d::Constant(config.vehicle.body_drag_quadratic);
-  wind.air_speed_bound_mps = sim::MaxAirSpeedBound(config.wind, altitude_m) + vehicle_speed_mps;
-  wind.mass_kg = sim.vehicle().mass_kg;
-  controller::LagMargin lag;
-  lag.lag_s =
-      controller::EffectiveLag(config.controller.k_R, config.controller.k_w, sim::kRotorTauDown);
-  const Eigen::Vector3d w_max =
-      controller::DisturbanceBound(wind, config.controller.kp, config.controller.kd, lag);
-  return controller::FunnelBound(config.controller.kp, config.controller.kd, w_max);
+// The worst-case funnel (controller/funnel.h) for a scenario's wind: |w| <= drag at |wind| +
+// 3 sigma + vehicle speed, through the linearised cascade; the references here are smooth (no
+// acceleration steps). It applies only while the command stays inside the tilt authority:
+// a_ref_max + w_max <= g tan(max_tilt) (controller/authority.h), asserted by the caller.
+struct BoundFor {
+  double radius_m = 0.0;
+  double margin_mps2 = 0.0;
+};
+BoundFor FunnelBoundFor(const sim::ScenarioConfig& config, const sim::Simulator& sim,
+                        double altitude_m, double vehicle_speed_mps, double a_ref_max_mps2) {
+  const controller::DragCoefficients drag{config.vehicle.rotor_drag_xy, config.vehicle.rotor_drag_z,
+                                          config.vehicle.body_drag_quadratic};
+  controller::WorstCaseInputs in;
+  in.w_max_mps2 = controller::DragAcceleration(
+      drag, sim.vehicle().mass_kg,
+      sim::MaxAirSpeedBound(config.wind, altitude_m) + vehicle_speed_mps);
+  const controller::WorstCaseFunnel f = controller::ComputeWorstCaseFunnel(
+      controller::LinearLoopParamsFrom(config.controller, sim.vehicle().gravity,
+                                       sim::kRotorTauDown),
+      in, {sim::kRotorTauUp, sim::kRotorTauDown});
+  const controller::Authority authority =
+      controller::ComputeAuthority(sim.vehicle(), config.controller, drag);
+  return {f.radius_m, controller::HorizontalMargin(authority, a_ref_max_mps2, in.w_max_mps2)};
 }
 
 struct WindCase {
@@ -241,19 +249,19 @@ void ExpectInsideFunnel(const WindCase& c) {
   const Flight f = Fly(&sim, &ctl, ref, c.duration);
   ASSERT_EQ(f.outcome, sim::Outcome::kRunning) << c.name;
   const double vehicle_speed = c.figure_eight ? 3.0 : 0.0;
-  const Eigen::Vector3d bound = FunnelBoundFor(config, sim, center.z(), vehicle_speed);
-  Eigen::Vector3d max_error = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < f.t.size(); ++i) {
-    max_error = max_error.cwiseMax(f.Error(i).cwiseAbs());
-  }
+  double a_ref_max = 0.0;
+  for (double t = 0.0; t < c.duration; t += 0.01)
+    a_ref_max = std::max(a_ref_max, ref(t).a_W.norm());
+  const BoundFor bound = FunnelBoundFor(config, sim, center.z(), vehicle_speed, a_ref_max);
+  double max_error = 0.0;
+  for (std::size_t i = 0; i < f.t.size(); ++i) max_error = std::max(max_error, f.Error(i).norm());
   std::printf(
-      "[closed-loop] %s: max |e| per axis = [%.3g, %.3g, %.3g] m, funnel bound = "
-      "[%.3g, %.3g, %.3g] m (air-speed bound V = %.2f m/s)\n",
-      c.name.c_str(), max_error.x(), max_error.y(), max_error.z(), bound.x(), bound.y(), bound.z(),
-      sim::MaxAirSpeedBound(config.wind, center.z()) + vehicle_speed);
-  for (int i = 0; i < 3; ++i) {
-    EXPECT_LE(max_error[i], bound[i]) << c.name << " axis " << i;
-  }
+      "[closed-loop] %s: max |e| = %.3g m, funnel bound = %.3g m (air-speed bound V = %.2f m/s, "
+      "authority margin %.2f m/s^2)\n",
+      c.name.c_str(), max_error, bound.radius_m,
+      sim::MaxAirSpeedBound(config.wind, center.z()) + vehicle_speed, bound.margin_mps2);
+  ASSERT_GE(bound.margin_mps2, 0.0) << c.name << ": outside authority, the bound does not apply";
+  EXPECT_LE(max_error, bound.radius_m) << c.name;
 }
 
 TEST(ControllerClosedLoopTest, ConstantWindErrorInsideFunnel) {
@@ -271,23 +279,23 @@ TEST(ControllerClosedLoopTest, ConstantWindErrorInsideFunnel) {
                       2.0 * FigureEightPeriod()});
 }
 
-TEST(ControllerClosedLoopTest, DrydenModerateTurbulenceErrorInsideFunnel) {
+// Inside authority: a light breeze (W20 3 m/s, its log-profile mean 2.1 m/s at 2 m).
+TEST(ControllerClosedLoopTest, DrydenLightBreezeErrorInsideFunnel) {
   for (int seed = 1; seed <= 3; ++seed) {
-    ExpectInsideFunnel({"hold, Dryden moderate, seed " + std::to_string(seed),
-                        {"wind.model=dryden", "wind.preset=mil_moderate_30kt",
-                         "wind.mean_profile=false", "seed=" + std::to_string(seed)},
-                        false,
-                        60.0});
+    ExpectInsideFunnel(
+        {"hold, Dryden light breeze, seed " + std::to_string(seed),
+         {"wind.model=dryden", "wind.preset=light_breeze", "seed=" + std::to_string(seed)},
+         false,
+         60.0});
   }
-  ExpectInsideFunnel({"hold, Dryden moderate + mean 3 m/s +x",
-                      {"wind.model=dryden", "wind.preset=mil_moderate_30kt", "wind.mean=[3, 0, 0]"},
+  ExpectInsideFunnel({"hold, Dryden light breeze + mean 3 m/s +x",
+                      {"wind.model=dryden", "wind.preset=light_breeze", "wind.mean=[3, 0, 0]"},
                       false,
                       60.0});
-  ExpectInsideFunnel(
-      {"figure-eight, Dryden moderate",
-       {"wind.model=dryden", "wind.preset=mil_moderate_30kt", "wind.mean_profile=false"},
-       true,
-       2.0 * FigureEightPeriod()});
+  ExpectInsideFunnel({"figure-eight, Dryden light breeze",
+                      {"wind.model=dryden", "wind.preset=light_breeze"},
+                      true,
+                      2.0 * FigureEightPeriod()});
 }
 
 // References far beyond the rotors (huge steps, accelerations, jerks, yaw rates): every command

@@ -42,7 +42,8 @@ TEST(DrydenField, EnergySpectrumGivesTheVarianceAndTheExponentialCorrelation) {
       f[i] += 2.0 * e * (std::sin(x) / (x * x * x) - std::cos(x) / (x * x));
     }
   }
-  const double tail = 8.0 / (3.14159265358979 * L * k_max);  // int_{k_max}^inf of E ~ (8/pi)/(L k)^2
+  const double tail =
+      8.0 / (3.14159265358979 * L * k_max);  // int_{k_max}^inf of E ~ (8/pi)/(L k)^2
   EXPECT_NEAR(total + tail, 1.5, 2e-5);
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(f[i], std::exp(-r[i] / L), 1e-4) << "r " << r[i];
 }
@@ -72,7 +73,8 @@ TEST(DrydenField, GridCoversTheBoxPlusTheMarginAtItsSpacing) {
       const double extent = box.max_W[a] - box.min_W[a];
       EXPECT_GE(g.period_m()[a], std::max(extent + 4.0 * L, kMinPeriodScales * L) - 1e-9);
       // Rounded up to a 2^a 3^b 5^c size, never by more than a few per cent here.
-      EXPECT_LT(g.period_m()[a], 1.08 * std::max(extent + 4.0 * L, kMinPeriodScales * L) + g.spacing_m);
+      EXPECT_LT(g.period_m()[a],
+                1.08 * std::max(extent + 4.0 * L, kMinPeriodScales * L) + g.spacing_m);
       int m = g.n[a];
       for (int p : {2, 3, 5}) {
         while (m % p == 0) m /= p;
@@ -168,9 +170,10 @@ TEST(DrydenField, NodeSigmaAndCorrelationAlongTheMeanWindMatchTheModel) {
       for (int l = 0; l < 3; ++l) correlation[l].push_back(sum[l] / s2);
     }
     const MeanAndError v = Summarise(variance);
-    std::printf("component %d: sigma / model %.4f (variance s.e. %.4f), correction %.4f, clipped %.1e\n",
-                c, std::sqrt(v.mean), v.standard_error, fields[0].variance_correction(c),
-                fields[0].clipped_fraction(c));
+    std::printf(
+        "component %d: sigma / model %.4f (variance s.e. %.4f), correction %.4f, clipped %.1e\n", c,
+        std::sqrt(v.mean), v.standard_error, fields[0].variance_correction(c),
+        fields[0].clipped_fraction(c));
     ASSERT_LT(v.standard_error, 0.02);
     EXPECT_NEAR(std::sqrt(v.mean), 1.0, 0.05) << "component " << c;
     EXPECT_NEAR(fields[0].variance_correction(c), 1.0, 0.01) << "a period of 8 L";
@@ -249,8 +252,7 @@ TEST(DrydenField, ProbeMovingThroughTheFieldSeesTheTemporalDrydenAutocorrelation
       double s0 = 0.0, s[3] = {0.0, 0.0, 0.0}, pred = 0.0, pred_lag[3] = {0.0, 0.0, 0.0};
       int pred_n = 0;
       for (int row = 0; row < 8; ++row) {
-        const Eigen::Vector3d start(0.37 * g.spacing_m,
-                                    (row + 0.13 * row) * g.period_m().y() / 8.0,
+        const Eigen::Vector3d start(0.37 * g.spacing_m, (row + 0.13 * row) * g.period_m().y() / 8.0,
                                     (row + 0.29 * ((row * 3) % 8)) * g.period_m().z() / 8.0);
         std::vector<double> y(steps);
         for (int n = 0; n < steps; ++n) {
@@ -259,8 +261,8 @@ TEST(DrydenField, ProbeMovingThroughTheFieldSeesTheTemporalDrydenAutocorrelation
           if (n % 8 == 0) {
             pred += InterpolatedCovarianceFactor(g, axes.col(c), L, at, at);
             for (int l = 0; l < 3; ++l) {
-              pred_lag[l] += InterpolatedCovarianceFactor(g, axes.col(c), L, at,
-                                                          at - mean * (lags[l] * dt));
+              pred_lag[l] +=
+                  InterpolatedCovarianceFactor(g, axes.col(c), L, at, at - mean * (lags[l] * dt));
             }
             ++pred_n;
           }
@@ -289,9 +291,10 @@ TEST(DrydenField, ProbeMovingThroughTheFieldSeesTheTemporalDrydenAutocorrelation
       const double model = DrydenShapingFilter::Autocorrelation(FormOf(c), x);
       const double interpolant = Summarise(predicted_lag[l]).mean;
       const MeanAndError r = Summarise(correlation[l]);
-      std::printf("  V tau = %.2f L: probe %.4f (s.e. %.4f) interpolant %.4f model %.4f error "
-                  "%+.4f\n",
-                  x, r.mean, r.standard_error, interpolant, model, r.mean - model);
+      std::printf(
+          "  V tau = %.2f L: probe %.4f (s.e. %.4f) interpolant %.4f model %.4f error "
+          "%+.4f\n",
+          x, r.mean, r.standard_error, interpolant, model, r.mean - model);
       ASSERT_LT(r.standard_error, 0.012);
       EXPECT_NEAR(r.mean, interpolant, 0.04) << "component " << c << " V tau " << x << " L";
       EXPECT_NEAR(interpolant, model, 0.035) << "component " << c << " V tau " << x << " L";
@@ -324,9 +327,8 @@ TEST(DrydenField, SameSeedSameFieldForAnyThreadCountOtherSeedOtherField) {
   std::vector<std::unique_ptr<DrydenField>> threaded(4);
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t) {
-    threads.emplace_back([&, t] {
-      threaded[t] = std::make_unique<DrydenField>(p, axes, box, 6.0, 4.0, 77);
-    });
+    threads.emplace_back(
+        [&, t] { threaded[t] = std::make_unique<DrydenField>(p, axes, box, 6.0, 4.0, 77); });
   }
   for (auto& t : threads) t.join();
   const DrydenField once(p, axes, box, 6.0, 4.0, 77);
@@ -347,7 +349,7 @@ TEST(DrydenField, SameSeedSameFieldForAnyThreadCountOtherSeedOtherField) {
 TEST(DrydenField, WindModelSamplesTheAdvectedFieldOnTopOfMeanGustsAndForce) {
   WindConfig config;
   config.model = WindModelKind::kDrydenField;
-  config.preset = WindPreset::kModerate;
+  config.preset = WindPreset::kMilModerate;
   config.mean = Eigen::Vector3d(1.0, 2.0, 0.0);
   config.gusts.push_back(GustConfig{0.5, 2.0, Eigen::Vector3d(0.0, 0.0, 1.0)});
   config.force_sigma_N = 0.3;
@@ -378,7 +380,8 @@ TEST(DrydenField, WindModelSamplesTheAdvectedFieldOnTopOfMeanGustsAndForce) {
   }
   EXPECT_GT(max_turbulence, 0.1);
   EXPECT_EQ(TurbulenceSigma(config, 1.5), params.sigma_mps);
-  EXPECT_GT(MaxAirSpeedBound(config, 1.5), config.mean.norm() + 1.0 + 3.0 * params.sigma_mps.norm() - 1e-9);
+  EXPECT_GT(MaxAirSpeedBound(config, 1.5),
+            config.mean.norm() + 1.0 + 3.0 * params.sigma_mps.norm() - 1e-9);
 }
 
 // The corridor's field: grid sizes, memory and synthesis time (printed, not asserted: timing
@@ -388,7 +391,7 @@ TEST(DrydenField, CorridorGridSizeAndCost) {
   const Simulator sim(scenario);
   WindConfig config = scenario.wind;
   config.model = WindModelKind::kDrydenField;
-  config.preset = WindPreset::kModerate;
+  config.preset = WindPreset::kMilModerate;
   config.mean = Eigen::Vector3d(0.0, 2.0, 0.0);
   const WindDomain box{sim.world().bounds_min, sim.world().bounds_max, sim.mission_start().z()};
   const DrydenParameters params = DrydenLowAltitude(config, box.altitude_m);
@@ -403,21 +406,23 @@ TEST(DrydenField, CorridorGridSizeAndCost) {
     if (run == 0) {
       for (int c = 0; c < 3; ++c) {
         const FieldGrid& g = field.grid(c);
-        std::printf("component %d: L %.2f m sigma %.2f m/s grid %d x %d x %d h %.3f m period "
-                    "%.1f x %.1f x %.1f m correction %.4f clipped %.1e mean interpolant "
-                    "variance %.3f\n",
-                    c, params.scale_length_m[c], params.sigma_mps[c], g.n.x(), g.n.y(), g.n.z(),
-                    g.spacing_m, g.period_m().x(), g.period_m().y(), g.period_m().z(),
-                    field.variance_correction(c), field.clipped_fraction(c),
-                    CellMeanVarianceFactor(g, field.axes_W().col(c), params.scale_length_m[c]));
+        std::printf(
+            "component %d: L %.2f m sigma %.2f m/s grid %d x %d x %d h %.3f m period "
+            "%.1f x %.1f x %.1f m correction %.4f clipped %.1e mean interpolant "
+            "variance %.3f\n",
+            c, params.scale_length_m[c], params.sigma_mps[c], g.n.x(), g.n.y(), g.n.z(),
+            g.spacing_m, g.period_m().x(), g.period_m().y(), g.period_m().z(),
+            field.variance_correction(c), field.clipped_fraction(c),
+            CellMeanVarianceFactor(g, field.axes_W().col(c), params.scale_length_m[c]));
         EXPECT_NEAR(field.variance_correction(c), 1.0, 0.03);
         EXPECT_LT(field.clipped_fraction(c), 1e-4);
       }
     }
   }
-  std::printf("corridor field: %.1f MB of nodes; synthesis %.3f s cold, %.3f s with the spectra "
-              "memoised\n",
-              bytes / 1e6, seconds[0], seconds[1]);
+  std::printf(
+      "corridor field: %.1f MB of nodes; synthesis %.3f s cold, %.3f s with the spectra "
+      "memoised\n",
+      bytes / 1e6, seconds[0], seconds[1]);
   EXPECT_LT(bytes, std::size_t{64} << 20);
 }
 
@@ -425,8 +430,10 @@ TEST(DrydenField, CorridorGridSizeAndCost) {
 TEST(DrydenField, ClosedLoopRunOfTheDefaultScenarioIsFinite) {
   const auto dir = test::TempDir("dryden_field_run");
   const test::CommandResult r = test::RunQuadloop(
-      "run --config config/default.yaml --set wind.model=dryden_field --set wind.preset=moderate"
-      " --set 'wind.mean=[0,2,0]' --out '" + dir.string() + "'");
+      "run --config config/default.yaml --set wind.model=dryden_field --set "
+      "wind.preset=mil_moderate_30kt"
+      " --set 'wind.mean=[0,2,0]' --out '" +
+      dir.string() + "'");
   ASSERT_EQ(r.status, 0) << r.output;
   std::ifstream log(dir / "log.csv");
   std::string line;
