@@ -134,6 +134,9 @@ planner:                       # search-based motion planner (planner/planner_co
     k: 2.0                     # [1, 16]; exponent of (1 - d/d_thr)
     rho_c: 50.0                # s^-1, >= 0; weight of the collision cost Jc in the total cost
                                # (chosen by config/montecarlo_tune_rho_c.yaml, see README)
+    rho_v: 0.0                 # >= 0; weight of the velocity term Jv = int max(0, grad U . v) |v|
+                               # dt (Eq. 5.7: slow down when moving toward obstacles), same sampling
+                               # and tunnel as Jc; 0: off
     tunnel_radius: 1.0         # m, > 0; radius of the tunnel around the nominal plan in which the
                                # collision cost is active (1e9: global)
   path_based:                  # traditional baseline: grid path -> shortcut -> polynomial (variant

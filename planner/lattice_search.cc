@@ -275,6 +275,7 @@ struct LatticeSearch::SearchSetup {
   const double* ctrl = nullptr;        // [nc] per-axis control values
   const std::int8_t* cells = nullptr;  // per cell, 0 = usable
   const float* potential = nullptr;    // per cell U(d); nullptr: no collision cost
+  const float* gradient = nullptr;     // per cell grad U (3 floats); nullptr: no velocity term
   const double* distance = nullptr;    // per cell clearance; nullptr: no shortcut
   std::int64_t stride[3] = {0, 0, 0};  // cell index step per axis
   HeuristicParams hp;
@@ -358,7 +359,15 @@ LatticeSearch::SearchSetup LatticeSearch::MakeSetup(const PrimitiveState& start,
   s.cell_diagonal = s.res * std::sqrt(static_cast<double>(s.dim));
   s.ctrl = opt.axis_controls.data();
   s.cells = UsableCells(grid, opt.allowed);
-  s.potential = (opt.potential != nullptr && opt.rho_c > 0.0) ? opt.potential->data() : nullptr;
+  const bool velocity_term = opt.potential_gradient != nullptr && opt.rho_v > 0.0;
+  s.potential = (opt.potential != nullptr && (opt.rho_c > 0.0 || velocity_term))
+                    ? opt.potential->data()
+                    : nullptr;
+  if (s.potential != nullptr && velocity_term) {
+    QUADLOOP_CHECK(opt.potential_gradient->size() == 3 * opt.potential->size(),
+                   "lattice search: the potential gradient needs 3 values per cell");
+    s.gradient = opt.potential_gradient->data();
+  }
   // The clearance shortcut only holds where the grid alone decides (no tunnel, no cost).
   s.distance = (opt.distance != nullptr && opt.allowed == nullptr && s.potential == nullptr)
                    ? opt.distance->data()
@@ -668,8 +677,9 @@ QUADLOOP_STAGE void LatticeSearch::Relax(const SearchSetup& s, const Expansion& 
     ++stop_rejected_;
     return;
   }
-  const double jc = s.potential != nullptr ? CollisionCost(s, base) : 0.0;
-  const double g_new = e.g + cd.jq + s.edge_time_cost + s.opt->rho_c * jc;
+  double jc = 0.0;
+  const double weighted = s.potential != nullptr ? CollisionCost(s, base, &jc) : 0.0;
+  const double g_new = e.g + cd.jq + s.edge_time_cost + weighted;
   if (g_new >= old_g) return;
 
   std::int32_t child;
@@ -786,10 +796,12 @@ QUADLOOP_STAGE bool LatticeSearch::SweptCellsFree(const SearchSetup& s,
   return ok;
 }
 
-QUADLOOP_STAGE double LatticeSearch::CollisionCost(const SearchSetup& s,
-                                                   const std::size_t* base) const {
-  // Jc: right Riemann sum of U(p) |v| over the pieces.
+QUADLOOP_STAGE double LatticeSearch::CollisionCost(const SearchSetup& s, const std::size_t* base,
+                                                   double* jc_out) const {
+  // Jc: right Riemann sum of U(p) |v| over the pieces; Jv (velocity term, if on): of
+  // max(0, grad U(p) . v) |v| at the same samples. Both >= 0, so the heuristic stays admissible.
   double jc = 0.0;
+  double jv = 0.0;
   for (int j = 0; j < s.n_samples; ++j) {
     std::int64_t idx = 0;
     double s2 = 0.0;
@@ -800,9 +812,17 @@ QUADLOOP_STAGE double LatticeSearch::CollisionCost(const SearchSetup& s,
     }
     const float u = s.potential[idx];
     if (u > 0.0f) jc += u * std::sqrt(s2);
+    if (s.gradient != nullptr) {
+      const float* g = s.gradient + 3 * idx;
+      double du_dt = 0.0;
+      for (int i = 0; i < s.dim; ++i) du_dt += g[i] * axis_vel_[base[i] + j];
+      if (du_dt > 0.0) jv += du_dt * std::sqrt(s2);
+    }
   }
   jc *= s.sample_dt;
-  return jc;
+  *jc_out = jc;
+  if (s.gradient == nullptr) return s.opt->rho_c * jc;
+  return s.opt->rho_c * jc + s.opt->rho_v * (jv * s.sample_dt);
 }
 
 QUADLOOP_STAGE std::int32_t LatticeSearch::AddNode(const SearchSetup& s, const Candidate& cd,

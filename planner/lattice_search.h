@@ -91,6 +91,11 @@ struct LatticeSearchOptions {
   // Collision cost: per cell of the grid, U(d) (0 where no cost); empty = no collision cost.
   const std::vector<float>* potential = nullptr;
   double rho_c = 0.0;
+  // Velocity term (Eq. 5.7): per cell the gradient of U, 3 floats (x, y, z) per cell, 1/m;
+  // the edge cost gains rho_v * sum_j max(0, gradU(p_j) . v_j) |v_j| sample_dt over the same
+  // samples as Jc. Needs `potential`; unused if rho_v == 0 or nullptr.
+  const std::vector<float>* potential_gradient = nullptr;
+  double rho_v = 0.0;
   // Allowed cells (tunnel), per cell of the grid, nonzero = allowed; nullptr = everywhere.
   const std::vector<std::uint8_t>* allowed = nullptr;
   // Optional: per cell, distance from its centre to the nearest occupied cell centre of `grid`
@@ -130,7 +135,7 @@ void LatticeRestTolerances(const std::vector<double>& axis_controls, double dt, 
 struct LatticeSearchResult {
   PlanStatus status = PlanStatus::kNoPath;
   std::vector<Primitive> primitives;  // start to goal box (empty if start is in the box)
-  double cost = 0.0;                  // Jq + rho T + rho_c Jc
+  double cost = 0.0;                  // Jq + rho T + rho_c Jc + rho_v Jv
   double control_cost = 0.0;          // Jq
   double collision_cost = 0.0;        // Jc (with the given potential)
   std::int64_t expanded = 0;
@@ -255,7 +260,8 @@ class LatticeSearch {
   bool AxisSampleTables(const SearchSetup& s, const Expansion& e, const Candidate& cd,
                         std::size_t* base);
   bool SweptCellsFree(const SearchSetup& s, const std::size_t* base) const;
-  double CollisionCost(const SearchSetup& s, const std::size_t* base) const;
+  // rho_c Jc + rho_v Jv of the candidate's samples; Jc alone in *jc.
+  double CollisionCost(const SearchSetup& s, const std::size_t* base, double* jc) const;
   // A new node for cd's state, registered in the empty `slot`; returns its index.
   std::int32_t AddNode(const SearchSetup& s, const Candidate& cd, Slot* slot);
   void Reconstruct(const SearchSetup& s, std::int32_t goal_node, LatticeSearchResult* result) const;

@@ -50,12 +50,17 @@ inline const auto& EnumNames(SearchSmoothing) {
 /// Planning with motion uncertainty (Liu's thesis, ch. "collision cost"): potential
 /// U(d) = f_max (1 - d/d_thr)^k for d < d_thr, 0 otherwise, integrated along the trajectory as
 /// Jc = int U(d(p)) |v| dt and added to the cost with weight rho_c, inside a tunnel around the
-/// nominal (rho_c = 0) plan.
+/// nominal (rho_c = 0) plan. Eq. 5.7's velocity term adds rho_v Jv,
+/// Jv = int max(0, dU/dt) |v| dt with dU/dt = grad U . v: moving toward an obstacle costs in
+/// proportion to the square of the speed, moving along an iso-line of U costs nothing.
+/// (int max(0, dU/dt) dt alone is the rise of U along the path whatever the speed, so it could
+/// not slow a trajectory; the |v| weight, as in Jc, makes the cost of a path grow with speed.)
 struct CollisionCostConfig {
   double f_max = 1.0;
   double d_thr = 1.0;
   double k = 2.0;
   double rho_c = 50.0;
+  double rho_v = 0.0;
   double tunnel_radius = 1.0;
 
   template <typename Archive>
@@ -67,6 +72,10 @@ struct CollisionCostConfig {
              {"s^-1", ">= 0",
               "weight of the collision cost Jc in the total cost (chosen by "
               "config/montecarlo_tune_rho_c.yaml, see README)"});
+    a->Visit("rho_v", &rho_v,
+             {"", ">= 0",
+              "weight of the velocity term Jv = int max(0, grad U . v) |v| dt (Eq. 5.7: slow "
+              "down when moving toward obstacles), same sampling and tunnel as Jc; 0: off"});
     a->Visit("tunnel_radius", &tunnel_radius,
              {"m", "> 0",
               "radius of the tunnel around the nominal plan in which the collision cost is "

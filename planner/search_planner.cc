@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "config/check.h"
 #include "planner/distance_field.h"
 #include "planner/polynomial_smoothing.h"
 #include "planner/safe_stop.h"
@@ -48,6 +49,37 @@ std::vector<float> CollisionPotentialGrid(const PlanningMap& map, const Collisio
     if (d < cc.d_thr) pot[i] = static_cast<float>(CollisionPotential(d, cc.f_max, cc.d_thr, cc.k));
   }
   return pot;
+}
+
+std::vector<float> CollisionPotentialGradientGrid(const PlanningMap& map,
+                                                  const std::vector<float>& potential) {
+  const OccupancyGrid& grid = map.inflated;
+  QUADLOOP_CHECK(potential.size() == grid.data().size(),
+                 "potential gradient: the potential needs one value per cell");
+  std::vector<float> gradient(3 * potential.size(), 0.0f);
+  const Eigen::Vector3i size = grid.size();
+  const double res = grid.resolution();
+  for (int z = 0; z < size.z(); ++z) {
+    for (int y = 0; y < size.y(); ++y) {
+      for (int x = 0; x < size.x(); ++x) {
+        const Eigen::Vector3i c(x, y, z);
+        const std::size_t i = static_cast<std::size_t>(grid.Index(c));
+        for (int axis = 0; axis < map.dim(); ++axis) {
+          // Central difference, one-sided at the grid's faces.
+          Eigen::Vector3i lo = c, hi = c;
+          if (c[axis] > 0) --lo[axis];
+          if (c[axis] + 1 < size[axis]) ++hi[axis];
+          const int span = hi[axis] - lo[axis];
+          if (span == 0) continue;
+          const double du =
+              static_cast<double>(potential[static_cast<std::size_t>(grid.Index(hi))]) -
+              potential[static_cast<std::size_t>(grid.Index(lo))];
+          gradient[3 * i + static_cast<std::size_t>(axis)] = static_cast<float>(du / (span * res));
+        }
+      }
+    }
+  }
+  return gradient;
 }
 
 std::vector<std::uint8_t> TunnelMask(const PlanningMap& map, const Trajectory& trajectory,
@@ -248,8 +280,8 @@ PlanResult SearchPlanner::Plan(const PlanRequest& request, const PlanningMap& ma
   out.cost = nominal.cost;
 
   // search_collision_cost: the nominal plan stays if the re-plan in its tunnel fails.
-  if (c.variant == PlannerVariant::kSearchCollisionCost && c.collision_cost.rho_c > 0.0 &&
-      !primitives.empty()) {
+  if (c.variant == PlannerVariant::kSearchCollisionCost &&
+      (c.collision_cost.rho_c > 0.0 || c.collision_cost.rho_v > 0.0) && !primitives.empty()) {
     RefineInTunnel(start, request.goal_p, map, opt, t_begin, &primitives, &out);
   }
 
@@ -311,9 +343,15 @@ void SearchPlanner::RefineInTunnel(const PrimitiveState& start, const Eigen::Vec
   const std::vector<float> potential = CollisionPotentialGrid(map, c.collision_cost);
   const std::vector<std::uint8_t> tunnel =
       TunnelMask(map, nominal_traj, c.collision_cost.tunnel_radius);
+  std::vector<float> gradient;
   LatticeSearchOptions opt = nominal;
   opt.potential = &potential;
   opt.rho_c = c.collision_cost.rho_c;
+  if (c.collision_cost.rho_v > 0.0) {
+    gradient = CollisionPotentialGradientGrid(map, potential);
+    opt.potential_gradient = &gradient;
+    opt.rho_v = c.collision_cost.rho_v;
+  }
   opt.allowed = &tunnel;
   // What is left of both budgets after the nominal search.
   const double used_ms = ElapsedMs(t_begin);

@@ -8,7 +8,8 @@
 //   (2) a tunnel mask = cells within tunnel_radius of the nominal trajectory (Minkowski sum with
 //   a ball/disk) that are free on the inflated map, (3) a re-plan restricted to the tunnel with
 //   the cost Jq + rho T + rho_c Jc, Jc = int U(d(p)) |v| dt, U = CollisionPotential of the
-//   inflated-map distance d. If the re-plan fails (budget) the nominal plan is returned.
+//   inflated-map distance d, + rho_v Jv if rho_v > 0 (Eq. 5.7, Jv = int max(0, grad U . v) |v|
+//   dt, CollisionCostConfig). If the re-plan fails (budget) the nominal plan is returned.
 // PlanResult.collision_cost is always Jc of the returned trajectory (global potential, same
 // sampling as the search), min_clearance_m the sampled raw-map clearance.
 // PlanRequest::goal_at_rest: both searches (and the tunnel re-plan) end at a lattice state at
@@ -68,6 +69,12 @@ Trajectory TrajectoryFromPrimitives(const std::vector<Primitive>& primitives,
 
 /// Per cell of map.inflated: U(d) with d = inflated-map distance (0 where U = 0).
 std::vector<float> CollisionPotentialGrid(const PlanningMap& map, const CollisionCostConfig& cc);
+
+/// Per cell of map.inflated: grad U (x, y, z; 3 floats per cell, 1/m) of `potential`
+/// (CollisionPotentialGrid) by central differences, one-sided at the grid's faces; the axes
+/// beyond map.dim() are 0. The velocity term of Eq. 5.7 reads it (CollisionCostConfig::rho_v).
+std::vector<float> CollisionPotentialGradientGrid(const PlanningMap& map,
+                                                  const std::vector<float>& potential);
 
 /// Per cell of map.inflated: 1 iff the cell is free and its centre lies within `radius` m of a
 /// cell the trajectory passes through (sampled at <= half a cell). radius >= the map diagonal
