@@ -11,3 +11,4 @@ variants:
   - {name: search_collision_cost, sets: [planner.variant=search_collision_cost]}
 levels:
   - {name: severe, sets: [wind.model=dryden, wind.preset=severe, "wind.mean=[0,2,0]"]}
+primary: {a: search_collision_cost, b: search, level: severe}

@@ -10,6 +10,11 @@
 #   path_sample_s  s, (0, 10]; the flown xy path is kept every this many seconds (plots)
 #   variants, levels: lists of {name, sets}; a cell's scenario = scenario + sets + variant sets +
 #                  level sets + the command line's --set (last wins)
+#   primary        optional {a: variant, b: variant, level: name}: the comparison fixed before
+#                  the trials are flown; its paired test (exact McNemar, pairs needed for 80 %
+#                  power) is reported first in summary.json, pairs.csv and on stdout. Every pair
+#                  of variants at every level is reported after it. (Not set here: this sweep
+#                  was flown before the key existed.)
 # Trial index i = (variant * levels + level) * trials + k; --shard K/N runs i mod N == K-1.
 scenario: config/default.yaml
 sets:

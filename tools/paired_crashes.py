@@ -8,6 +8,10 @@ the trials of A and B pair by trial index. Prints per level: crashes of each (an
 discordant pairs (b: only A crashed, c: only B crashed), the exact two-sided sign test p value
 (Binomial(b + c, 1/2)), and the median time to goal and mean speed of each over the flights that
 reached the goal.
+
+The paired crash test is also computed by every `quadloop montecarlo` run (summary.json `pairs`
+and `primary`, pairs.csv: every pair of variants per level, exact McNemar p and the pairs
+needed for 80 % power); this script adds the causes and the speeds.
 """
 import argparse
 import json

@@ -113,6 +113,23 @@ void PrintSummary(const std::string& dir) {
                 c.value("crash_reference_unsafe", 0LL), c.value("crash_overpowered", 0LL),
                 c.value("crash_tracking", 0LL));
   }
+  // Paired crashes (trial k against trial k), the primary comparison first.
+  if (!s.contains("pairs") || s["pairs"].empty()) return;
+  std::printf("\npaired crashes (same seed k; exact McNemar p; pairs needed for 80 %% power):\n");
+  std::printf("%-10s %-24s %-24s %6s %8s %8s %7s %7s %9s %9s\n", "level", "a", "b", "pairs",
+              "crash_a", "crash_b", "only_a", "only_b", "p", "n_needed");
+  for (const auto& p : s["pairs"]) {
+    const double needed = num(p["pairs_needed_80pct"]);
+    std::printf(
+        "%-10s %-24s %-24s %6lld %8lld %8lld %7lld %7lld %9.4g %9s%s\n",
+        p["level"].get<std::string>().c_str(), p["a"].get<std::string>().c_str(),
+        p["b"].get<std::string>().c_str(), p["pairs"].get<long long>(),
+        p["crashes_a"].get<long long>(), p["crashes_b"].get<long long>(),
+        p["only_a_crashed"].get<long long>(), p["only_b_crashed"].get<long long>(),
+        p["mcnemar_exact_p"].get<double>(),
+        std::isfinite(needed) ? std::to_string(static_cast<long long>(needed)).c_str() : "-",
+        p.value("primary", false) ? "   (primary)" : "");
+  }
 }
 
 }  // namespace

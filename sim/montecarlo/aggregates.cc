@@ -12,6 +12,7 @@
 #include "sim/loop/crash_cause.h"
 #include "sim/loop/flight_io.h"
 #include "sim/montecarlo/batch_files.h"
+#include "sim/montecarlo/paired_stats.h"
 #include "sim/montecarlo/trial.h"
 
 namespace quadloop::sim {
@@ -62,6 +63,18 @@ struct CellTrials {
   std::int64_t crashes_unclassified = 0;  // crash lines without a known crash_cause (older lines)
   std::vector<double> time_to_goal, rms, max_err, min_clear, funnel_bound;
   std::vector<std::vector<double>> bin_te, bin_rc;  // per funnel bin, over trials
+  std::map<std::int64_t, bool> crashed;             // trial k -> crashed (flight outcomes only)
+};
+
+// Paired crash comparison of variants a and b at one level: trial k of a against trial k of b
+// (the same seed), over the k where both flew (errors excluded).
+struct PairedCrashes {
+  std::string a, b, level;
+  bool primary = false;
+  std::int64_t pairs = 0, crashes_a = 0, crashes_b = 0;
+  std::int64_t only_a = 0, only_b = 0;  // discordant pairs: McNemar's b and c
+  double p_exact = 1.0;                 // ExactMcNemarP(only_a, only_b)
+  double pairs_needed = kNaN;           // McNemarPairsNeeded at the observed psi, delta
 };
 
 // What summary.json and summary.csv say of one cell.
@@ -115,6 +128,9 @@ std::vector<CellTrials> GroupByCell(const nlohmann::json& sweep,
     }
     ++c.n;
     c.crashes += outcome == "crash";
+    if (t.contains("trial") && t["trial"].is_number_integer()) {
+      c.crashed[t["trial"].get<std::int64_t>()] = outcome == "crash";
+    }
     if (outcome == "crash") CountCause(t, &c);
     if (outcome == "goal") {
       ++c.goals;
@@ -161,6 +177,105 @@ CellRates Rates(const CellTrials& c) {
   return r;
 }
 
+PairedCrashes ComparePair(const CellTrials& a, const CellTrials& b) {
+  PairedCrashes r;
+  r.a = a.variant;
+  r.b = b.variant;
+  r.level = a.level;
+  for (const auto& [k, crashed_a] : a.crashed) {
+    const auto it = b.crashed.find(k);
+    if (it == b.crashed.end()) continue;
+    const bool crashed_b = it->second;
+    ++r.pairs;
+    r.crashes_a += crashed_a;
+    r.crashes_b += crashed_b;
+    r.only_a += crashed_a && !crashed_b;
+    r.only_b += crashed_b && !crashed_a;
+  }
+  r.p_exact = ExactMcNemarP(r.only_a, r.only_b);
+  if (r.pairs > 0) {
+    const double n = static_cast<double>(r.pairs);
+    r.pairs_needed = McNemarPairsNeeded((r.only_a + r.only_b) / n, (r.only_a - r.only_b) / n);
+  }
+  return r;
+}
+
+// Every pair of variants at every level (sweep order), the primary comparison (its own a, b
+// order) first.
+std::vector<PairedCrashes> PairedComparisons(const nlohmann::json& sweep,
+                                             const std::vector<CellTrials>& cells) {
+  std::string pa, pb, plevel;
+  const auto& sw = sweep["sweep"];
+  if (sw.is_object() && sw.contains("primary") && sw["primary"].is_object()) {
+    pa = sw["primary"].value("a", "");
+    pb = sw["primary"].value("b", "");
+    plevel = sw["primary"].value("level", "");
+  }
+  std::map<std::pair<std::string, std::string>, const CellTrials*> at;
+  std::vector<std::string> variants, levels;
+  for (const CellTrials& c : cells) {
+    at[{c.variant, c.level}] = &c;
+    if (std::find(variants.begin(), variants.end(), c.variant) == variants.end()) {
+      variants.push_back(c.variant);
+    }
+    if (std::find(levels.begin(), levels.end(), c.level) == levels.end()) {
+      levels.push_back(c.level);
+    }
+  }
+  std::vector<PairedCrashes> out;
+  const auto cell = [&](const std::string& v, const std::string& l) -> const CellTrials* {
+    const auto it = at.find({v, l});
+    return it == at.end() ? nullptr : it->second;
+  };
+  if (!pa.empty() && cell(pa, plevel) != nullptr && cell(pb, plevel) != nullptr) {
+    out.push_back(ComparePair(*cell(pa, plevel), *cell(pb, plevel)));
+    out.back().primary = true;
+  }
+  for (const std::string& l : levels) {
+    for (size_t i = 0; i < variants.size(); ++i) {
+      for (size_t j = i + 1; j < variants.size(); ++j) {
+        const CellTrials* a = cell(variants[i], l);
+        const CellTrials* b = cell(variants[j], l);
+        if (a == nullptr || b == nullptr) continue;
+        const bool is_primary =
+            !out.empty() && out.front().primary && l == plevel &&
+            ((a->variant == pa && b->variant == pb) || (a->variant == pb && b->variant == pa));
+        if (!is_primary) out.push_back(ComparePair(*a, *b));
+      }
+    }
+  }
+  return out;
+}
+
+ojson PairJson(const PairedCrashes& p) {
+  ojson j;
+  j["level"] = p.level;
+  j["a"] = p.a;
+  j["b"] = p.b;
+  j["primary"] = p.primary;
+  j["pairs"] = p.pairs;
+  j["crashes_a"] = p.crashes_a;
+  j["crashes_b"] = p.crashes_b;
+  j["only_a_crashed"] = p.only_a;
+  j["only_b_crashed"] = p.only_b;
+  j["mcnemar_exact_p"] = p.p_exact;
+  j["pairs_needed_80pct"] = NumberOrNull(p.pairs_needed);
+  return j;
+}
+
+std::string PairsCsv(const std::vector<PairedCrashes>& pairs) {
+  std::string csv =
+      "level,a,b,primary,pairs,crashes_a,crashes_b,only_a_crashed,only_b_crashed,"
+      "mcnemar_exact_p,pairs_needed_80pct\n";
+  for (const PairedCrashes& p : pairs) {
+    csv += p.level + "," + p.a + "," + p.b + "," + (p.primary ? "1" : "0") + "," +
+           std::to_string(p.pairs) + "," + std::to_string(p.crashes_a) + "," +
+           std::to_string(p.crashes_b) + "," + std::to_string(p.only_a) + "," +
+           std::to_string(p.only_b) + "," + Fmt(p.p_exact) + "," + Fmt(p.pairs_needed) + "\n";
+  }
+  return csv;
+}
+
 ojson CellJson(const CellTrials& c, const CellRates& r) {
   ojson j;
   j["variant"] = c.variant;
@@ -193,7 +308,8 @@ ojson CellJson(const CellTrials& c, const CellRates& r) {
 }
 
 ojson SummaryJson(const nlohmann::json& sweep, size_t trials_recorded,
-                  const std::vector<CellTrials>& cells, const std::vector<CellRates>& rates) {
+                  const std::vector<CellTrials>& cells, const std::vector<CellRates>& rates,
+                  const std::vector<PairedCrashes>& pairs) {
   ojson summary;
   summary["sweep_hash"] = sweep["sweep_hash"];
   summary["trials_recorded"] = trials_recorded;
@@ -214,10 +330,27 @@ ojson SummaryJson(const nlohmann::json& sweep, size_t trials_recorded,
       {"tracking_max_p95_m", "95th percentile over trials of each trial's maximum tracking error"},
       {"min_clearance",
        "distribution over trials of each trial's minimum clearance (vehicle "
-       "centre to obstacle surface); quantiles by linear interpolation (type 7)"}};
+       "centre to obstacle surface); quantiles by linear interpolation (type 7)"},
+      {"pairs",
+       "per level, every pair of variants a, b: trial k of a against trial k of b (the same "
+       "seed), over the k both flew; only_a_crashed / only_b_crashed are the discordant pairs "
+       "b, c; mcnemar_exact_p = min(1, 2 P(X <= min(b, c))), X ~ Binomial(b + c, 1/2) (exact "
+       "two-sided McNemar test); pairs_needed_80pct: pairs (trials per variant) for McNemar's "
+       "test to detect the observed difference at 80 % power, two-sided alpha 0.05, n = "
+       "(z_0.975 sqrt(psi) + z_0.8 sqrt(psi - delta^2))^2 / delta^2 with psi = (b + c) / pairs, "
+       "delta = (b - c) / pairs (Connor 1987; null if b == c)"},
+      {"primary", "the sweep's pre-registered comparison (sweep primary), also first in pairs"}};
   ojson jcells = ojson::array();
   for (size_t i = 0; i < cells.size(); ++i) jcells.push_back(CellJson(cells[i], rates[i]));
   summary["cells"] = std::move(jcells);
+  ojson jpairs = ojson::array();
+  ojson primary = nullptr;
+  for (const PairedCrashes& p : pairs) {
+    if (p.primary) primary = PairJson(p);
+    jpairs.push_back(PairJson(p));
+  }
+  summary["primary"] = std::move(primary);
+  summary["pairs"] = std::move(jpairs);
   return summary;
 }
 
@@ -282,8 +415,10 @@ void WriteAggregates(const std::string& dir) {
   const std::vector<CellTrials> cells = GroupByCell(sweep, trials);
   std::vector<CellRates> rates;
   for (const CellTrials& c : cells) rates.push_back(Rates(c));
+  const std::vector<PairedCrashes> pairs = PairedComparisons(sweep, cells);
   WriteFileAtomic(dir + "/summary.json",
-                  SummaryJson(sweep, trials.size(), cells, rates).dump(2) + "\n");
+                  SummaryJson(sweep, trials.size(), cells, rates, pairs).dump(2) + "\n");
+  WriteFileAtomic(dir + "/pairs.csv", PairsCsv(pairs));
   WriteFileAtomic(dir + "/summary.csv", SummaryCsv(cells, rates));
   WriteFileAtomic(dir + "/funnels.csv", FunnelsCsv(cells, rates));
 }

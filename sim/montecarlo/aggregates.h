@@ -2,7 +2,9 @@
 // The aggregates of a batch, always recomputed from its trials.jsonl: per cell the crash and goal
 // rates and the crash rate of each cause (sim/loop/crash_cause.h) with Wilson intervals, tracking
 // and clearance statistics (summary.json, summary.csv), the funnel quantiles per progress bin
-// (funnels.csv), and the plots (tools/plot_montecarlo.py).
+// (funnels.csv), the paired crash comparisons of every two variants per level, the sweep's
+// primary one first (exact McNemar test and pairs needed, sim/montecarlo/paired_stats.h;
+// summary.json `primary` and `pairs`, pairs.csv), and the plots (tools/plot_montecarlo.py).
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -10,8 +12,8 @@
 
 namespace quadloop::sim {
 
-/// Recomputes summary.json, summary.csv and funnels.csv of DIR from its sweep.json and
-/// trials.jsonl.
+/// Recomputes summary.json, summary.csv, funnels.csv and pairs.csv of DIR from its sweep.json
+/// and trials.jsonl.
 void WriteAggregates(const std::string& dir);
 
 /// Wilson score interval of `successes` out of `n` at normal quantile z (95 %: 1.959964).

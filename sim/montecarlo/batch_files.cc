@@ -137,7 +137,10 @@ ojson SweepRecord(const SweepConfig& sweep, const std::string& sweep_source,
   j["base_scenario"] = base_path;
   j["base_scenario_hash"] = CellHash(LoadScenario(base_path));
   j["total_trials"] = TotalTrials(sweep);
-  std::string all = j["sweep"].dump() + j["cli_sets"].dump() + j["base_scenario_hash"].dump();
+  // A sweep without a primary comparison hashes as before the key existed (batches resume).
+  ojson hashed_sweep = j["sweep"];
+  if (sweep.primary.empty()) hashed_sweep.erase("primary");
+  std::string all = hashed_sweep.dump() + j["cli_sets"].dump() + j["base_scenario_hash"].dump();
   ojson cj = ojson::array();
   for (const SweepCell& c : cells) {
     ojson e;

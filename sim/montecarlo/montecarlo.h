@@ -17,7 +17,8 @@
 //   trials.jsonl   one line per finished trial (appended with one write, flushed at once; a
 //                  killed run loses only the trials in flight; --resume drops a truncated last
 //                  line and runs what is missing).
-//   summary.json, summary.csv, funnels.csv   aggregates, always recomputed from trials.jsonl.
+//   summary.json, summary.csv, funnels.csv, pairs.csv   aggregates, always recomputed from
+//                  trials.jsonl (pairs.csv: paired crash comparisons, sim/montecarlo/aggregates.h).
 //   cells/<variant>/<level>/scenario.yaml   each cell's effective scenario (ResolveScenario:
 //                  the world's start and goal, absolute paths, the cell's sets applied) with the
 //                  seed of trial 0; trial k flies it with the `seed` of its trials.jsonl line:

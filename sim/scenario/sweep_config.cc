@@ -34,6 +34,35 @@ void ValidateAxis(const std::vector<SweepAxisEntry>& axis, const std::string& ke
   }
 }
 
+bool HasName(const std::vector<SweepAxisEntry>& axis, const std::string& name) {
+  for (const SweepAxisEntry& e : axis) {
+    if (e.name == name) return true;
+  }
+  return false;
+}
+
+std::string Names(const std::vector<SweepAxisEntry>& axis) {
+  std::string out;
+  for (const SweepAxisEntry& e : axis) out += (out.empty() ? "" : " | ") + e.name;
+  return out;
+}
+
+void ValidatePrimary(const SweepPrimary& p, const std::vector<SweepAxisEntry>& variants,
+                     const std::vector<SweepAxisEntry>& levels) {
+  if (p.empty()) return;
+  if (!HasName(variants, p.a)) {
+    config::FailValue("primary.a", "\"" + p.a + "\"", "a variant of the sweep: " + Names(variants));
+  }
+  if (!HasName(variants, p.b) || p.b == p.a) {
+    config::FailValue("primary.b", "\"" + p.b + "\"",
+                      "another variant of the sweep than primary.a: " + Names(variants));
+  }
+  if (!HasName(levels, p.level)) {
+    config::FailValue("primary.level", "\"" + p.level + "\"",
+                      "a level of the sweep: " + Names(levels));
+  }
+}
+
 }  // namespace
 
 void SweepAxisEntry::Validate() const {
@@ -61,6 +90,7 @@ void SweepConfig::Validate() const {
   }
   ValidateAxis(variants, "variants");
   ValidateAxis(levels, "levels");
+  ValidatePrimary(primary, variants, levels);
 }
 
 }  // namespace quadloop::sim

@@ -25,6 +25,22 @@ struct SweepAxisEntry {
   void Validate() const;  // throws std::invalid_argument "name: ...: allowed ..."
 };
 
+/// The pre-registered primary comparison of a sweep: variant a against variant b at one level
+/// (paired exact McNemar test of crashes, reported first). All empty: none.
+struct SweepPrimary {
+  std::string a;
+  std::string b;
+  std::string level;
+
+  template <typename Archive>
+  void Serialize(Archive* ar) {
+    ar->Visit("a", &a, {"", "", "a variant name of the sweep (\"\" with b and level: none)"});
+    ar->Visit("b", &b, {"", "", "another variant name of the sweep"});
+    ar->Visit("level", &level, {"", "", "a level name of the sweep"});
+  }
+  bool empty() const { return a.empty() && b.empty() && level.empty(); }
+};
+
 /// A sweep file (config/montecarlo_*.yaml).
 struct SweepConfig {
   std::string scenario = "config/default.yaml";
@@ -34,6 +50,7 @@ struct SweepConfig {
   double path_sample_s = 0.2;
   std::vector<SweepAxisEntry> variants;
   std::vector<SweepAxisEntry> levels;
+  SweepPrimary primary;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -45,6 +62,10 @@ struct SweepConfig {
              {"s", "(0, 10]", "the flown xy path is kept every path_sample_s"});
     a->Visit("variants", &variants, {"", "", "planner variants, >= 1 entries {name, sets}"});
     a->Visit("levels", &levels, {"", "", "disturbance levels, >= 1 entries {name, sets}"});
+    a->Visit("primary", &primary,
+             {"", "",
+              "the primary comparison {a: variant, b: variant, level: name}, fixed before the "
+              "trials are flown: its paired test is reported first (summary.json, pairs.csv)"});
   }
   void Validate() const;  // throws std::invalid_argument "<key>: <value>: allowed ..."
 };
