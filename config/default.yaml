@@ -146,6 +146,10 @@ planner:                       # search-based motion planner (planner/planner_co
                                # 26)
     shortcut: true             # line-of-sight shortcutting of the grid path (on the inflated map)
     order: min_snap            # min_jerk | min_snap; polynomial through the waypoints
+    time_allocation: profile   # profile | rest_to_rest; profile: speed profile along the whole
+                               # path, corner limits sqrt(a_max R) from the turn angles,
+                               # forward/backward passes at a_max (PathSpeedProfile); rest_to_rest:
+                               # each segment from rest to rest
     max_refinements: 5         # [0, 50]; times a colliding segment is split at its midpoint before
                                # giving up
 

@@ -17,6 +17,11 @@ constexpr double kStartSlack = 1e-9;   // same tolerance on the start state as t
 constexpr int kMaxTimeStretches = 10;  // limit violations: all times stretched, this often,
 constexpr double kMinStretch = 1.05;   // by a factor in [kMinStretch, kMaxStretch]
 constexpr double kMaxStretch = 2.0;
+constexpr int kLocalStretches = 5;  // of them, stretching only the segments over a limit
+// A profile plan that fails the stop check is fitted again with its speed cap times
+// kStopCheckSlowdown, at most kStopCheckRetries times.
+constexpr int kStopCheckRetries = 4;
+constexpr double kStopCheckSlowdown = 0.75;
 constexpr double kMinSegmentTime = 0.05;  // s, keeps the smoothing well-posed
 
 // Per polynomial segment: does any sample (<= half a cell apart) hit the inflated map?
@@ -90,10 +95,17 @@ class PathBasedPlanner : public Planner {
   PlanResult Plan(const PlanRequest& request, const PlanningMap& map) override;
 
  private:
-  // Rest-to-rest trapezoidal time of each segment; the first one also leaves time to brake from
-  // the start speed.
+  // Segment times: the speed profile along the path (PathSpeedProfile, from the start speed),
+  // or rest-to-rest trapezoidal per segment, the first one also leaving time to brake from the
+  // start speed.
+  // profile_v_max: the profile's speed cap (config v_max, lower on a re-try after a failed stop
+  // check).
   std::vector<double> AllocateTimes(const std::vector<Eigen::Vector3d>& w,
-                                    const Eigen::Vector3d& v0) const {
+                                    const Eigen::Vector3d& v0, double profile_v_max) const {
+    if (config_.path_based.time_allocation == TimeAllocation::kProfile) {
+      return PathSpeedProfile(w, v0.norm(), profile_v_max, config_.a_max, kMinSegmentTime)
+          .segment_times;
+    }
     std::vector<double> t;
     for (std::size_t i = 1; i < w.size(); ++i) {
       t.push_back(std::max(kMinSegmentTime, TrapezoidalTime((w[i] - w[i - 1]).norm(), config_.v_max,
@@ -106,17 +118,21 @@ class PathBasedPlanner : public Planner {
   // Polynomial through the waypoints, refined until it is collision-free and within the
   // limits: kSuccess with out's trajectory and costs set, or why not.
   PlanStatus FitPolynomial(std::vector<Eigen::Vector3d> waypoints, const SmoothingStart& s0,
-                           const PlanningMap& map, double start_z, Clock::time_point t_begin,
-                           PlanResult* out) const;
+                           const PlanningMap& map, double start_z, double profile_v_max,
+                           Clock::time_point t_begin, PlanResult* out) const;
   // Splits every segment of traj that collides at its midpoint (on the free straight segment
   // between its waypoints, so the polynomial is pulled toward it); each half keeps the time
   // stretch already applied to the segment.
   void SplitCollidingSegments(const Trajectory& traj, const PlanningMap& map,
-                              const SmoothingStart& s0, std::vector<Eigen::Vector3d>* waypoints,
+                              const SmoothingStart& s0, double profile_v_max,
+                              std::vector<Eigen::Vector3d>* waypoints,
                               std::vector<double>* base_times, std::vector<double>* times) const;
   // Uniform time scaling by s divides v by s and a by s^2 (exactly so from rest); a small
-  // margin covers the start state, which does not scale.
-  void StretchTimes(const TrajectoryCheck& check, std::vector<double>* times) const;
+  // margin covers the start state, which does not scale. The first kLocalStretches times only
+  // the segments that exceed a limit are stretched (by their own ratio), so that one fast
+  // corner does not slow the whole path; after that all segments.
+  void StretchTimes(const Trajectory& traj, const TrajectoryCheck& check, int attempt,
+                    std::vector<double>* times) const;
 
   PlannerConfig config_;
   SmoothingOrder order_;
@@ -156,26 +172,37 @@ PlanResult PathBasedPlanner::Plan(const PlanRequest& request, const PlanningMap&
   // max_time_ms is checked between stages.
   if (ElapsedMs(t_begin) > c.max_time_ms) return finish(PlanStatus::kBudgetExhausted);
 
-  const PlanStatus fit = FitPolynomial(PathWaypoints(c, map, request.start_p, goal, path), s0, map,
-                                       request.start_p.z(), t_begin, &out);
-  if (fit != PlanStatus::kSuccess) return finish(fit);
+  const std::vector<Eigen::Vector3d> waypoints = PathWaypoints(c, map, request.start_p, goal, path);
   // The polynomial ends at rest at the goal, so goal_at_rest holds as it is; the stop check is
-  // a post-check of the fitted trajectory.
-  if (request.stop_check_s > 0.0 &&
-      !TrajectoryStopsInKnownFree(out.trajectory, 0.0, request.stop_check_s, request.latency_s,
-                                  request.a_brake, map.inflated, *request.known_free, nullptr,
-                                  request.brake_keeps_acceleration)) {
-    return finish(PlanStatus::kOutrunsKnownFree);
+  // a post-check of the fitted trajectory. With the speed profile a plan that fails it is
+  // fitted again with the profile's speed cap lowered (the search planner's stop check slows
+  // it down in the same way, inside its search); rest-to-rest times are not re-tried.
+  const int attempts =
+      c.path_based.time_allocation == TimeAllocation::kProfile && request.stop_check_s > 0.0
+          ? 1 + kStopCheckRetries
+          : 1;
+  double profile_v_max = c.v_max;
+  for (int attempt = 0; attempt < attempts; ++attempt, profile_v_max *= kStopCheckSlowdown) {
+    const PlanStatus fit =
+        FitPolynomial(waypoints, s0, map, request.start_p.z(), profile_v_max, t_begin, &out);
+    if (fit != PlanStatus::kSuccess) return finish(fit);
+    if (request.stop_check_s <= 0.0 ||
+        TrajectoryStopsInKnownFree(out.trajectory, 0.0, request.stop_check_s, request.latency_s,
+                                   request.a_brake, map.inflated, *request.known_free, nullptr,
+                                   request.brake_keeps_acceleration)) {
+      return finish(PlanStatus::kSuccess);
+    }
+    if (ElapsedMs(t_begin) > c.max_time_ms) break;
   }
-  return finish(PlanStatus::kSuccess);
+  return finish(PlanStatus::kOutrunsKnownFree);
 }
 
 PlanStatus PathBasedPlanner::FitPolynomial(std::vector<Eigen::Vector3d> waypoints,
                                            const SmoothingStart& s0, const PlanningMap& map,
-                                           double start_z, Clock::time_point t_begin,
-                                           PlanResult* out) const {
+                                           double start_z, double profile_v_max,
+                                           Clock::time_point t_begin, PlanResult* out) const {
   const PlannerConfig& c = config_;
-  std::vector<double> base_times = AllocateTimes(waypoints, s0.v);
+  std::vector<double> base_times = AllocateTimes(waypoints, s0.v, profile_v_max);
   std::vector<double> times = base_times;
   int refinements = 0, stretches = 0;
   while (true) {
@@ -195,17 +222,17 @@ PlanStatus PathBasedPlanner::FitPolynomial(std::vector<Eigen::Vector3d> waypoint
     if (!check.collision_free) {
       if (refinements >= c.path_based.max_refinements) return PlanStatus::kNoPath;
       ++refinements;
-      SplitCollidingSegments(traj, map, s0, &waypoints, &base_times, &times);
+      SplitCollidingSegments(traj, map, s0, profile_v_max, &waypoints, &base_times, &times);
       continue;
     }
     if (stretches >= kMaxTimeStretches) return PlanStatus::kNoPath;
+    StretchTimes(traj, check, stretches, &times);
     ++stretches;
-    StretchTimes(check, &times);
   }
 }
 
 void PathBasedPlanner::SplitCollidingSegments(const Trajectory& traj, const PlanningMap& map,
-                                              const SmoothingStart& s0,
+                                              const SmoothingStart& s0, double profile_v_max,
                                               std::vector<Eigen::Vector3d>* waypoints,
                                               std::vector<double>* base_times,
                                               std::vector<double>* times) const {
@@ -222,16 +249,38 @@ void PathBasedPlanner::SplitCollidingSegments(const Trajectory& traj, const Plan
     stretch2.push_back(stretch);
   }
   *waypoints = std::move(w2);
-  *base_times = AllocateTimes(*waypoints, s0.v);
+  *base_times = AllocateTimes(*waypoints, s0.v, profile_v_max);
   *times = *base_times;
   for (std::size_t k = 0; k < times->size(); ++k) (*times)[k] *= stretch2[k];
 }
 
-void PathBasedPlanner::StretchTimes(const TrajectoryCheck& check,
-                                    std::vector<double>* times) const {
-  const double ratio =
-      std::max(check.max_speed / config_.v_max, std::sqrt(check.max_acc / config_.a_max));
-  const double s = std::clamp(1.02 * ratio, kMinStretch, kMaxStretch);
+void PathBasedPlanner::StretchTimes(const Trajectory& traj, const TrajectoryCheck& check,
+                                    int attempt, std::vector<double>* times) const {
+  const auto stretch = [&](double max_speed, double max_acc) {
+    const double ratio = std::max(max_speed / config_.v_max, std::sqrt(max_acc / config_.a_max));
+    return std::clamp(1.02 * ratio, kMinStretch, kMaxStretch);
+  };
+  if (config_.path_based.time_allocation == TimeAllocation::kProfile && attempt < kLocalStretches &&
+      traj.segments().size() == times->size()) {
+    constexpr double kSlack = 1e-6;  // CheckTrajectoryDetailed's
+    bool any = false;
+    constexpr int kSamples = 64;
+    for (std::size_t k = 0; k < times->size(); ++k) {
+      const PolySegment& seg = traj.segments()[k];
+      double max_speed = 0.0, max_acc = 0.0;
+      for (int i = 0; i <= kSamples; ++i) {
+        const double t = seg.duration * i / kSamples;
+        max_speed = std::max(max_speed, EvaluateSegment(seg, t, 1).cwiseAbs().maxCoeff());
+        max_acc = std::max(max_acc, EvaluateSegment(seg, t, 2).cwiseAbs().maxCoeff());
+      }
+      if (max_speed > config_.v_max + kSlack || max_acc > config_.a_max + kSlack) {
+        (*times)[k] *= stretch(max_speed, max_acc);
+        any = true;
+      }
+    }
+    if (any) return;
+  }
+  const double s = stretch(check.max_speed, check.max_acc);
   for (double& t : *times) t *= s;
 }
 

@@ -1,8 +1,12 @@
 // Path-based baseline ("the traditional method"): grid A* on the inflated map -> line-of-sight
-// shortcut -> per-segment trapezoidal time allocation -> minimum-snap (or -jerk) polynomial from
-// the current, possibly moving state to rest at the goal -> collision and limit check; a
-// colliding segment is split at its midpoint, and a limit violation stretches all times, a few
-// times, before giving up with kNoPath.
+// shortcut -> time allocation (path_based.time_allocation: a speed profile along the whole path
+// with corner limits from the turn angles, PathSpeedProfile, by default; or rest-to-rest
+// trapezoids per segment) -> minimum-snap (or -jerk) polynomial from the current, possibly
+// moving state to rest at the goal -> collision and limit check; a colliding segment is split at
+// its midpoint, and a limit violation stretches times (profile: first only the segments over a
+// limit, up to 5 times; then all), at most 10 times, before giving up with kNoPath. With the
+// profile a plan that fails the stop check is fitted again with the profile's speed cap
+// lowered by 0.75, up to 4 times.
 #pragma once
 
 #include <memory>

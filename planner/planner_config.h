@@ -84,12 +84,24 @@ struct CollisionCostConfig {
   void Validate() const;  // keys reported as "collision_cost.<key>"
 };
 
+/// `planner.path_based.time_allocation`: how the baseline's segment times are chosen.
+enum class TimeAllocation {
+  kProfile,     // a speed profile along the whole path (corner limits, a_max passes)
+  kRestToRest,  // each segment trapezoidal from rest to rest (the earlier baseline)
+};
+inline const auto& EnumNames(TimeAllocation) {
+  static constexpr config::EnumName<TimeAllocation> kNames[] = {
+      {TimeAllocation::kProfile, "profile"}, {TimeAllocation::kRestToRest, "rest_to_rest"}};
+  return kNames;
+}
+
 /// Path-based baseline (planner/path_based_planner.h): grid search for a geometric path, then a
 /// polynomial through its waypoints.
 struct PathBasedConfig {
   int connectivity = 8;
   bool shortcut = true;
   SmoothingOrder order = SmoothingOrder::kMinSnap;
+  TimeAllocation time_allocation = TimeAllocation::kProfile;
   int max_refinements = 5;
 
   template <typename Archive>
@@ -101,6 +113,11 @@ struct PathBasedConfig {
     a->Visit("shortcut", &shortcut,
              {"", "", "line-of-sight shortcutting of the grid path (on the inflated map)"});
     a->Visit("order", &order, {"", "", "polynomial through the waypoints"});
+    a->Visit("time_allocation", &time_allocation,
+             {"", "",
+              "profile: speed profile along the whole path, corner limits sqrt(a_max R) from "
+              "the turn angles, forward/backward passes at a_max (PathSpeedProfile); "
+              "rest_to_rest: each segment from rest to rest"});
     a->Visit(
         "max_refinements", &max_refinements,
         {"", "[0, 50]", "times a colliding segment is split at its midpoint before giving up"});

@@ -1,6 +1,7 @@
 #include "planner/polynomial_smoothing.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -162,6 +163,68 @@ double TrapezoidalTime(double length, double v_max, double a_max) {
   const double d_ramp = v_max * v_max / a_max;  // accelerate + decelerate distance
   if (length >= d_ramp) return length / v_max + v_max / a_max;
   return 2.0 * std::sqrt(length / a_max);
+}
+
+namespace {
+
+// Time over `length` from speed v0 to v1 (both reachable within a_max, else uniform change),
+// at most v_max in between.
+double ProfileSegmentTime(double length, double v0, double v1, double v_max, double a_max) {
+  if (!(length > 0.0)) return 0.0;
+  const double peak = std::min(v_max, std::sqrt(0.5 * (2.0 * a_max * length + v0 * v0 + v1 * v1)));
+  const double top = std::max({peak, v0, v1});
+  const double d_acc = (top * top - v0 * v0) / (2.0 * a_max);
+  const double d_dec = (top * top - v1 * v1) / (2.0 * a_max);
+  if (d_acc + d_dec > length * (1.0 + 1e-12)) {
+    // The ends cannot be joined within a_max (a start too fast to brake in time).
+    return 2.0 * length / std::max(1e-9, v0 + v1);
+  }
+  const double cruise = std::max(0.0, length - d_acc - d_dec);
+  return (top - v0) / a_max + (top - v1) / a_max + (top > 0.0 ? cruise / top : 0.0);
+}
+
+}  // namespace
+
+PathProfile PathSpeedProfile(const std::vector<Eigen::Vector3d>& waypoints, double start_speed,
+                             double v_max, double a_max, double min_segment_time) {
+  if (waypoints.size() < 2) {
+    throw std::invalid_argument("PathSpeedProfile: needs at least 2 waypoints");
+  }
+  if (!(v_max > 0.0) || !(a_max > 0.0)) {
+    throw std::invalid_argument("PathSpeedProfile: needs v_max > 0 and a_max > 0");
+  }
+  const std::size_t n = waypoints.size();
+  std::vector<double> len(n - 1);
+  for (std::size_t i = 0; i + 1 < n; ++i) len[i] = (waypoints[i + 1] - waypoints[i]).norm();
+  PathProfile pr;
+  pr.corner_limit.assign(n, v_max);
+  pr.corner_limit[0] = start_speed;
+  pr.corner_limit[n - 1] = 0.0;
+  for (std::size_t i = 1; i + 1 < n; ++i) {
+    if (!(len[i - 1] > 0.0) || !(len[i] > 0.0)) continue;
+    const Eigen::Vector3d din = (waypoints[i] - waypoints[i - 1]) / len[i - 1];
+    const Eigen::Vector3d dout = (waypoints[i + 1] - waypoints[i]) / len[i];
+    const double theta = std::acos(std::clamp(din.dot(dout), -1.0, 1.0));
+    const double half_tan = std::tan(0.5 * theta);
+    if (half_tan <= 1e-12) continue;  // straight on
+    const double radius = 0.5 * std::min(len[i - 1], len[i]) / half_tan;
+    pr.corner_limit[i] = std::min(v_max, std::sqrt(a_max * radius));
+  }
+  pr.speed = pr.corner_limit;
+  for (std::size_t i = 0; i + 1 < n; ++i) {  // forward: what can be reached
+    pr.speed[i + 1] =
+        std::min(pr.speed[i + 1], std::sqrt(pr.speed[i] * pr.speed[i] + 2.0 * a_max * len[i]));
+  }
+  for (std::size_t i = n - 1; i > 1; --i) {  // backward: what can be braked (not the start)
+    pr.speed[i - 1] =
+        std::min(pr.speed[i - 1], std::sqrt(pr.speed[i] * pr.speed[i] + 2.0 * a_max * len[i - 1]));
+  }
+  pr.segment_times.resize(n - 1);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    pr.segment_times[i] = std::max(
+        min_segment_time, ProfileSegmentTime(len[i], pr.speed[i], pr.speed[i + 1], v_max, a_max));
+  }
+  return pr;
 }
 
 }  // namespace quadloop::planner

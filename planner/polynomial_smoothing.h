@@ -43,4 +43,26 @@ Trajectory SmoothThroughWaypoints(const std::vector<Eigen::Vector3d>& waypoints,
 // limit v_max (m/s) and acceleration limit a_max (m/s^2). 0 for length 0.
 double TrapezoidalTime(double length, double v_max, double a_max);
 
+// Time allocation along a whole path (not rest-to-rest per segment): a speed profile over the
+// waypoints' polyline with a speed limit at each interior corner, then forward and backward
+// passes at a_max and trapezoidal segments.
+//   Corner limit at waypoint i, turn angle theta_i (angle between the incoming and outgoing
+//   directions, 0 straight on, pi back): the arc tangent to both legs at d_i = half the shorter
+//   leg from the corner has radius R_i = d_i / tan(theta_i / 2), and turning on it at a_max
+//   allows v_i <= sqrt(a_max R_i) (v_max on a straight line, 0 for a reversal).
+//   Ends: speed start_speed at waypoint 0 (kept even if the path is too short to brake from it:
+//   that segment then decelerates uniformly), 0 at the last.
+//   Passes: v_{i+1} <= sqrt(v_i^2 + 2 a_max L_i) forward, v_i <= sqrt(v_{i+1}^2 + 2 a_max L_i)
+//   backward, so that every segment can join its end speeds within a_max.
+//   Segment i: accelerate at a_max to min(v_max, the triangle's peak), cruise, decelerate at
+//   a_max to v_{i+1}; its time is at least min_segment_time.
+struct PathProfile {
+  std::vector<double> corner_limit;   // m/s, per waypoint: the corner limit (ends: their speed)
+  std::vector<double> speed;          // m/s, per waypoint: the profile's speed
+  std::vector<double> segment_times;  // s, per segment
+};
+// Throws std::invalid_argument on fewer than 2 waypoints or v_max, a_max <= 0.
+PathProfile PathSpeedProfile(const std::vector<Eigen::Vector3d>& waypoints, double start_speed,
+                             double v_max, double a_max, double min_segment_time = 0.0);
+
 }  // namespace quadloop::planner
