@@ -162,6 +162,9 @@ planner:                       # search-based motion planner (planner/planner_co
     k: 2.0                     # [1, 16]; exponent of (1 - d/d_thr)
     rho_c: 50.0                # s^-1, >= 0; weight of the collision cost Jc in the total cost
                                # (chosen by config/montecarlo_tune_rho_c.yaml, see README)
+    rho_v: 0.0                 # >= 0; weight of the velocity term Jv = int max(0, grad U . v) |v|
+                               # dt (Eq. 5.7: slow down when moving toward obstacles), same sampling
+                               # and tunnel as Jc; 0: off
     tunnel_radius: 1.0         # m, > 0; radius of the tunnel around the nominal plan in which the
                                # collision cost is active (1e9: global)
   path_based:                  # traditional baseline: grid path -> shortcut -> polynomial (variant
@@ -171,6 +174,10 @@ planner:                       # search-based motion planner (planner/planner_co
                                # 26)
     shortcut: true             # line-of-sight shortcutting of the grid path (on the inflated map)
     order: min_snap            # min_jerk | min_snap; polynomial through the waypoints
+    time_allocation: profile   # profile | rest_to_rest; profile: speed profile along the whole
+                               # path, corner limits sqrt(a_max R) from the turn angles,
+                               # forward/backward passes at a_max (PathSpeedProfile); rest_to_rest:
+                               # each segment from rest to rest
     max_refinements: 5         # [0, 50]; times a colliding segment is split at its midpoint before
                                # giving up
 

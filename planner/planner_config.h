@@ -50,12 +50,17 @@ inline const auto& EnumNames(SearchSmoothing) {
 /// Planning with motion uncertainty (Liu's thesis, ch. "collision cost"): potential
 /// U(d) = f_max (1 - d/d_thr)^k for d < d_thr, 0 otherwise, integrated along the trajectory as
 /// Jc = int U(d(p)) |v| dt and added to the cost with weight rho_c, inside a tunnel around the
-/// nominal (rho_c = 0) plan.
+/// nominal (rho_c = 0) plan. Eq. 5.7's velocity term adds rho_v Jv,
+/// Jv = int max(0, dU/dt) |v| dt with dU/dt = grad U . v: moving toward an obstacle costs in
+/// proportion to the square of the speed, moving along an iso-line of U costs nothing.
+/// (int max(0, dU/dt) dt alone is the rise of U along the path whatever the speed, so it could
+/// not slow a trajectory; the |v| weight, as in Jc, makes the cost of a path grow with speed.)
 struct CollisionCostConfig {
   double f_max = 1.0;
   double d_thr = 1.0;
   double k = 2.0;
   double rho_c = 50.0;
+  double rho_v = 0.0;
   double tunnel_radius = 1.0;
 
   template <typename Archive>
@@ -67,6 +72,10 @@ struct CollisionCostConfig {
              {"s^-1", ">= 0",
               "weight of the collision cost Jc in the total cost (chosen by "
               "config/montecarlo_tune_rho_c.yaml, see README)"});
+    a->Visit("rho_v", &rho_v,
+             {"", ">= 0",
+              "weight of the velocity term Jv = int max(0, grad U . v) |v| dt (Eq. 5.7: slow "
+              "down when moving toward obstacles), same sampling and tunnel as Jc; 0: off"});
     a->Visit("tunnel_radius", &tunnel_radius,
              {"m", "> 0",
               "radius of the tunnel around the nominal plan in which the collision cost is "
@@ -75,12 +84,24 @@ struct CollisionCostConfig {
   void Validate() const;  // keys reported as "collision_cost.<key>"
 };
 
+/// `planner.path_based.time_allocation`: how the baseline's segment times are chosen.
+enum class TimeAllocation {
+  kProfile,     // a speed profile along the whole path (corner limits, a_max passes)
+  kRestToRest,  // each segment trapezoidal from rest to rest (the earlier baseline)
+};
+inline const auto& EnumNames(TimeAllocation) {
+  static constexpr config::EnumName<TimeAllocation> kNames[] = {
+      {TimeAllocation::kProfile, "profile"}, {TimeAllocation::kRestToRest, "rest_to_rest"}};
+  return kNames;
+}
+
 /// Path-based baseline (planner/path_based_planner.h): grid search for a geometric path, then a
 /// polynomial through its waypoints.
 struct PathBasedConfig {
   int connectivity = 8;
   bool shortcut = true;
   SmoothingOrder order = SmoothingOrder::kMinSnap;
+  TimeAllocation time_allocation = TimeAllocation::kProfile;
   int max_refinements = 5;
 
   template <typename Archive>
@@ -92,6 +113,11 @@ struct PathBasedConfig {
     a->Visit("shortcut", &shortcut,
              {"", "", "line-of-sight shortcutting of the grid path (on the inflated map)"});
     a->Visit("order", &order, {"", "", "polynomial through the waypoints"});
+    a->Visit("time_allocation", &time_allocation,
+             {"", "",
+              "profile: speed profile along the whole path, corner limits sqrt(a_max R) from "
+              "the turn angles, forward/backward passes at a_max (PathSpeedProfile); "
+              "rest_to_rest: each segment from rest to rest"});
     a->Visit(
         "max_refinements", &max_refinements,
         {"", "[0, 50]", "times a colliding segment is split at its midpoint before giving up"});
