@@ -69,7 +69,7 @@ Csv ReadCsv(const fs::path& path) {
 }
 
 // The documented keys of summary.json with their JSON types ('n' number, 'i' integer, 's'
-// string, 'o' object; '?' number or null), in file order.
+// string, 'o' object, 'b' boolean, 'a' array of 3 numbers; '?' number or null), in file order.
 const std::vector<std::pair<std::string, char>>& SummaryKeys() {
   static const std::vector<std::pair<std::string, char>> keys = {
       {"outcome", 's'},
@@ -84,6 +84,11 @@ const std::vector<std::pair<std::string, char>>& SummaryKeys() {
       {"tracking_error_rms_m", 'n'},
       {"tracking_error_max_m", 'n'},
       {"funnel_bound_m", 'n'},
+      {"funnel_bound_valid", 'b'},
+      {"funnel_bound_invalid_reason", 's'},
+      {"funnel_predicted_sigma_m", 'a'},
+      {"funnel_predicted_bias_m", 'a'},
+      {"funnel_predicted_3sigma_m", 'n'},
       {"replans", 'i'},
       {"plan_failures", 'i'},
       {"plan_keeps", 'i'},
@@ -167,6 +172,13 @@ json CheckRunFiles(const fs::path& out, double log_period_s, double replan_perio
       case 'o':
         EXPECT_TRUE(v.is_object());
         break;
+      case 'b':
+        EXPECT_TRUE(v.is_boolean());
+        break;
+      case 'a':
+        EXPECT_TRUE(v.is_array() && v.size() == 3 && v[0].is_number() && v[1].is_number() &&
+                    v[2].is_number());
+        break;
       case '?':
         EXPECT_TRUE(v.is_number() || v.is_null());
         break;
@@ -176,6 +188,9 @@ json CheckRunFiles(const fs::path& out, double log_period_s, double replan_perio
                         "deadline_overruns"}) {
     EXPECT_TRUE(s["timing"].contains(k) && s["timing"][k].is_number()) << k;
   }
+  // The bound comes with its validity: a reason exactly when it does not apply.
+  EXPECT_EQ(s["funnel_bound_valid"].get<bool>(), s["funnel_bound_invalid_reason"] == "");
+  EXPECT_GE(s["funnel_predicted_3sigma_m"].get<double>(), 0.0);
   const std::string outcome = s["outcome"];
   const bool crashed = outcome == "crash";
   EXPECT_EQ(s["crash_cause"] != "none", crashed);

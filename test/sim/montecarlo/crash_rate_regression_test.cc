@@ -74,11 +74,13 @@ TEST(CrashRateRegression, CollisionCostPlannerInModerateWind) {
   for (const SweepAxisEntry& v : sweep.variants) {
     if (v.name == "search" || v.name == "search_collision_cost") variants.push_back(v);
   }
-  for (const SweepAxisEntry& l : sweep.levels) {
-    if (l.name == "moderate") levels.push_back(l);
-  }
+  // The level and planner limits the thresholds were derived with (the sweep's `moderate` level
+  // before its wind levels were redefined by W20 inside the vehicle's authority, issue 14): the
+  // same flights as before, MIL-F-8785C moderate turbulence on a 2 m/s crosswind at a_max 3.
+  levels.push_back(
+      {"moderate", {"wind.model=dryden", "wind.preset=mil_moderate_30kt", "wind.mean=[0,2,0]"}});
   ASSERT_EQ(variants.size(), 2u);
-  ASSERT_EQ(levels.size(), 1u);
+  sweep.sets = {"planner.max_time_ms=60000"};
   sweep.variants = variants;
   sweep.levels = levels;
   sweep.trials = kTrials;
