@@ -34,13 +34,14 @@ variants:
   - {name: path_based, sets: [planner.variant=path_based]}
 levels:
   # Low-altitude winds by their W20 (MIL-F-8785C: Dryden sigmas and the log-profile mean at the
-  # 1.5 m flight altitude), blowing across the corridor (+y). Margin: authority left at 3 sigma,
+  # 1.5 m flight altitude), blowing across the corridor (+y), as frozen turbulence fields
+  # (dryden_field): trial k of every planner meets the same gust at the same place. Margin: authority left at 3 sigma,
   # `quadloop check --set ...` with the level's sets: light_air (W20 1.5 m/s, mean 1.07 m/s)
   # +1.08 m/s^2, breeze_2.5 (W20 2.5 m/s, mean 1.78 m/s) +0.11 m/s^2: inside authority;
   # gentle_breeze (W20 5 m/s, mean 3.57 m/s) -2.76 m/s^2: beyond it, where the funnel bound does
   # not apply and the controller saturates.
   - {name: calm, sets: [wind.model=none]}
-  - {name: light_air, sets: [wind.model=dryden, wind.preset=light_air, wind.direction_deg=90]}
-  - {name: breeze_2.5, sets: [wind.model=dryden, wind.w20_mps=2.5, wind.direction_deg=90]}
+  - {name: light_air, sets: [wind.model=dryden_field, wind.preset=light_air, wind.direction_deg=90]}
+  - {name: breeze_2.5, sets: [wind.model=dryden_field, wind.w20_mps=2.5, wind.direction_deg=90]}
   - name: gentle_breeze_beyond_authority
-    sets: [wind.model=dryden, wind.preset=gentle_breeze, wind.direction_deg=90]
+    sets: [wind.model=dryden_field, wind.preset=gentle_breeze, wind.direction_deg=90]
