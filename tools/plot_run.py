@@ -59,7 +59,13 @@ def main(out_dir):
 
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(10, 6), sharex=True)
     a1.plot(log["t"], log["tracking_error_m"], lw=0.8, label="|p - p_ref|")
-    a1.axhline(summary["funnel_bound_m"], color="tab:red", ls="--", label="computed funnel bound")
+    if summary.get("funnel_bound_valid", True):
+        a1.axhline(summary["funnel_bound_m"], color="tab:red", ls="--", label="funnel bound")
+    else:
+        a1.plot([], [], " ", label="funnel bound not valid (outside authority)")
+    if "funnel_predicted_3sigma_m" in summary:
+        a1.axhline(summary["funnel_predicted_3sigma_m"], color="tab:purple", ls=":",
+                   label="predicted 3-sigma")
     a1.set_ylabel("tracking error (m)")
     a1.legend(fontsize=8)
     a2.plot(log["t"], log["clearance_m"], lw=0.8, label="vehicle centre")
