@@ -17,9 +17,18 @@ function(quadloop_add_test name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   # The benchmark maps the repository ships (worlds/maps/README.md).
   target_compile_definitions(${name} PRIVATE QUADLOOP_MAPS_DIR="${PROJECT_SOURCE_DIR}/worlds/maps")
+  # One label per test: gtest_discover_tests (CMake 3.25) writes a list-valued LABELS property
+  # unquoted into the generated file, where only its first element survives as the label (so a
+  # test labelled "sim;loop;long" was not excluded by -LE long). `long` wins; else the last
+  # (most specific) label.
   set(labels ${ARG_LABELS})
   if(NOT labels)
     set(labels unit)
+  endif()
+  if("long" IN_LIST labels)
+    set(labels long)
+  else()
+    list(GET labels -1 labels)
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS "${labels}"
                        WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
