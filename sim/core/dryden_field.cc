@@ -5,9 +5,9 @@
 #include <complex>
 #include <deque>
 #include <mutex>
-#include <utility>
 #include <string>
 #include <unsupported/Eigen/FFT>
+#include <utility>
 
 #include "config/check.h"
 #include "config/param.h"
@@ -157,8 +157,8 @@ FieldGrid MakeFieldGrid(const WindDomain& domain, double scale_length_m, double 
   const Eigen::Vector3d extent = (domain.max_W - domain.min_W).cwiseMax(0.0);
   double nodes = 1.0;
   for (int a = 0; a < 3; ++a) {
-    const double period = std::max(extent[a] + margin_scales * scale_length_m,
-                                   kMinPeriodScales * scale_length_m);
+    const double period =
+        std::max(extent[a] + margin_scales * scale_length_m, kMinPeriodScales * scale_length_m);
     const double need = std::ceil(period / g.spacing_m - 1e-9);
     nodes *= need;
     if (nodes > static_cast<double>(kMaxFieldNodes)) break;
@@ -202,8 +202,7 @@ DrydenField::DrydenField(const DrydenParameters& params, const Eigen::Matrix3d& 
   std::vector<int> active;
   for (int c = 0; c < 3; ++c) {
     if (params_.sigma_mps[c] <= 0.0) continue;
-    grids_[c] =
-        MakeFieldGrid(domain, params_.scale_length_m[c], points_per_scale, margin_scales);
+    grids_[c] = MakeFieldGrid(domain, params_.scale_length_m[c], points_per_scale, margin_scales);
     active.push_back(c);
   }
   // Components on equal grids share one FFT (real and imaginary parts), two at a time.

@@ -20,9 +20,9 @@
 // turbulence", 1953) has the energy spectrum
 //   E(k) = (8/pi) sigma^2 L^5 k^4 / (1 + L^2 k^2)^3     (int_0^inf E dk = 3/2 sigma^2),
 // the spectrum tensor Phi_ij = E / (4 pi k^4) (k^2 delta_ij - k_i k_j) and the correlation
-// tensor R_ij(r) = sigma^2 [g delta_ij + (f - g) r_i r_j / r^2], g = f + r f'/2 = e^{-r/L}(1 - r/2L)
-// (the MIL-HDBK-1797 Dryden form). The low-altitude model is not isotropic (L_w = h < L_u = L_v,
-// sigma_w < sigma_u), so each component i is an independent scalar Gaussian field whose
+// tensor R_ij(r) = sigma^2 [g delta_ij + (f - g) r_i r_j / r^2], g = f + r f'/2 = e^{-r/L}(1 -
+// r/2L) (the MIL-HDBK-1797 Dryden form). The low-altitude model is not isotropic (L_w = h < L_u =
+// L_v, sigma_w < sigma_u), so each component i is an independent scalar Gaussian field whose
 // covariance is the diagonal entry of the isotropic tensor built with its own L_i and sigma_i:
 //   R_ii(r) = sigma_i^2 e^{-r/L_i} (1 - (r^2 - r_i^2) / (2 L_i r)),   r_i = r . e_i,
 // spectral density Phi_ii(k) = E_i(k) / (4 pi k^2) (1 - k_i^2 / k^2) >= 0, so R_ii is positive
@@ -95,9 +95,9 @@ double DrydenComponentCorrelation(const Eigen::Vector3d& r_m, const Eigen::Vecto
 /// One component's periodic grid: node (i, j, k) at origin_W + h (i, j, k), index
 /// (k n_y + j) n_x + i; the field repeats with period n h per axis.
 struct FieldGrid {
-  Eigen::Vector3i n{Eigen::Vector3i::Ones()};           // nodes per axis
-  double spacing_m = 1.0;                               // h, m
-  Eigen::Vector3d origin_W{Eigen::Vector3d::Zero()};    // node (0, 0, 0), world, m
+  Eigen::Vector3i n{Eigen::Vector3i::Ones()};         // nodes per axis
+  double spacing_m = 1.0;                             // h, m
+  Eigen::Vector3d origin_W{Eigen::Vector3d::Zero()};  // node (0, 0, 0), world, m
   std::size_t size() const { return static_cast<std::size_t>(n.prod()); }
   Eigen::Vector3d period_m() const { return spacing_m * n.cast<double>(); }
   bool operator==(const FieldGrid& o) const {

@@ -21,9 +21,9 @@ struct AuthorityReport {
   Eigen::Vector3d mean_W{Eigen::Vector3d::Zero()};          // mean wind at the altitude, m/s
   Eigen::Vector3d sigma_mps{Eigen::Vector3d::Zero()};       // turbulence sigmas [u, v, w], m/s
   Eigen::Vector3d scale_length_m{Eigen::Vector3d::Zero()};  // Dryden [Lu, Lv, Lw], m (0: none)
-  double wind_air_speed_bound_mps = 0.0;  // |mean| + gusts + 3 |sigma|, m/s
-  double force_bound_N = 0.0;             // direct force disturbance bound, N
-  FunnelAnalysis funnel;                  // w_max, a_ref_max, authority, margin, bound
+  double wind_air_speed_bound_mps = 0.0;                    // |mean| + gusts + 3 |sigma|, m/s
+  double force_bound_N = 0.0;                               // direct force disturbance bound, N
+  FunnelAnalysis funnel;  // w_max, a_ref_max, authority, margin, bound
   bool inside_authority = false;
   std::vector<std::string> warnings;  // one line per exceeded limit
 };

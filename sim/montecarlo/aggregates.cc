@@ -68,7 +68,7 @@ struct CellTrials {
   std::vector<double> predicted_3sigma;
   std::int64_t bound_valid = 0, bound_known = 0;
   std::vector<std::int64_t> error_hist;
-  std::map<std::int64_t, bool> crashed;             // trial k -> crashed (flight outcomes only)
+  std::map<std::int64_t, bool> crashed;  // trial k -> crashed (flight outcomes only)
 };
 
 // Paired crash comparison of variants a and b at one level: trial k of a against trial k of b

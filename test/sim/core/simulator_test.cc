@@ -180,7 +180,8 @@ TEST(SimulatorTest, MaxTimeIsATimeout) {
 }
 
 TEST(SimulatorTest, ResetReproducesARunUnderTurbulence) {
-  Simulator sim(EmptyWorld({"wind.model=dryden", "wind.preset=mil_moderate_30kt", "wind.mean_profile=false"}));
+  Simulator sim(EmptyWorld(
+      {"wind.model=dryden", "wind.preset=mil_moderate_30kt", "wind.mean_profile=false"}));
   const double hover = sim.vehicle().mass_kg * sim.vehicle().gravity / 4.0;
   auto fly = [&] {
     sim.Reset({0, 0, 1.5});

@@ -105,11 +105,12 @@ TEST(FailSafeTest, AStopInsideTheInflationButClearOfTheHullIsNotADeadEnd) {
 
 TEST(FailSafeTest, TheIssuesWindyExampleSeedDoesNotCrash) {
   // quadloop run --seed 13757245211066428519 --set planner.variant=search --set
-  // wind.model=dryden --set wind.preset=mil_moderate_30kt --set "wind.mean=[0,2,0]": crashed at 6.12 s
-  // after a failed plan and an unchecked brake.
-  const ScenarioConfig config = LoadScenario(
-      DefaultConfigPath(), {"seed=13757245211066428519", "planner.variant=search",
-                            "wind.model=dryden", "wind.preset=mil_moderate_30kt", "wind.mean=[0,2,0]"});
+  // wind.model=dryden --set wind.preset=mil_moderate_30kt --set "wind.mean=[0,2,0]": crashed
+  // at 6.12 s after a failed plan and an unchecked brake.
+  const ScenarioConfig config =
+      LoadScenario(DefaultConfigPath(),
+                   {"seed=13757245211066428519", "planner.variant=search", "wind.model=dryden",
+                    "wind.preset=mil_moderate_30kt", "wind.mean=[0,2,0]"});
   ClosedLoop loop(config);
   const FlightSummary s = loop.Run();
   EXPECT_NE(s.outcome, Outcome::kCrash) << s.outcome_detail;

@@ -28,10 +28,11 @@ TEST(FairBaselineSpeedTest, PathBasedFliesTheCalmCorridorWithinTenPercentOfSearc
   ASSERT_EQ(path.outcome, Outcome::kGoal);
   const double v_search = search.path_length_m / search.sim_time_s;
   const double v_path = path.path_length_m / path.sim_time_s;
-  std::printf("[fair-baseline] search %.2f m in %.2f s (%.3f m/s), path_based %.2f m in %.2f s "
-              "(%.3f m/s), ratio %.3f\n",
-              search.path_length_m, search.sim_time_s, v_search, path.path_length_m,
-              path.sim_time_s, v_path, v_path / v_search);
+  std::printf(
+      "[fair-baseline] search %.2f m in %.2f s (%.3f m/s), path_based %.2f m in %.2f s "
+      "(%.3f m/s), ratio %.3f\n",
+      search.path_length_m, search.sim_time_s, v_search, path.path_length_m, path.sim_time_s,
+      v_path, v_path / v_search);
   EXPECT_GE(v_path / v_search, 0.9);
 }
 

@@ -116,7 +116,8 @@ TEST(FlightRecord, ScenarioYamlReFliesByteIdentical) {
   const test::CommandResult first =
       RunIn(root, "run --world '" + world.string() +
                       "' --seed 5 --set wind.model=dryden --set "
-                      "wind.preset=mil_light_15kt --set wind.mean_profile=false --set mission.max_time=6 --out '" +
+                      "wind.preset=mil_light_15kt --set wind.mean_profile=false --set "
+                      "mission.max_time=6 --out '" +
                       a.string() + "'");
   ASSERT_EQ(first.status, 0) << first.output;
   // The world now says other things; the record must not depend on them.
