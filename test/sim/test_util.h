@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "sim/scenario/config.h"
 
@@ -24,6 +26,16 @@ inline std::filesystem::path TempDir(const std::string& name) {
 inline std::string WriteFile(const std::filesystem::path& path, const std::string& text) {
   std::ofstream(path) << text;
   return path.string();
+}
+
+/// A CSV line split at its commas (no quoting, as in summary.csv); a trailing comma gives a last
+/// empty field.
+inline std::vector<std::string> CsvFields(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
 }
 
 /// A world MJCF text with `body` inside <worldbody> (and a generous fly-away box).

@@ -107,23 +107,15 @@ fs::path WriteBatch() {
   return dir;
 }
 
-std::vector<std::string> Fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
-}
-
 // The rows of a CSV file as header -> field maps.
 std::vector<std::map<std::string, std::string>> ReadCsv(const fs::path& path) {
   std::ifstream in(path);
   std::string header_line;
   std::getline(in, header_line);
-  const std::vector<std::string> header = Fields(header_line);
+  const std::vector<std::string> header = test::CsvFields(header_line);
   std::vector<std::map<std::string, std::string>> rows;
   for (std::string line; std::getline(in, line);) {
-    const std::vector<std::string> f = Fields(line);
+    const std::vector<std::string> f = test::CsvFields(line);
     EXPECT_EQ(f.size(), header.size()) << line;
     std::map<std::string, std::string> row;
     for (size_t i = 0; i < header.size() && i < f.size(); ++i) row[header[i]] = f[i];

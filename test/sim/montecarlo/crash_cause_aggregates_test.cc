@@ -53,15 +53,6 @@ fs::path WriteBatch(const std::string& name,
   return dir;
 }
 
-// Splits a CSV line at commas (no quoting in summary.csv).
-std::vector<std::string> Fields(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
-  if (!line.empty() && line.back() == ',') out.push_back("");
-  return out;
-}
-
 TEST(CrashCauseAggregates, CountsRatesAndWilsonIntervalsPerCause) {
   // 10 flights: 3 reference_unsafe, 2 overpowered, 1 tracking, 1 crash of an older line, 3 goals.
   const fs::path dir = WriteBatch("cause_aggregates", {{"crash", "reference_unsafe"},
@@ -98,7 +89,7 @@ TEST(CrashCauseAggregates, CountsRatesAndWilsonIntervalsPerCause) {
   std::string header, row;
   std::getline(csv, header);
   std::getline(csv, row);
-  const std::vector<std::string> h = Fields(header), r = Fields(row);
+  const std::vector<std::string> h = test::CsvFields(header), r = test::CsvFields(row);
   ASSERT_EQ(h.size(), r.size()) << header << "\n" << row;
   ASSERT_GE(h.size(), 21u);
   EXPECT_EQ(h[4], "crashes");
