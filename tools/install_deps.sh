@@ -9,6 +9,7 @@ PACKAGES=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   ffmpeg python3-matplotlib python3-numpy
+  slurm-wlm munge  # a local one-node Slurm: tools/slurm_localhost.sh, slurm_long_test
 )
 missing=()
 for p in "${PACKAGES[@]}"; do
