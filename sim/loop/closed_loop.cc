@@ -177,6 +177,7 @@ controller::Reference ClosedLoop::ReferenceAt(const planner::Trajectory& traj, d
 void ClosedLoop::Scan() {
   lidar_->Scan(sim_->data(), scan_.get());
   if (!parts_.mapping) return;
+  const ScopedStage stage(parts_.timer, LoopStage::kInsertion);
   const Eigen::Vector3d from = scan_->p_WS;
   std::vector<planner::ScanRay> rays;
   rays.reserve(scan_->beams.size());
@@ -336,6 +337,7 @@ ClosedLoop::Cycle ClosedLoop::BeginCycle() const {
 // The planner and the keep/brake check see the local map as of now, inflated (in place: no
 // allocation once the window has its size), and which of its cells are known to be free.
 void ClosedLoop::RebuildPlanningMap() {
+  const ScopedStage stage(parts_.timer, LoopStage::kDistanceField);
   try {
     planner::BuildPlanningMap(map_->grid(), config_.planner.robot_radius,
                               config_.planner.unknown_is_occupied, &planning_map_);
@@ -586,6 +588,7 @@ struct ClosedLoop::RunState {
 };
 
 FlightSummary ClosedLoop::Run(const RowFn& on_row, const PlanFn& on_plan) {
+  if (parts_.timer) parts_.timer->Start();
   RunState run = BeginRun();
   while (sim_->outcome() == Outcome::kRunning) {
     const double t = sim_->time();
@@ -598,6 +601,7 @@ FlightSummary ClosedLoop::Run(const RowFn& on_row, const PlanFn& on_plan) {
     CheckEnd(s, &run);
     if (on_step) on_step(*this);
   }
+  if (parts_.timer) parts_.timer->Stop();
   return Finish(&run);
 }
 
@@ -646,6 +650,7 @@ void ClosedLoop::SwitchIfReady(double t, RunState* run) {
 // At the lidar rate: a scan, into the map when mapping is on.
 void ClosedLoop::ScanIfDue(double t, RunState* run) {
   if (parts_.lidar && config_.lidar.enabled && t >= run->next_scan * run->scan_period - run->eps) {
+    const ScopedStage stage(parts_.timer, LoopStage::kLidar);  // Scan charges insertion itself
     Scan();
     ++run->next_scan;
   }
@@ -654,6 +659,7 @@ void ClosedLoop::ScanIfDue(double t, RunState* run) {
 // At the re-planning rate: one re-planning cycle (after this step's scan, so it sees it).
 void ClosedLoop::ReplanIfDue(double t, RunState* run, const PlanFn& on_plan) {
   if (parts_.mapping && t >= run->next_plan * run->plan_period - run->eps) {
+    const ScopedStage stage(parts_.timer, LoopStage::kPlanning);  // the map charges its own
     Replan(&run->summary, on_plan);
     ++run->next_plan;
   }
@@ -670,6 +676,7 @@ void ClosedLoop::ControlIfDue(double t, RunState* run, const RowFn& on_row) {
 
 // The controller sees the noisy estimate of the true state and the active trajectory at t.
 void ClosedLoop::Command(double t, const controller::VehicleState& truth, const RunState& run) {
+  const ScopedStage stage(parts_.timer, LoopStage::kControl);
   ref_ = ReferenceAt(active_.traj, active_.t0, t);
   if (parts_.control) {
     sim_->SetRotorThrustCommand(controller_->Update(noise_->Apply(truth), ref_));
@@ -682,6 +689,7 @@ void ClosedLoop::Command(double t, const controller::VehicleState& truth, const 
 // update also as a log row. Stack only: no allocation per update.
 void ClosedLoop::RecordRow(double t, const controller::VehicleState& truth, RunState* run,
                            const RowFn& on_row) {
+  const ScopedStage stage(parts_.timer, LoopStage::kLogging);
   FlightSummary& summary = run->summary;
   const double e = (truth.p_W - ref_.p_W).norm();
   run->err_sq += e * e;
@@ -711,6 +719,7 @@ void ClosedLoop::RecordRow(double t, const controller::VehicleState& truth, RunS
 
 // One physics step (the simulator checks crashes, bounds and time); the true state after it.
 controller::VehicleState ClosedLoop::StepPhysics(RunState* run) {
+  const ScopedStage stage(parts_.timer, LoopStage::kPhysics);
   sim_->Step();
   ++run->step;
   return sim_->TrueState();

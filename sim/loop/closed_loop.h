@@ -40,6 +40,7 @@
 #include "sim/core/simulator.h"
 #include "sim/loop/crash_cause.h"
 #include "sim/loop/funnel_analysis.h"
+#include "sim/loop/stage_timer.h"
 #include "sim/scenario/scenario.h"
 
 namespace quadloop::sim {
@@ -166,6 +167,8 @@ struct LoopParts {
   bool lidar = true;
   bool mapping = true;    // insert scans and re-plan
   bool clearance = true;  // clearances against the true geometry each controller step
+  // Set: the wall time of each stage is charged to it (bench sim); it only reads the clock.
+  StageTimer* timer = nullptr;
 };
 
 class ClosedLoop {
