@@ -1,5 +1,6 @@
 // quadloop montecarlo / merge / plot / bench montecarlo: batches of seeded closed-loop flights
 // over a sweep of planner variants x disturbance levels (sim/montecarlo.h).
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -246,13 +247,34 @@ void RegisterPlotCommand(CLI::App& app) {
   });
 }
 
+namespace {
+
+// CPU seconds (user + system) of this process so far, all threads.
+double ProcessCpuSeconds() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  const auto s = [](const timeval& t) { return t.tv_sec + 1e-6 * t.tv_usec; };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
+
+// The 1, 5 and 15 minute load averages of the machine (/proc/loadavg), or empty.
+nlohmann::ordered_json LoadAverage() {
+  std::ifstream in("/proc/loadavg");
+  double a = 0, b = 0, c = 0;
+  if (!(in >> a >> b >> c)) return nlohmann::ordered_json::array();
+  return {a, b, c};
+}
+
+}  // namespace
+
 void RegisterBenchMonteCarloCommand(CLI::App& bench) {
   auto trials = std::make_shared<int>(2);
   auto config = std::make_shared<std::string>();
   CLI::App* cmd = bench.add_subcommand(
       "montecarlo",
       "Throughput of the Monte Carlo worker pool: the same small batch with 1 and "
-      "2 jobs; prints JSON with trials/s and the ratio");
+      "2 jobs; prints JSON with trials/s, flights per core-second and per CPU-second, the "
+      "ratios and the machine's load average");
   cmd->add_option("--trials", *trials, "Trials per cell of the batch")->capture_default_str();
   cmd->add_option("--config", *config,
                   "Sweep YAML (default: config/montecarlo_ci.yaml of the source tree)");
@@ -269,18 +291,28 @@ void RegisterBenchMonteCarloCommand(CLI::App& bench) {
     out["sweep"] = path;
     out["trials"] = sim::TotalTrials(sweep);
     out["hardware_threads"] = std::thread::hardware_concurrency();
+    out["load_average_before"] = LoadAverage();
     std::map<int, std::vector<std::string>> lines;
     double tput[3] = {0, 0, 0};
+    double per_cpu[3] = {0, 0, 0};
     for (int jobs : {1, 2}) {
       sim::MonteCarloOptions mc;
       mc.out_dir = (base / ("jobs" + std::to_string(jobs))).string();
       mc.jobs = jobs;
       mc.progress = false;
+      const double cpu0 = ProcessCpuSeconds();
       const sim::MonteCarloStats st = sim::RunMonteCarlo(sweep, path, mc);
+      const double cpu_s = ProcessCpuSeconds() - cpu0;
       tput[jobs] = static_cast<double>(st.ran) / st.wall_s;
+      per_cpu[jobs] = static_cast<double>(st.ran) / cpu_s;
       nlohmann::ordered_json j;
       j["wall_s"] = st.wall_s;
       j["trials_per_s"] = tput[jobs];
+      // Flights per core-second: per second of each of the `jobs` cores the pool held (wall),
+      // and per second of CPU the process used (this run, resolving and aggregating included).
+      j["flights_per_core_s"] = tput[jobs] / jobs;
+      j["cpu_s"] = cpu_s;
+      j["flights_per_cpu_s"] = per_cpu[jobs];
       j["crashes"] = st.crashes;
       j["errors"] = st.errors;
       out["jobs" + std::to_string(jobs)] = j;
@@ -289,7 +321,11 @@ void RegisterBenchMonteCarloCommand(CLI::App& bench) {
       }
       std::sort(lines[jobs].begin(), lines[jobs].end());
     }
+    out["load_average_after"] = LoadAverage();
     out["ratio_2_over_1"] = tput[2] / tput[1];
+    // Below 1 when two workers make each flight cost more CPU (shared caches, the construction
+    // lock's waits are not CPU): the scaling the code allows, whatever else loads the machine.
+    out["cpu_efficiency_2_over_1"] = per_cpu[2] / per_cpu[1];
     out["identical_trials"] = lines[1] == lines[2];
     fs::remove_all(base);
     std::printf("%s\n", out.dump(2).c_str());
