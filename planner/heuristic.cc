@@ -26,8 +26,69 @@ int MinStepsToGoal(const HeuristicParams& hp, const double* p) {
   return std::max(1, static_cast<int>(std::ceil(d / (hp.v_max * hp.dt) - 1e-9)));
 }
 
-double CheapHeuristic(const HeuristicParams& hp, const double* p) {
-  return hp.rho * hp.dt * MinStepsToGoal(hp, p);
+namespace {
+
+// Fewest whole steps k >= 1 with X(k dt) >= r (r > 0): X(T) = int_0^T min(vm, v0 + A(t)) dt,
+// A(t) = int_0^t min(am, a0 + j s) ds (HeuristicParams, cheap). j = +inf: A(t) = am t.
+int AxisMinSteps(double r, double v0, double a0, double vm, double am, double j, double dt) {
+  // Acceleration phase: a0 + j t up to am (t_a), then am.
+  const bool ramp = std::isfinite(j) && a0 < am;
+  const double t_a = ramp ? (am - a0) / j : 0.0;
+  const double a_start = ramp ? a0 : am;                                // unused with t_a = 0
+  const double A_a = ramp ? a_start * t_a + 0.5 * j * t_a * t_a : 0.0;  // A(t_a)
+  const double IA_a = ramp ? t_a * t_a * (0.5 * a_start + j * t_a / 6.0) : 0.0;  // int_0^t_a A
+  // Before the velocity bound: v0 + A(t); X_unsat(T) its integral.
+  auto x_unsat = [&](double T) {
+    if (T <= t_a) return v0 * T + T * T * (0.5 * a_start + j * T / 6.0);
+    const double s = T - t_a;
+    return v0 * T + IA_a + A_a * s + 0.5 * am * s * s;
+  };
+  // t_s: first time v0 + A(t) reaches vm.
+  double t_s = 0.0;
+  if (v0 < vm) {
+    if (ramp) {
+      // j t^2 / 2 + a0 t - (vm - v0) = 0, positive root.
+      t_s = (-a0 + std::sqrt(a0 * a0 + 2.0 * j * (vm - v0))) / j;
+    }
+    if (!ramp || t_s > t_a) t_s = t_a + (vm - v0 - A_a) / am;
+  }
+  const double x_s = x_unsat(t_s);
+  if (r >= x_s) {
+    const double t_star = t_s + (r - x_s) / vm;
+    return std::max(1, static_cast<int>(std::ceil(t_star / dt - 1e-9)));
+  }
+  // Reached before the velocity bound (t_s > 0): scan the few steps before t_s.
+  int k = 1;
+  while (x_unsat(k * dt) < r - 1e-12) ++k;
+  return k;
+}
+
+}  // namespace
+
+int MinStepsToGoalFrom(const HeuristicParams& hp, const double* p, const double* v,
+                       const double* a) {
+  if (!(hp.a_bound > 0.0)) return MinStepsToGoal(hp, p);
+  constexpr double kLimitSlack = 1e-9;  // as the primitives' limit checks (primitive.cc)
+  const double vm = hp.v_max + kLimitSlack;
+  const double am = hp.a_bound + kLimitSlack;
+  const bool jrk = hp.order == ControlOrder::kJrk && hp.j_bound > 0.0;
+  const double j = jrk ? hp.j_bound + kLimitSlack : std::numeric_limits<double>::infinity();
+  const double tol = hp.goal_tolerance + kGoalSlack;
+  int k = 0;
+  for (int i = 0; i < hp.dim; ++i) {
+    const double e = p[i] - hp.goal[i];
+    if (std::abs(e) <= tol) continue;
+    // Toward the goal: the sign that makes the needed displacement positive.
+    const double s = e < 0.0 ? 1.0 : -1.0;
+    const double a0 = jrk ? s * a[i] : 0.0;
+    k = std::max(k, AxisMinSteps(std::abs(e) - tol, s * v[i], a0, vm, am, j, hp.dt));
+  }
+  return k;
+}
+
+double CheapHeuristic(const HeuristicParams& hp, const double* p, const double* v,
+                      const double* a) {
+  return hp.rho * hp.dt * MinStepsToGoalFrom(hp, p, v, a);
 }
 
 double LqmtCostAt(const HeuristicParams& hp, const double* p, const double* v, const double* a,

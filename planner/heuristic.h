@@ -5,11 +5,20 @@
 // and every plan has a duration T = k dt (k primitives). Both heuristics lower-bound the cost
 // Jq + rho T of any feasible plan from a state to that box:
 //
-//  cheap: per axis |v_i| <= v_max, so the box is reached no earlier than
-//         k_min = ceil(max_i max(0, |p_i - g_i| - tol) / (v_max dt)) steps:  h = rho k_min dt.
-//         (The reference implementation uses rho |dp|_inf / v_max to the goal *point*, which
-//         over-estimates near the box; subtracting tol and rounding up to whole steps keeps the
-//         bound tight and admissible.)
+//  cheap: the fewest whole steps k after which some plan can be in the box, under a relaxation
+//         of the dynamics per axis: |v_i| <= v_max, and (if a_bound > 0) the acceleration
+//         toward the goal is at most min(a_bound, a_i + j_bound t) (acc: a_bound = the largest
+//         |u|; jrk: a_bound = a_max, j_bound = the largest |u|). The most an axis can move
+//         toward its slab in time T is then X_i(T) = int_0^T min(v_max, v_i + A(t)) dt, A(t) =
+//         int_0^t min(a_bound, a_i + j_bound s) ds (closed form: a rising acceleration, then
+//         a_bound, then v_max), so k_i = min {k : X_i(k dt) >= |p_i - g_i| - tol}, and
+//         h = rho dt max_i k_i. With a_bound = 0 only |v_i| <= v_max is used: k_min =
+//         ceil(max_i max(0, |p_i - g_i| - tol) / (v_max dt)) (MinStepsToGoal). Consistent: the
+//         bounds on v and a after one primitive are within those from its start one dt later,
+//         so k drops by at most one per step. (The reference implementation uses rho
+//         |dp|_inf / v_max to the goal *point*, which over-estimates near the box and ignores
+//         the velocity; subtracting tol, whole steps and the relaxed dynamics keep the bound
+//         tight and admissible.)
 //
 //  lqmt:  "linear quadratic minimum time" with a free end velocity (and acceleration): for a
 //         fixed T the least control effort that brings p(T) into the box, without input or
@@ -63,9 +72,11 @@ struct HeuristicParams {
   int dim = 2;  // 2 or 3 axes
   ControlOrder order = ControlOrder::kAcc;
   HeuristicKind kind = HeuristicKind::kLqmtSteps;
-  double dt = 0.5;                                // s
-  double v_max = 3.0;                             // m/s, per axis
-  double rho = 10.0;                              // time weight
+  double dt = 0.5;       // s
+  double v_max = 3.0;    // m/s, per axis
+  double a_bound = 0.0;  // m/s^2, per axis |a| on every primitive (0: unknown; cheap uses v only)
+  double j_bound = 0.0;  // m/s^3, per axis |jerk| (jrk control; 0: a_bound alone)
+  double rho = 10.0;     // time weight
   double goal_tolerance = 0.5;                    // m, half side of the goal box
   Eigen::Vector3d goal{Eigen::Vector3d::Zero()};  // m
 };
@@ -74,8 +85,12 @@ struct HeuristicParams {
 bool InGoalBox(const HeuristicParams& hp, const double* p);
 /// Lower bound on the number of primitives to reach the goal box (0 inside it).
 int MinStepsToGoal(const HeuristicParams& hp, const double* p);
-/// rho * MinStepsToGoal * dt.
-double CheapHeuristic(const HeuristicParams& hp, const double* p);
+/// Lower bound on the number of primitives to reach the goal box from (p, v, a) under the
+/// relaxed dynamics of `cheap` above (MinStepsToGoal if hp.a_bound <= 0); a ignored for acc.
+int MinStepsToGoalFrom(const HeuristicParams& hp, const double* p, const double* v,
+                       const double* a);
+/// rho * MinStepsToGoalFrom * dt.
+double CheapHeuristic(const HeuristicParams& hp, const double* p, const double* v, const double* a);
 /// J(T) of the lqmt bound above at one duration T > 0; a is ignored for acc control.
 double LqmtCostAt(const HeuristicParams& hp, const double* p, const double* v, const double* a,
                   double T);
@@ -89,7 +104,7 @@ inline double Heuristic(const HeuristicParams& hp, const double* p, const double
                         const double* a) {
   switch (hp.kind) {
     case HeuristicKind::kCheap:
-      return CheapHeuristic(hp, p);
+      return CheapHeuristic(hp, p, v, a);
     case HeuristicKind::kLqmt:
       return LqmtHeuristic(hp, p, v, a);
     case HeuristicKind::kLqmtSteps:

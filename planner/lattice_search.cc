@@ -383,6 +383,11 @@ LatticeSearch::SearchSetup LatticeSearch::MakeSetup(const PrimitiveState& start,
   s.hp.rho = opt.rho;
   s.hp.goal_tolerance = opt.goal_tolerance;
   s.hp.goal = goal;
+  // Bounds of the relaxed dynamics of the cheap heuristic: the largest |u| of the lattice.
+  double u_abs = 0.0;
+  for (const double u : opt.axis_controls) u_abs = std::max(u_abs, std::abs(u));
+  s.hp.a_bound = s.jrk ? opt.a_max : std::min(u_abs, opt.a_max);
+  s.hp.j_bound = s.jrk ? u_abs : 0.0;
   const double pz[3] = {0.0, 0.0, start.p.z()}, zero[3] = {0.0, 0.0, 0.0};
   s.fixed_key = MakeKey(pz, zero, zero);
   s.fixed_axis_hash = AxisHash(&s.fixed_key.q[6], 2);

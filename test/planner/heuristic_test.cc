@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -28,6 +29,9 @@ HeuristicParams Params(const DynamicsCase& s, HeuristicKind kind, const Eigen::V
   hp.rho = 2.0;  // small rho: the effort term matters
   hp.goal_tolerance = 0.25;
   hp.goal = goal;
+  // The cheap bound's relaxed dynamics, as LatticeSearch sets them (largest |u| = u_max).
+  hp.a_bound = s.order == ControlOrder::kJrk ? s.a_max : std::min(s.u_max, s.a_max);
+  hp.j_bound = s.order == ControlOrder::kJrk ? s.u_max : 0.0;
   return hp;
 }
 
@@ -66,11 +70,17 @@ TEST(HeuristicTest, LqmtNeverExceedsOptimalCostInOpenSpace) {
       if (r.status != PlanStatus::kSuccess) continue;  // e.g. an infeasible braking state
       const double h = LqmtHeuristic(hp, st.p.data(), st.v.data(), st.a.data());
       const double h_steps = LqmtStepsHeuristic(hp, st.p.data(), st.v.data(), st.a.data());
-      const double h_cheap = CheapHeuristic(hp, st.p.data());
+      const double h_cheap = CheapHeuristic(hp, st.p.data(), st.v.data(), st.a.data());
       EXPECT_LE(h_steps, r.cost + 1e-9)
           << "start " << st.p.transpose() << " v " << st.v.transpose();
-      // cheap <= lqmt (continuous T) <= lqmt_steps (whole steps).
-      EXPECT_LE(h_cheap, h + 1e-12);
+      EXPECT_LE(h_cheap, r.cost + 1e-9)
+          << "start " << st.p.transpose() << " v " << st.v.transpose();
+      // The cheap reference's optimum is the optimum: the lqmt_steps search finds the same cost.
+      LatticeSearchOptions opt_lqmt = opt;
+      opt_lqmt.heuristic = HeuristicKind::kLqmtSteps;
+      EXPECT_NEAR(search.Search(st, goal, grid, opt_lqmt).cost, r.cost, 1e-9);
+      // The velocity-only step bound <= cheap; lqmt (continuous T) <= lqmt_steps (whole steps).
+      EXPECT_LE(hp.rho * hp.dt * MinStepsToGoal(hp, st.p.data()), h_cheap + 1e-12);
       EXPECT_LE(h, h_steps + 1e-9);
       ++compared;
     }
@@ -127,7 +137,66 @@ TEST(HeuristicTest, ZeroInsideTheGoalBoxOnly) {
   EXPECT_GT(LqmtHeuristic(hp, outside, zero, zero), 0.0);
   EXPECT_GT(LqmtStepsHeuristic(hp, outside, zero, zero), 0.0);
   EXPECT_EQ(MinStepsToGoal(hp, outside), 1);
-  EXPECT_DOUBLE_EQ(CheapHeuristic(hp, outside), hp.rho * hp.dt);
+  EXPECT_DOUBLE_EQ(CheapHeuristic(hp, outside, zero, zero), hp.rho * hp.dt);
+  EXPECT_EQ(CheapHeuristic(hp, inside, zero, zero), 0.0);
+}
+
+// cheap's step count is the first whole step at which the relaxed axis can reach its slab: against
+// a fine numerical integral of min(v_max, v0 + int min(a_bound, a0 + j_bound s) ds), for acc and
+// jrk, velocities and accelerations toward and away from the goal. And it counts the velocity:
+// moving away from the goal at v_max costs more steps than the position-only bound.
+TEST(HeuristicTest, CheapIsTheRelaxedMinimumStepCount) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> dist(0.3, 8.0), unit(-1.0, 1.0);
+  int compared = 0, above_position_bound = 0;
+  for (const DynamicsCase& s : {DynamicsCase{ControlOrder::kAcc, 0.5, 1.0, 1.0},
+                                DynamicsCase{ControlOrder::kJrk, 0.5, 1.0, 1.0},
+                                DynamicsCase{ControlOrder::kJrk, 1.0, 2.0, 1.5}}) {
+    HeuristicParams hp = Params(s, HeuristicKind::kCheap, Eigen::Vector3d::Zero());
+    hp.dt = 1.0;
+    for (int k = 0; k < 200; ++k) {
+      const double r = dist(rng);  // needed displacement toward the slab, m
+      const double side = k % 2 == 0 ? 1.0 : -1.0;
+      const double p[3] = {-side * (r + hp.goal_tolerance), 0.1, 0.0};  // y inside its slab
+      const double v0 = s.v_max * unit(rng);
+      const double a0 = s.order == ControlOrder::kJrk ? s.a_max * unit(rng) : 0.0;
+      const double v[3] = {side * v0, 0.3, 0.0}, a[3] = {side * a0, -0.2, 0.0};
+      // X(T) on a fine grid; the first whole step with X >= r.
+      const double h = 1e-4;
+      double A = 0.0, X = 0.0, t = 0.0, gap = 1e9;
+      int steps = 0;
+      for (int step = 1; step <= 200 && steps == 0; ++step) {
+        for (; t < step * hp.dt - 1e-12; t += h) {
+          const double acc = [&](double tt) {
+            return s.order == ControlOrder::kJrk ? std::min(hp.a_bound, a0 + hp.j_bound * tt)
+                                                 : hp.a_bound;
+          }(t + 0.5 * h);
+          const double v_lo = std::min(s.v_max, v0 + A);
+          A += acc * h;
+          X += 0.5 * (v_lo + std::min(s.v_max, v0 + A)) * h;
+        }
+        gap = std::min(gap, std::abs(X - r));
+        if (X >= r) steps = step;
+      }
+      ASSERT_GT(steps, 0);
+      if (gap < 1e-3) continue;  // too close to a step boundary for the numerical integral
+      EXPECT_EQ(MinStepsToGoalFrom(hp, p, v, a), steps)
+          << "r " << r << " v0 " << v0 << " a0 " << a0;
+      EXPECT_DOUBLE_EQ(CheapHeuristic(hp, p, v, a), hp.rho * hp.dt * steps);
+      if (steps > MinStepsToGoal(hp, p)) ++above_position_bound;
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 500);
+  EXPECT_GE(above_position_bound, 200);
+  // Away from the goal at v_max (acc, a_bound 1, v_max 2, dt 0.5, 5 m to the slab): 2 s to turn
+  // round (-2 m), 2 s back to v_max (+2 m), then 5 m at 2 m/s: 6.5 s = 13 steps; the
+  // position-only bound says 5.
+  const HeuristicParams hp = Params(DynamicsCase{ControlOrder::kAcc, 1, 2, 1},
+                                    HeuristicKind::kCheap, Eigen::Vector3d(5.25, 0, 0));
+  const double p[3] = {0, 0, 0}, v[3] = {-2, 0, 0}, a[3] = {0, 0, 0};
+  EXPECT_EQ(MinStepsToGoal(hp, p), 5);
+  EXPECT_EQ(MinStepsToGoalFrom(hp, p, v, a), 13);
 }
 
 // The continuous lqmt bound (closed-form quartic for acc, sextic root finding for jrk) is the
