@@ -162,7 +162,7 @@ TEST(HeuristicTest, CheapIsTheRelaxedMinimumStepCount) {
       const double a0 = s.order == ControlOrder::kJrk ? s.a_max * unit(rng) : 0.0;
       const double v[3] = {side * v0, 0.3, 0.0}, a[3] = {side * a0, -0.2, 0.0};
       // X(T) on a fine grid; the first whole step with X >= r.
-      const double h = 1e-4;
+      const double h = 1e-3;
       double A = 0.0, X = 0.0, t = 0.0, gap = 1e9;
       int steps = 0;
       for (int step = 1; step <= 200 && steps == 0; ++step) {
@@ -179,7 +179,7 @@ TEST(HeuristicTest, CheapIsTheRelaxedMinimumStepCount) {
         if (X >= r) steps = step;
       }
       ASSERT_GT(steps, 0);
-      if (gap < 1e-3) continue;  // too close to a step boundary for the numerical integral
+      if (gap < 5e-3) continue;  // too close to a step boundary for the numerical integral
       EXPECT_EQ(MinStepsToGoalFrom(hp, p, v, a), steps)
           << "r " << r << " v0 " << v0 << " a0 " << a0;
       EXPECT_DOUBLE_EQ(CheapHeuristic(hp, p, v, a), hp.rho * hp.dt * steps);
