@@ -46,7 +46,7 @@ jobs=${MUTATION_JOBS:-2}
 # ctest -R regex of its targeted tests @@ their build targets @@ MUST test regexes (';'-separated,
 # optional)
 read -r -d '' MUTANTS <<'EOF' || true
-crash_detection_off @@ sim/core/simulator.cc @@     if (v1 != v2) { @@     if (false && v1 != v2) { @@ ^(SimulatorTest\.DroppedOntoAnObstacle|WallContactTest\.) @@ sim_simulator_test sim_wall_contact_test sim_crash_rate_regression_test @@ ^SimulatorTest\.DroppedOntoAnObstacleIsACrashAtTheRightTime$;^CrashGate\.SevereLevelCrashesOnFreshSeeds$;^CrashGate\.ModerateLevelInsideTheBandsOnFreshSeeds$
+crash_detection_off @@ sim/core/simulator.cc @@     if (v1 != v2) { @@     if (false && v1 != v2) { @@ ^(SimulatorTest\.DroppedOntoAnObstacle|WallContactTest\.) @@ sim_simulator_test sim_wall_contact_test sim_crash_rate_regression_test @@ ^SimulatorTest\.DroppedOntoAnObstacleIsACrashAtTheRightTime$;^CrashGate\.SevereLevelCrashesOnFreshSeeds$;^CrashGate\.SevereTwoMetreCrosswindInsideTheBandsOnFreshSeeds$
 funnel_lag_smaller_bound @@ controller/funnel.cc @@ if (!(f.radius_m <= best.radius_m)) best = f; @@ if (best.radius_m < 0.0 || f.radius_m < best.radius_m) best = f; @@ ^FunnelTest\. @@ controller_funnel_test @@
 funnel_ref_step_margin_removed @@ controller/funnel.cc @@ f.radius_m = f.wind_term_m + f.ref_step_term_m; @@ f.radius_m = f.wind_term_m; @@ ^FunnelTest\. @@ controller_funnel_test @@
 lattice_clearance_shortcut_no_cell_margin @@ planner/lattice_search.cc @@ return s.distance[idx] - s.cell_diagonal; @@ return s.distance[idx]; @@ ^(LatticeSearchOptionsTest|LatticeSearchTest|PlannerValidity)\. @@ planner_lattice_search_options_test planner_lattice_search_test planner_planner_validity_test @@
@@ -136,10 +136,10 @@ run_tests() {
 }
 
 mkdir -p "$scratch"
-log_dir="$scratch/mutation_logs"
-mkdir -p "$log_dir"
+log_dir="$scratch/build/mutation_logs"
 echo "[mutation] syncing $repo -> $scratch"
 sync_tree
+mkdir -p "$log_dir"
 if [[ ! -f "$scratch/build/CMakeCache.txt" ]]; then
   export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$(dirname "$scratch")}"
   cmake -S "$scratch" -B "$scratch/build" -DCMAKE_BUILD_TYPE=Release \

@@ -114,6 +114,29 @@ TEST(FunnelTest, BoundIsTightAndNeverExceeded) {
 // its impulse response attains w_max ||h_xx||_1 (within 1 %), which the wind term (the
 // envelope over the axes) bounds within 10 %; no disturbance of that size plus reference steps
 // of the assumed size and spacing exceeds the bound.
+// The simulator's rotor lag is asymmetric (faster up than down): the bound must hold for either,
+// so over several lags it is the larger single-lag bound, whatever their order (issue 16: the
+// smaller one passed every other test).
+TEST(FunnelTest, WorstCaseFunnelOverRotorLagsIsTheLargestSingleLagBound) {
+  const LinearLoopParams params = LinearLoopParamsFrom(ControllerConfig{}, 9.81, 0.025);
+  WorstCaseInputs in;
+  in.w_max_mps2 = 1.5;
+  in.ref_step_mps2 = 2.0;
+  in.steps_per_window = 2;
+  in.window_s = 1.0 / 3.0;
+  in.ref_axes = Eigen::Vector3d(1, 0, 0);
+  const WorstCaseFunnel fast = ComputeWorstCaseFunnel(params, in, {0.0125});
+  const WorstCaseFunnel slow = ComputeWorstCaseFunnel(params, in, {0.025});
+  ASSERT_NE(fast.radius_m, slow.radius_m);
+  const WorstCaseFunnel& larger = fast.radius_m > slow.radius_m ? fast : slow;
+  for (const std::vector<double>& taus :
+       {std::vector<double>{0.0125, 0.025}, std::vector<double>{0.025, 0.0125}}) {
+    const WorstCaseFunnel both = ComputeWorstCaseFunnel(params, in, taus);
+    EXPECT_EQ(both.radius_m, larger.radius_m);
+    EXPECT_EQ(both.rotor_tau_s, larger.rotor_tau_s);
+  }
+}
+
 TEST(FunnelTest, WorstCaseFunnelIsTightAndNeverExceeded) {
   const LinearLoopParams params = LinearLoopParamsFrom(ControllerConfig{}, 9.81, 0.025);
   WorstCaseInputs in;
