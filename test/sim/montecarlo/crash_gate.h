@@ -36,12 +36,12 @@ struct DerivedCell {
 
 // The derivation's counts (docs/crash_gate_derivation.md), base seed 16160, 30 trials per cell.
 constexpr DerivedCell kDerivation[] = {
-    {"search", "severe_2", 0, 30},
-    {"search_collision_cost", "severe_2", 0, 30},
-    {"path_based", "severe_2", 0, 30},
-    {"search", "severe_preset_mean", 0, 30},
-    {"search_collision_cost", "severe_preset_mean", 0, 30},
-    {"path_based", "severe_preset_mean", 0, 30},
+    {"search", "severe_2", 7, 30},
+    {"search_collision_cost", "severe_2", 11, 30},
+    {"path_based", "severe_2", 8, 30},
+    {"search", "severe_preset_mean", 30, 30},
+    {"search_collision_cost", "severe_preset_mean", 30, 30},
+    {"path_based", "severe_preset_mean", 30, 30},
 };
 
 /// The discordant pairs of the primary comparison in the derivation: a_only crashes of A where B
@@ -52,14 +52,15 @@ struct DerivedPair {
   int n;
 };
 // severe_2: search_collision_cost (A) against search (B).
-constexpr DerivedPair kDerivedPair = {0, 0, 30};
+constexpr DerivedPair kDerivedPair = {6, 2, 30};
 
 // Per band side, and the paired test's level (the false-fail budget: <= 1 % in all).
 constexpr double kAlphaSide = 0.001;
-constexpr double kMcNemarAlpha = 0.002;
-// The bands are computed at the ends of the derivation's Wilson interval at z = 1 (about one
-// standard error): a derivation rate off by that much keeps the false-fail probability small.
-constexpr double kBandZ = 1.0;
+constexpr double kMcNemarAlpha = 0.01;
+// The bands are computed at the ends of the derivation's Wilson interval at z = 0.5 (half a
+// standard error): a derivation rate off by up to one standard error keeps each band's
+// false-fail probability below 0.5 %.
+constexpr double kBandZ = 0.5;
 
 /// The gated levels: trials per planner in the fast and the long gate; `two_sided` false: a level
 /// where crashes must occur (lower bound only).
@@ -100,14 +101,25 @@ inline double BandFailProbability(const Band& b, int n, double p) {
   return BinomialCdf(b.lo - 1, n, p) + (1.0 - BinomialCdf(b.hi, n, p));
 }
 
-/// P(ExactMcNemarP(b, c) < alpha) for n pairs whose discordant counts are trinomial with the
-/// derivation's proportions: the chance that an unchanged build fails the paired test.
+/// The paired test's verdict on a gate's discordant counts (a_only, b_only): it fails when the
+/// exact two-sided McNemar p is below alpha AND the difference points the other way than in the
+/// derivation (either way, if the derivation tied). A difference the derivation's way is bounded
+/// by the bands already; a significant reversal means the planners changed relative to each other.
+inline bool McNemarFails(const DerivedPair& d, int a_only, int b_only, double alpha) {
+  if (ExactMcNemarP(a_only, b_only) >= alpha) return false;
+  const int derived = (d.a_only > d.b_only) - (d.a_only < d.b_only);
+  const int now = (a_only > b_only) - (a_only < b_only);
+  return derived == 0 || now == -derived;
+}
+
+/// P(McNemarFails) for n pairs whose discordant counts are trinomial with the derivation's
+/// proportions: the chance that an unchanged build fails the paired test.
 inline double McNemarFailProbability(const DerivedPair& d, int n, double alpha) {
   const double qa = static_cast<double>(d.a_only) / d.n, qb = static_cast<double>(d.b_only) / d.n;
   double fail = 0.0;
   for (int b = 0; b <= n; ++b) {
     for (int c = 0; b + c <= n; ++c) {
-      if (ExactMcNemarP(b, c) >= alpha) continue;
+      if (!McNemarFails(d, b, c, alpha)) continue;
       // Trinomial P(b, c, n - b - c) in log space.
       const double lp = std::lgamma(n + 1.0) - std::lgamma(b + 1.0) - std::lgamma(c + 1.0) -
                         std::lgamma(n - b - c + 1.0) + (b ? b * std::log(qa) : 0.0) +
@@ -194,11 +206,12 @@ inline double DeriveGate(bool fast, std::vector<GatedBand>* bands) {
     const double p = static_cast<double>(d.crashes) / d.n;
     const double f = BandFailProbability(b, n, p);
     const auto [p_lo, p_hi] = WilsonInterval(d.crashes, d.n, kBandZ);
+    const auto [se_lo, se_hi] = WilsonInterval(d.crashes, d.n, 1.0);
     std::printf(
-        "[crash-gate] %s/%s: derived %d/%d, z=1 interval [%.3f, %.3f]; band [%d, %d] of %d; "
-        "P(fail) at p = %.3f: %.2e, at the interval's ends %.2e / %.2e\n",
-        d.variant, d.level, d.crashes, d.n, p_lo, p_hi, b.lo, b.hi, n, p, f,
-        BandFailProbability(b, n, p_lo), BandFailProbability(b, n, p_hi));
+        "[crash-gate] %s/%s: derived %d/%d, z=%.1f interval [%.3f, %.3f]; band [%d, %d] of %d; "
+        "P(fail) at p = %.3f: %.2e, at the z=1 interval's ends %.2e / %.2e\n",
+        d.variant, d.level, d.crashes, d.n, kBandZ, p_lo, p_hi, b.lo, b.hi, n, p, f,
+        BandFailProbability(b, n, se_lo), BandFailProbability(b, n, se_hi));
     fail += f;
   }
   const int n_pairs =
@@ -214,8 +227,8 @@ inline double DeriveGate(bool fast, std::vector<GatedBand>* bands) {
   return fail;
 }
 
-/// The primary comparison, paired by seed: exact McNemar p of collision cost vs search.
-inline double PrimaryMcNemarP(const CrashTable& crashes, int trials) {
+/// The primary comparison, paired by seed, collision cost (A) vs search (B): true if it passes.
+inline bool PrimaryComparisonPasses(const CrashTable& crashes, int trials) {
   const std::vector<bool>& cc = crashes.at("search_collision_cost").at(kPrimaryLevel);
   const std::vector<bool>& nominal = crashes.at("search").at(kPrimaryLevel);
   int cc_only = 0, search_only = 0;
@@ -223,10 +236,13 @@ inline double PrimaryMcNemarP(const CrashTable& crashes, int trials) {
     cc_only += cc[k] && !nominal[k];
     search_only += nominal[k] && !cc[k];
   }
-  const double p = ExactMcNemarP(cc_only, search_only);
-  std::printf("[crash-gate] primary %s: cc-only %d, search-only %d, exact McNemar p %.4f\n",
-              kPrimaryLevel, cc_only, search_only, p);
-  return p;
+  const bool fails = McNemarFails(kDerivedPair, cc_only, search_only, kMcNemarAlpha);
+  std::printf(
+      "[crash-gate] primary %s: cc-only %d, search-only %d (derivation %d, %d), exact McNemar p "
+      "%.4f: %s\n",
+      kPrimaryLevel, cc_only, search_only, kDerivedPair.a_only, kDerivedPair.b_only,
+      ExactMcNemarP(cc_only, search_only), fails ? "FAIL" : "pass");
+  return !fails;
 }
 
 }  // namespace quadloop::sim::gate

@@ -33,7 +33,7 @@ TEST(CrashGateLong, FreshSeedsInsideTheDerivedBands) {
       EXPECT_LE(n, b.band.hi) << b.variant << "/" << b.level;
     }
     if (std::string(l.name) == gate::kPrimaryLevel) {
-      EXPECT_GE(gate::PrimaryMcNemarP(crashes, l.long_trials), gate::kMcNemarAlpha);
+      EXPECT_TRUE(gate::PrimaryComparisonPasses(crashes, l.long_trials));
     }
   }
 }
