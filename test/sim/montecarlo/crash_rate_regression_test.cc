@@ -7,10 +7,12 @@
 // the gate's seeds by NEW ones no run has flown; never adjust a threshold after a gate result.
 //
 // SEED SETS (base seeds; trial k of every cell flies DeriveSeed(base, k)):
-//   16160  derivation: config/montecarlo_gate_derivation.yaml, flown once
-//   (docs/crash_gate_derivation.md) 16161  this fast gate       16162  the long gate
-//   (crash_rate_gate_long_test.cc, label long) Used elsewhere, therefore not here: 1 (shipped and
-//   CI sweeps), 7 and 8 (rho_c tuning), 2024 (the previous gate, flown before rho_c was re-tuned).
+//   16160: the derivation, config/montecarlo_gate_derivation.yaml, flown once
+//          (its results: docs/crash_gate_derivation.md).
+//   16161: this fast gate.
+//   16162: the long gate (crash_rate_gate_long_test.cc, label long).
+//   Used elsewhere, therefore not here: 1 (shipped and CI sweeps), 7 and 8 (rho_c tuning),
+//   2024 (the previous gate, flown before rho_c was re-tuned).
 //
 // CELLS (the derivation's: corridor, default planner limits, a_max 3 m/s^2 per axis):
 //   severe_2            MIL-F-8785C severe turbulence on a 2 m/s crosswind; 34 flights per
