@@ -2,6 +2,7 @@
 // planner.unknown_is_occupied and loop.planning_dim = 3, asserting what is true of them today.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
