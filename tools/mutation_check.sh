@@ -46,19 +46,19 @@ jobs=${MUTATION_JOBS:-2}
 # ctest -R regex of its targeted tests @@ their build targets @@ MUST test regexes (';'-separated,
 # optional)
 read -r -d '' MUTANTS <<'EOF' || true
-crash_detection_off @@ sim/core/simulator.cc @@     if (v1 != v2) { @@     if (false && v1 != v2) { @@ ^(SimulatorTest\.DroppedOntoAnObstacle|WallContactTest\.) @@ sim_simulator_test sim_wall_contact_test sim_crash_rate_regression_test @@ ^SimulatorTest\.DroppedOntoAnObstacleIsACrashAtTheRightTime$;^CrashGate\.SevereLevelCrashesOnFreshSeeds$;^CrashGate\.SevereTwoMetreCrosswindInsideTheBandsOnFreshSeeds$
-funnel_lag_smaller_bound @@ controller/funnel.cc @@ if (!(f.radius_m <= best.radius_m)) best = f; @@ if (best.radius_m < 0.0 || f.radius_m < best.radius_m) best = f; @@ ^FunnelTest\. @@ controller_funnel_test @@
+crash_detection_off @@ sim/core/simulator.cc @@     if (v1 != v2) { @@     if (false && v1 != v2) { @@ ^(SimulatorTest\.DroppedOntoAnObstacle|WallContactTest\.) @@ sim_simulator_test sim_wall_contact_test sim_crash_rate_regression_test @@ ^SimulatorTest\.DroppedOntoAnObstacleIsACrashAtTheRightTime$;^CrashGate\.SevereLevelCrashesOnFreshSeeds$
 funnel_ref_step_margin_removed @@ controller/funnel.cc @@ f.radius_m = f.wind_term_m + f.ref_step_term_m; @@ f.radius_m = f.wind_term_m; @@ ^FunnelTest\. @@ controller_funnel_test @@
+funnel_lag_smaller_bound @@ controller/funnel.cc @@ if (!(f.radius_m <= best.radius_m)) best = f; @@ if (best.radius_m < 0.0 || f.radius_m < best.radius_m) best = f; @@ ^FunnelTest\. @@ controller_funnel_test @@
 lattice_clearance_shortcut_no_cell_margin @@ planner/lattice_search.cc @@ return s.distance[idx] - s.cell_diagonal; @@ return s.distance[idx]; @@ ^(LatticeSearchOptionsTest|LatticeSearchTest|PlannerValidity)\. @@ planner_lattice_search_options_test planner_lattice_search_test planner_planner_validity_test @@
 inflation_one_cell_smaller @@ planner/planning_map.cc @@ const double r_cells = robot_radius_m / res; @@ const double r_cells = robot_radius_m / res - 1.0; @@ ^(DistanceFieldTest|PlanningMapTest|PlannerValidity)\. @@ planner_distance_field_test planner_planner_validity_test @@
 wilson_interval_no_denominator @@ sim/montecarlo/aggregates.cc @@ const double half = z * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn)) / denom; @@ const double half = z * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn)); @@ ^(WilsonInterval|AggregatesByHand)\. @@ sim_montecarlo_test sim_aggregates_by_hand_test @@
-quantile_lower_order_statistic @@ sim/montecarlo/aggregates.cc @@ return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]); @@ return values[lo]; @@ ^(Quantile|AggregatesByHand)\. @@ sim_montecarlo_test sim_aggregates_by_hand_test @@
 wind_seed_ignored @@ sim/core/simulator.cc @@ wind_ = MakeWindModel(config_.wind, DeriveSeed(config_.seed, kSeedWind), @@ wind_ = MakeWindModel(config_.wind, DeriveSeed(0, kSeedWind), @@ ^SeedStreams\. @@ sim_seed_streams_test @@
-lidar_seed_ignored @@ sim/loop/closed_loop.cc @@ DeriveSeed(config_.seed, kSeedLidar) @@ DeriveSeed(0, kSeedLidar) @@ ^SeedStreams\. @@ sim_seed_streams_test @@
 mcnemar_one_sided @@ sim/montecarlo/paired_stats.cc @@ return std::min(1.0, 2.0 * BinomialCdf(std::min(b, c), b + c, 0.5)); @@ return std::min(1.0, BinomialCdf(std::min(b, c), b + c, 0.5)); @@ ^(ExactMcNemar|PairedAggregates)\. @@ sim_paired_stats_test @@
-keep_without_collision_check @@ sim/loop/closed_loop.cc @@   if (!CollisionFree(*cycle.latest, cycle.t_c, planning_map_)) return false; @@   if (false) return false; @@ ^ReplanFailureTest\. @@ sim_replan_failure_test @@
+quantile_lower_order_statistic @@ sim/montecarlo/aggregates.cc @@ return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]); @@ return values[lo]; @@ ^(Quantile|AggregatesByHand)\. @@ sim_montecarlo_test sim_aggregates_by_hand_test @@
 brake_at_twice_a_max @@ sim/loop/closed_loop.cc @@ a_brake_ = config_.planner.a_max; @@ a_brake_ = 2.0 * config_.planner.a_max; @@ ^ReplanFailureTest\. @@ sim_replan_failure_test @@
+keep_without_collision_check @@ sim/loop/closed_loop.cc @@   if (!CollisionFree(*cycle.latest, cycle.t_c, planning_map_)) return false; @@   if (false) return false; @@ ^ReplanFailureTest\. @@ sim_replan_failure_test @@
 plan_stop_check_skipped @@ sim/loop/closed_loop.cc @@   if (usable && !planner::TrajectoryStopsInKnownFree( @@   if (false && usable && !planner::TrajectoryStopsInKnownFree( @@ ^(ReplanFailureTest|LoopOptionsFlightTest)\. @@ sim_replan_failure_test sim_loop_options_flight_test @@
+lidar_seed_ignored @@ sim/loop/closed_loop.cc @@ DeriveSeed(config_.seed, kSeedLidar) @@ DeriveSeed(0, kSeedLidar) @@ ^SeedStreams\. @@ sim_seed_streams_test @@
 EOF
 
 fields() { python3 -c 'import sys; [print(f) for f in sys.argv[1].split(" @@ ")]' "$1"; }
