@@ -15,12 +15,15 @@
 //                          are its EnumNames table (below)
 //   "each <range>"         every component of a vector ("each" alone: finite)
 //   "even <range>"         an even integer in the range
+//   "auto or <range>"      a number in the range, or the word `auto` (held as NaN, AutoValue(),
+//                          until the scenario is resolved; IsAuto tells)
 //   any of them followed by "(note)" or "; note": text shown with the range, not checked.
 #include <Eigen/Core>
 #include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -39,6 +42,14 @@ struct Param {
                            // default.yaml lists the key commented out
 };
 
+/// What a number key declared "auto or <range>" holds while it is `auto` (not yet resolved).
+inline double AutoValue() { return std::numeric_limits<double>::quiet_NaN(); }
+inline bool IsAuto(double v) { return std::isnan(v); }
+/// Whether the range spec `range` admits the word `auto` ("auto or ...").
+inline bool AdmitsAuto(const char* range) {
+  return std::string(range).compare(0, 8, "auto or ") == 0;
+}
+
 /// The one shape of a bad-value message: "<key>: <value>: [<problem>; ]allowed <allowed>".
 /// Loaders prefix it with the file ("<file>: <key.path>: <value>: allowed <...>").
 inline std::string BadValueMessage(const std::string& key, const std::string& value,
@@ -54,6 +65,7 @@ inline std::string BadValueMessage(const std::string& key, const std::string& va
 
 /// A value as messages show it: numbers as std::ostream prints them, vectors as "[x, y, z]".
 inline std::string FormatValue(double v) {
+  if (IsAuto(v)) return "auto";
   std::ostringstream s;
   s << v;
   return s.str();
@@ -145,6 +157,7 @@ E ParseChoice(const std::string& key, const std::string& text) {
 struct Range {
   bool each = false;
   bool even = false;
+  bool admits_auto = false;  // "auto or <range>"
   bool has_lo = false, lo_open = false, has_hi = false, hi_open = false;
   double lo = 0.0, hi = 0.0;
   std::vector<std::string> choices;
@@ -173,6 +186,7 @@ struct Range {
     auto skip_spaces = [&](size_t* pos) {
       while (*pos < s.size() && s[*pos] == ' ') ++*pos;
     };
+    if (strip_prefix("auto or ")) r.admits_auto = true;
     if (strip_prefix("each")) {
       r.each = true;
       if (!s.empty() && s[0] != ' ') bad();
@@ -277,6 +291,7 @@ class ParamChecker {
   }
   static void Check(const std::string& path, double v, const char* spec) {
     const Range r = Range::Parse(spec);
+    if (r.admits_auto && IsAuto(v)) return;
     Require(r.AdmitsNumber(v), path, FormatValue(v), r);
   }
   template <typename I,

@@ -33,6 +33,18 @@ void PlannerConfig::Validate() const { config::CheckParams(*this); }
 
 std::unique_ptr<Planner> MakePlanner(const PlannerConfig& config) {
   config.Validate();
+  // `auto` keys are numbers once the scenario is resolved (sim/loop ResolveScenario); a planner
+  // never plans with one left open.
+  if (config::IsAuto(config.collision_cost.d_thr)) {
+    config::FailValue("collision_cost.d_thr", "auto",
+                      "a number > 0 here: `auto` is resolved from the scenario's funnel by "
+                      "ResolveScenario (sim/loop), which did not run");
+  }
+  if (config::IsAuto(config.collision_cost.tunnel_radius)) {
+    config::FailValue("collision_cost.tunnel_radius", "auto",
+                      "a number > 0 here: `auto` is resolved by ResolveScenario (sim/loop), which "
+                      "did not run");
+  }
   if (config.variant == PlannerVariant::kPathBased) return MakePathBasedPlanner(config);
   return std::make_unique<SearchPlanner>(config);
 }

@@ -66,7 +66,11 @@ struct CollisionCostConfig {
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("f_max", &f_max, {"", "> 0", "potential at contact, U(0)"});
-    a->Visit("d_thr", &d_thr, {"m", "> 0", "the potential is zero beyond this clearance"});
+    a->Visit("d_thr", &d_thr,
+             {"m", "auto or > 0",
+              "the potential is zero beyond this clearance (distance to the inflated obstacles); "
+              "auto: the vehicle's hull radius + the predicted 3-sigma statistical funnel of the "
+              "scenario's wind (sim/loop/funnel_analysis.h), resolved with the scenario"});
     a->Visit("k", &k, {"", "[1, 16]", "exponent of (1 - d/d_thr)"});
     a->Visit("rho_c", &rho_c,
              {"s^-1", ">= 0",
@@ -77,9 +81,10 @@ struct CollisionCostConfig {
               "weight of the velocity term Jv = int max(0, grad U . v) |v| dt (Eq. 5.7: slow "
               "down when moving toward obstacles), same sampling and tunnel as Jc; 0: off"});
     a->Visit("tunnel_radius", &tunnel_radius,
-             {"m", "> 0",
+             {"m", "auto or > 0",
               "radius of the tunnel around the nominal plan in which the collision cost is "
-              "active (1e9: global)"});
+              "active (1e9: global); auto: 2 d_thr (resolved d_thr), room for the plan to move "
+              "d_thr off an obstacle the nominal grazes plus a lattice step's swing"});
   }
   void Validate() const;  // keys reported as "collision_cost.<key>"
 };

@@ -35,6 +35,28 @@ planner::Trajectory Hold(const Eigen::Vector3d& p, double yaw) {
   return t;
 }
 
+// `collision_cost.d_thr: auto` / `tunnel_radius: auto` as numbers (AutoCollisionCostOf) from the
+// predicted statistical funnel of the scenario (the same analysis ClosedLoop records).
+void ResolveAutoCollisionCost(const Simulator& sim, ScenarioConfig* config) {
+  planner::CollisionCostConfig& cc = config->planner.collision_cost;
+  if (!config::IsAuto(cc.d_thr) && !config::IsAuto(cc.tunnel_radius)) return;
+  const Eigen::Vector3d start = sim.mission_start();
+  Eigen::Vector3d goal = sim.mission_goal();
+  if (config->loop.planning_dim == 2) goal.z() = config->loop.altitude_m;
+  const double z = config->loop.planning_dim == 2 ? config->loop.altitude_m : start.z();
+  FunnelAnalysis funnel;
+  try {
+    funnel = AnalyseFunnel(*config, sim.vehicle(), z, start, goal);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(config->source + ": collision_cost auto keys: funnel analysis: " + e.what());
+  }
+  const AutoCollisionCost a =
+      AutoCollisionCostOf(sim.hull_radius_m(), funnel.predicted.radius_3sigma_m,
+                          config::IsAuto(cc.d_thr) ? -1.0 : cc.d_thr);
+  cc.d_thr = a.d_thr_m;
+  if (config::IsAuto(cc.tunnel_radius)) cc.tunnel_radius = a.tunnel_radius_m;
+}
+
 // What `sim` took from the world or defaulted, written into the scenario it was built from.
 void RecordResolved(const Simulator& sim, ScenarioConfig* config) {
   config->model = ResolveDataPath(config->model, "model");
@@ -46,6 +68,7 @@ void RecordResolved(const Simulator& sim, ScenarioConfig* config) {
   }
   config->given.insert(
       {"model", "world", "mission.start", "mission.goal", "mission.start_velocity"});
+  ResolveAutoCollisionCost(sim, config);
 }
 
 // The controller of the `controller` config section (one kind so far: the tracking cascade).
@@ -99,6 +122,18 @@ const char* ToString(PlanAction action) {
   }
   QUADLOOP_CHECK(false, "ToString(PlanAction): not a PlanAction");
   return "";
+}
+
+AutoCollisionCost AutoCollisionCostOf(double hull_radius_m, double funnel_3sigma_m,
+                                      double d_thr_m) {
+  QUADLOOP_CHECK(hull_radius_m >= 0.0 && funnel_3sigma_m >= 0.0,
+                 "AutoCollisionCostOf: needs a hull radius and a funnel radius >= 0");
+  AutoCollisionCost a;
+  a.hull_radius_m = hull_radius_m;
+  a.funnel_3sigma_m = funnel_3sigma_m;
+  a.d_thr_m = d_thr_m > 0.0 ? d_thr_m : hull_radius_m + funnel_3sigma_m;
+  a.tunnel_radius_m = kAutoTunnelPerDThr * a.d_thr_m;
+  return a;
 }
 
 ScenarioConfig ResolveScenario(const ScenarioConfig& config) {

@@ -282,10 +282,32 @@ class ClosedLoop {
   CrashCauseTracker crash_tracker_;
 };
 
+/// `planner.collision_cost` keys given as `auto`, resolved by ResolveScenario (and ClosedLoop):
+///   d_thr = hull radius + r_3sigma, r_3sigma the predicted statistical funnel of the scenario
+///           (FunnelAnalysis::predicted.radius_3sigma_m: its wind, drag, cruise at v_max), so
+///           the potential U(d) starts where the vehicle is likely (p99.7) to be. d is measured
+///           from the obstacles inflated by planner.robot_radius (>= the hull), so the hull term
+///           keeps a margin of one hull radius beyond the inflation; in calm air (r_3sigma ~ 0)
+///           it is the floor of d_thr.
+///   tunnel_radius = kAutoTunnelPerDThr * d_thr: the refined plan moves at most d_thr off an
+///           obstacle that the nominal plan grazes (beyond d_thr U is zero and the detour only
+///           costs time), and the tunnel gives as much again for a lattice step's swing.
+/// d_thr_m > 0: d_thr given as a number (only the tunnel is auto); <= 0: auto.
+constexpr double kAutoTunnelPerDThr = 2.0;
+struct AutoCollisionCost {
+  double hull_radius_m = 0.0;
+  double funnel_3sigma_m = 0.0;
+  double d_thr_m = 0.0;
+  double tunnel_radius_m = 0.0;
+};
+AutoCollisionCost AutoCollisionCostOf(double hull_radius_m, double funnel_3sigma_m,
+                                      double d_thr_m = -1.0);
+
 /// The effective scenario of `config`, with nothing left to the world or the working directory:
 /// mission.start, mission.goal and mission.start_velocity as the flight uses them (the world's
 /// quadloop_start/quadloop_goal numerics where the scenario does not give them), model and world
-/// as the absolute paths that were loaded. Flying the result flies the same flight, and so does
+/// as the absolute paths that were loaded, collision_cost `auto` keys as numbers
+/// (AutoCollisionCostOf). Flying the result flies the same flight, and so does
 /// flying it again from its YAML record (ScenarioToYaml). Loads the model and the world: throws
 /// WorldError or ConfigError as Simulator does.
 ScenarioConfig ResolveScenario(const ScenarioConfig& config);

@@ -68,7 +68,15 @@ struct CellTrials {
   std::vector<double> predicted_3sigma;
   std::int64_t bound_valid = 0, bound_known = 0;
   std::vector<std::int64_t> error_hist;
-  std::map<std::int64_t, bool> crashed;  // trial k -> crashed (flight outcomes only)
+  std::map<std::int64_t, bool> crashed;      // trial k -> crashed (flight outcomes only)
+  std::map<std::int64_t, double> clearance;  // trial k -> its min clearance (flight outcomes)
+  // Time to goal with the failures counted: min(T, tau) over every flight, T = infinity for a
+  // flight that did not reach the goal, tau = the cell's mission.max_time.
+  double tau_s = kNaN;
+  std::vector<double> time_restricted;
+  // From sweep.json: the cell's resolved collision-cost keys and its speed match (null: none).
+  double d_thr_m = kNaN, tunnel_radius_m = kNaN, v_max_mps = kNaN;
+  nlohmann::json speed_match;
 };
 
 // Paired crash comparison of variants a and b at one level: trial k of a against trial k of b
@@ -80,6 +88,11 @@ struct PairedCrashes {
   std::int64_t only_a = 0, only_b = 0;  // discordant pairs: McNemar's b and c
   double p_exact = 1.0;                 // ExactMcNemarP(only_a, only_b)
   double pairs_needed = kNaN;           // McNemarPairsNeeded at the observed psi, delta
+  // Secondary, continuous: min clearance of a minus b over the same pairs, mean and its 95 %
+  // interval (t), and the pairs needed for a paired t test to detect the observed mean
+  // difference at 80 % power, alpha 0.05 (normal approximation).
+  double clearance_diff_mean = kNaN, clearance_diff_lo = kNaN, clearance_diff_hi = kNaN;
+  double clearance_diff_sd = kNaN, clearance_pairs_needed = kNaN;
 };
 
 // What summary.json and summary.csv say of one cell.
@@ -139,6 +152,23 @@ std::vector<CellTrials> GroupByCell(const nlohmann::json& sweep,
     cell.level = c["level"].get<std::string>();
     cell.bin_te.resize(kFunnelBins);
     cell.bin_rc.resize(kFunnelBins);
+    if (c.contains("config") && c["config"].is_object()) {
+      const auto& cfg = c["config"];
+      const auto num = [](const nlohmann::json& j) {
+        return j.is_number() ? j.get<double>() : kNaN;
+      };
+      if (cfg.contains("mission"))
+        cell.tau_s = num(cfg["mission"].value("max_time", nlohmann::json()));
+      if (cfg.contains("planner")) {
+        const auto& pl = cfg["planner"];
+        cell.v_max_mps = num(pl.value("v_max", nlohmann::json()));
+        if (pl.contains("collision_cost")) {
+          cell.d_thr_m = num(pl["collision_cost"].value("d_thr", nlohmann::json()));
+          cell.tunnel_radius_m = num(pl["collision_cost"].value("tunnel_radius", nlohmann::json()));
+        }
+      }
+    }
+    if (c.contains("speed_match")) cell.speed_match = c["speed_match"];
     at[{cell.variant, cell.level}] = cells.size();
     cells.push_back(std::move(cell));
   }
@@ -156,6 +186,11 @@ std::vector<CellTrials> GroupByCell(const nlohmann::json& sweep,
     c.crashes += outcome.Is(Outcome::kCrash);
     if (t.contains("trial") && t["trial"].is_number_integer()) {
       c.crashed[t["trial"].get<std::int64_t>()] = outcome.Is(Outcome::kCrash);
+      c.clearance[t["trial"].get<std::int64_t>()] = ToDouble(t["min_clearance_m"]);
+    }
+    if (std::isfinite(c.tau_s)) {
+      c.time_restricted.push_back(
+          outcome.Is(Outcome::kGoal) ? std::min(ToDouble(t["sim_time_s"]), c.tau_s) : c.tau_s);
     }
     if (outcome.Is(Outcome::kCrash)) CountCause(t, &c);
     if (outcome.Is(Outcome::kGoal)) {
@@ -223,6 +258,21 @@ PairedCrashes ComparePair(const CellTrials& a, const CellTrials& b) {
     r.only_b += crashed_b && !crashed_a;
   }
   r.p_exact = ExactMcNemarP(r.only_a, r.only_b);
+  std::vector<double> diff;
+  for (const auto& [k, clear_a] : a.clearance) {
+    const auto it = b.clearance.find(k);
+    if (it != b.clearance.end() && std::isfinite(clear_a) && std::isfinite(it->second)) {
+      diff.push_back(clear_a - it->second);
+    }
+  }
+  if (diff.size() >= 2) {
+    const PairedMean m = PairedMeanInterval(diff);
+    r.clearance_diff_mean = m.mean;
+    r.clearance_diff_lo = m.lo95;
+    r.clearance_diff_hi = m.hi95;
+    r.clearance_diff_sd = m.sd;
+    r.clearance_pairs_needed = PairedTPairsNeeded(m.mean, m.sd);
+  }
   if (r.pairs > 0) {
     const double n = static_cast<double>(r.pairs);
     r.pairs_needed = McNemarPairsNeeded((r.only_a + r.only_b) / n, (r.only_a - r.only_b) / n);
@@ -290,6 +340,11 @@ ojson PairJson(const PairedCrashes& p) {
   j["only_b_crashed"] = p.only_b;
   j["mcnemar_exact_p"] = p.p_exact;
   j["pairs_needed_80pct"] = NumberOrNull(p.pairs_needed);
+  j["min_clearance_diff_mean_m"] = NumberOrNull(p.clearance_diff_mean);
+  j["min_clearance_diff_ci95_m"] = {NumberOrNull(p.clearance_diff_lo),
+                                    NumberOrNull(p.clearance_diff_hi)};
+  j["min_clearance_diff_sd_m"] = NumberOrNull(p.clearance_diff_sd);
+  j["min_clearance_pairs_needed_80pct"] = NumberOrNull(p.clearance_pairs_needed);
   return j;
 }
 
@@ -326,6 +381,14 @@ ojson CellJson(const CellTrials& c, const CellRates& r) {
   j["goal_rate"] = NumberOrNull(r.goal_rate);
   j["goal_rate_ci95"] = {r.goal_ci.first, r.goal_ci.second};
   j["time_to_goal_mean_s"] = NumberOrNull(r.time_to_goal_mean);
+  j["time_to_goal_restricted_mean_s"] = NumberOrNull(Mean(c.time_restricted));
+  j["time_to_goal_restricted_tau_s"] = NumberOrNull(c.tau_s);
+  j["time_to_goal_restricted_p50_s"] = NumberOrNull(Quantile(c.time_restricted, 0.5));
+  j["time_to_goal_restricted_p90_s"] = NumberOrNull(Quantile(c.time_restricted, 0.9));
+  j["planner_v_max_mps"] = NumberOrNull(c.v_max_mps);
+  j["collision_cost_d_thr_m"] = NumberOrNull(c.d_thr_m);
+  j["collision_cost_tunnel_radius_m"] = NumberOrNull(c.tunnel_radius_m);
+  if (!c.speed_match.is_null()) j["speed_match"] = c.speed_match;
   j["tracking_rms_mean_m"] = NumberOrNull(r.rms_mean);
   j["tracking_max_p95_m"] = NumberOrNull(r.max_p95);
   j["min_clearance_m"] = {{"min", NumberOrNull(r.clear_min)},
@@ -360,6 +423,21 @@ ojson SummaryJson(const nlohmann::json& sweep, size_t trials_recorded,
        "of the updates of the last 0.5 s), tracking (otherwise)"},
       {"crash_unclassified", "crash lines without a crash_cause (recorded by an older version)"},
       {"time_to_goal_mean_s", "mean sim time of the trials that reached the goal"},
+      {"time_to_goal_restricted_mean_s",
+       "restricted mean time to goal: mean over every flight of min(T, tau), T = infinity for a "
+       "flight that did not reach the goal (crash, timeout), tau = mission.max_time "
+       "(time_to_goal_restricted_tau_s); _p50_s, _p90_s: quantiles of the same censored values "
+       "(a quantile equal to tau: that share of flights failed)"},
+      {"collision_cost_d_thr_m",
+       "the cell's resolved planner.collision_cost.d_thr (auto: hull radius + predicted 3-sigma "
+       "funnel) and tunnel_radius; planner_v_max_mps: its planner.v_max"},
+      {"speed_match",
+       "a speed-matched arm's bisection: v_max chosen, its calm time to goal and the matched "
+       "variant's, the relative error and every calm flight (v_max, time)"},
+      {"min_clearance_diff_mean_m",
+       "pairs, secondary outcome: mean over the pairs of min clearance of a minus b, its 95 % "
+       "t interval, sd and the pairs a paired t test needs to detect that mean at 80 % power, "
+       "alpha 0.05 (n = ((z_0.975 + z_0.8) sd / mean)^2)"},
       {"tracking_rms_mean_m", "mean over trials of each trial's tracking-error RMS"},
       {"tracking_max_p95_m", "95th percentile over trials of each trial's maximum tracking error"},
       {"funnel_bound_m",

@@ -152,6 +152,16 @@ ojson SweepRecord(const SweepConfig& sweep, const std::string& sweep_source,
   // A sweep without a primary comparison hashes as before the key existed (batches resume).
   ojson hashed_sweep = j["sweep"];
   if (sweep.primary.empty()) hashed_sweep.erase("primary");
+  // Likewise axis entries without per-level trials or a speed match.
+  for (const char* axis : {"variants", "levels"}) {
+    for (auto& e : hashed_sweep[axis]) {
+      if (e.value("trials", 0) == 0) e.erase("trials");
+      if (e.contains("speed_matched") && e["speed_matched"].value("base", "").empty() &&
+          e["speed_matched"].value("match", "").empty()) {
+        e.erase("speed_matched");
+      }
+    }
+  }
   std::string all = hashed_sweep.dump() + j["cli_sets"].dump() + j["base_scenario_hash"].dump();
   ojson cj = ojson::array();
   for (const SweepCell& c : cells) {
@@ -160,6 +170,7 @@ ojson SweepRecord(const SweepConfig& sweep, const std::string& sweep_source,
     e["level"] = c.level_name;
     e["config_hash"] = c.config_hash;
     e["config"] = ScenarioToJson(c.config);
+    if (!c.speed_match.is_null()) e["speed_match"] = c.speed_match;
     if (c.resolve_error.empty()) {
       e["scenario_record"] = "cells/" + c.variant_name + "/" + c.level_name + "/scenario.yaml";
     } else {

@@ -32,11 +32,17 @@ struct SweepCell {
   std::string config_hash;    // 16 hex digits, FNV-1a of the composed config JSON without seed
                               // (before ResolveScenario, so batches of earlier versions resume)
   std::string resolve_error;  // why ResolveScenario failed (its trials record outcome "error")
+  nlohmann::ordered_json speed_match;  // a speed-matched arm's bisection (SpeedMatchJson), else
+                                       // null
 };
 
 /// Resolves every cell: base scenario + sweep sets + variant sets + level sets + `cli_sets`
-/// (last wins), then ResolveScenario (loads each cell's world). Throws ConfigError (the message
-/// names the cell) on any bad override; a world that does not load is left to the trials.
+/// (last wins), then ResolveScenario (loads each cell's world). A speed-matched variant
+/// (SweepSpeedMatch) takes its base's sets before its own and, last, planner.v_max from the
+/// bisection on calm flights at the level's world (speed_match.h; flights, so this takes a few
+/// seconds per world); a bisection that finds no v_max fails the cell's trials (resolve_error).
+/// Throws ConfigError (the message names the cell) on any bad override; a world that does not load
+/// is left to the trials.
 std::vector<SweepCell> ResolveCells(const SweepConfig& sweep,
                                     const std::vector<std::string>& cli_sets);
 

@@ -30,8 +30,10 @@ void CheckOptions(const MonteCarloOptions& options) {
   }
 }
 
-// The shard's trials not yet recorded, in index order, at most options.max_new_trials of them;
-// counts the shard's trials and the recorded ones into `stats`.
+// The shard's trials not yet recorded, trial k of every cell before trial k + 1 of any (then by
+// index), at most options.max_new_trials of them; counts the shard's trials and the recorded ones
+// into `stats`. The order makes a batch stopped early hold whole pairs: every cell has flown its
+// first k trials, so the paired comparisons use them all.
 std::vector<std::int64_t> PendingTrials(const SweepConfig& sweep, const MonteCarloOptions& options,
                                         const RecordedTrials& done, MonteCarloStats* stats) {
   std::vector<std::int64_t> pending;
@@ -40,6 +42,9 @@ std::vector<std::int64_t> PendingTrials(const SweepConfig& sweep, const MonteCar
     if (!done.indices.count(i)) pending.push_back(i);
   }
   stats->skipped = stats->total - static_cast<std::int64_t>(pending.size());
+  std::stable_sort(pending.begin(), pending.end(), [&](std::int64_t a, std::int64_t b) {
+    return TrialOf(sweep, a).trial < TrialOf(sweep, b).trial;
+  });
   if (options.max_new_trials >= 0 &&
       static_cast<std::int64_t>(pending.size()) > options.max_new_trials) {
     pending.resize(static_cast<size_t>(options.max_new_trials));

@@ -3,9 +3,11 @@
 // N seeded trials, run in parallel worker threads, recorded one JSON line per trial.
 //
 // Trial enumeration (fixed, independent of jobs and shards): for variant v (0..V-1), level l
-// (0..L-1) and trial number k (0..N-1) the trial index is i = (v * L + l) * N + k. The flight
-// seed is DeriveSeed(sweep seed, k): trial k uses the same seed in every variant and level
-// (common random numbers), so cells differ only by their config, which makes comparisons
+// (0..L-1) and trial number k (0..N-1) the trial index is i = (v * L + l) * N + k (with counts
+// per cell, SweepConfig::TrialsAt: the cells in (v, l) order, each a run of its N_vl trials, which
+// is the same when every N_vl = N); trials run k-major (trial k of every cell before trial k + 1 of
+// any). The flight seed is DeriveSeed(sweep seed, k): trial k uses the same seed in every variant
+// and level (common random numbers), so cells differ only by their config, which makes comparisons
 // between planners fairer (paired) than independent seeds would. A shard K/N runs the trials
 // with i mod N == K - 1. Results do not depend on the number of jobs or on sharding because
 // each flight is a pure function of (cell config, seed) (latency is charged in sim time; the

@@ -58,4 +58,40 @@ double McNemarPairsNeeded(double psi, double delta, double alpha, double power) 
   return std::ceil(root * root / (delta * delta) - 1e-9);
 }
 
+double StudentTQuantile(double q, double df) {
+  QUADLOOP_CHECK(q >= 0.5 && q < 1.0 && df >= 3.0, "StudentTQuantile: needs 0.5 <= q < 1, df >= 3");
+  const double z = NormalQuantile(q);
+  const double z2 = z * z, z3 = z2 * z, z5 = z3 * z2, z7 = z5 * z2, z9 = z7 * z2;
+  return z + (z3 + z) / (4.0 * df) + (5.0 * z5 + 16.0 * z3 + 3.0 * z) / (96.0 * df * df) +
+         (3.0 * z7 + 19.0 * z5 + 17.0 * z3 - 15.0 * z) / (384.0 * df * df * df) +
+         (79.0 * z9 + 776.0 * z7 + 1482.0 * z5 - 1920.0 * z3 - 945.0 * z) /
+             (92160.0 * df * df * df * df);
+}
+
+PairedMean PairedMeanInterval(const std::vector<double>& d) {
+  QUADLOOP_CHECK(d.size() >= 2, "PairedMeanInterval: needs two differences or more");
+  PairedMean m;
+  m.n = static_cast<std::int64_t>(d.size());
+  const double n = static_cast<double>(d.size());
+  for (double x : d) m.mean += x;
+  m.mean /= n;
+  double ss = 0.0;
+  for (double x : d) ss += (x - m.mean) * (x - m.mean);
+  m.sd = std::sqrt(ss / (n - 1.0));
+  // df < 3 (n < 4): the expansion does not hold; such a small interval is not reported anyway.
+  const double t = n - 1.0 >= 3.0 ? StudentTQuantile(0.975, n - 1.0) : 12.706204736174698;
+  const double half = t * m.sd / std::sqrt(n);
+  m.lo95 = m.mean - half;
+  m.hi95 = m.mean + half;
+  return m;
+}
+
+double PairedTPairsNeeded(double mean, double sd, double alpha, double power) {
+  QUADLOOP_CHECK(alpha > 0.0 && alpha < 1.0 && power > 0.0 && power < 1.0 && sd >= 0.0,
+                 "PairedTPairsNeeded: needs alpha and power in (0, 1), sd >= 0");
+  if (mean == 0.0) return std::numeric_limits<double>::quiet_NaN();
+  const double k = (NormalQuantile(1.0 - alpha / 2.0) + NormalQuantile(power)) * sd / mean;
+  return std::max(2.0, std::ceil(k * k));
+}
+
 }  // namespace quadloop::sim

@@ -37,6 +37,7 @@ class TraceCollector {
   explicit TraceCollector(double sample_s) : sample_s_(sample_s) {
     trace_.tracking_max_m.assign(kFunnelBins, kNaN);
     trace_.ref_clearance_min_m.assign(kFunnelBins, kNaN);
+    trace_.clearance_min_m.assign(kFunnelBins, kNaN);
   }
 
   // The route of the progress s (the world's numerics unless the scenario gives them).
@@ -57,6 +58,8 @@ class TraceCollector {
     ++trace_.error_hist[k];
     double& rc = trace_.ref_clearance_min_m[bin];
     if (!(rc <= r.ref_clearance_m)) rc = r.ref_clearance_m;
+    double& fc = trace_.clearance_min_m[bin];
+    if (!(fc <= r.clearance_m)) fc = r.clearance_m;
     if (r.t >= next_sample_t_) {
       trace_.path_xy.push_back({p.x(), p.y()});
       next_sample_t_ += sample_s_;
@@ -126,10 +129,11 @@ void AppendTrace(const TrialTrace& trace, const Eigen::Vector2d& last_xy, ojson*
   } else {
     (*j)["final_xy"] = nullptr;
   }
-  ojson te = ojson::array(), rc = ojson::array(), path = ojson::array();
+  ojson te = ojson::array(), rc = ojson::array(), fc = ojson::array(), path = ojson::array();
   for (int b = 0; b < kFunnelBins; ++b) {
     te.push_back(NumberOrNull(trace.tracking_max_m[b]));
     rc.push_back(NumberOrNull(trace.ref_clearance_min_m[b]));
+    fc.push_back(NumberOrNull(trace.clearance_min_m[b]));
   }
   for (const auto& xy : trace.path_xy) {
     path.push_back({std::round(xy[0] * 1e3) / 1e3, std::round(xy[1] * 1e3) / 1e3});
@@ -142,6 +146,7 @@ void AppendTrace(const TrialTrace& trace, const Eigen::Vector2d& last_xy, ojson*
   (*j)["tracking_error_hist"] = {{"first_bin", first}, {"counts", std::move(counts)}};
   (*j)["funnel_tracking_max_m"] = std::move(te);
   (*j)["funnel_ref_clearance_min_m"] = std::move(rc);
+  (*j)["funnel_clearance_min_m"] = std::move(fc);
   (*j)["path_xy"] = std::move(path);
 }
 

@@ -33,6 +33,7 @@ struct TrialTrace {
   std::vector<std::int64_t> error_hist;        // ErrorHistBin counts, trailing zeros trimmed
   std::vector<double> tracking_max_m;          // kFunnelBins, NaN: bin not visited
   std::vector<double> ref_clearance_min_m;     // kFunnelBins, NaN: bin not visited
+  std::vector<double> clearance_min_m;         // kFunnelBins, flown clearance, NaN: not visited
   std::vector<std::array<double, 2>> path_xy;  // every path_sample_s, plus the last point
 };
 

@@ -47,12 +47,19 @@ class YamlReader {
         set_keys_(set_keys) {}
 
   template <typename T>
-  void Visit(const char* key, T* field, const config::Param& = {}) {
+  void Visit(const char* key, T* field, const config::Param& param = {}) {
     visited_.push_back(key);
     const YAML::Node child = map_[key];
     if (!child) return;
     const std::string path = prefix_ + key;
     given_->insert(path);
+    if constexpr (std::is_same_v<T, double>) {
+      // A key declared "auto or <range>" takes the word `auto` (resolved with the scenario).
+      if (config::AdmitsAuto(param.range) && child.IsScalar() && child.Scalar() == "auto") {
+        *field = config::AutoValue();
+        return;
+      }
+    }
     Read(child, path, field);
   }
 
@@ -341,7 +348,9 @@ class DefaultsWriter {
   static std::string Value(std::int64_t v) { return std::to_string(v); }
   static std::string Value(std::uint64_t v) { return std::to_string(v); }
   // Shortest text that reads back as the same double (nlohmann's round-trip printing).
-  static std::string Value(double v) { return nlohmann::json(v).dump(); }
+  static std::string Value(double v) {
+    return config::IsAuto(v) ? "auto" : nlohmann::json(v).dump();
+  }
   static std::string Value(const std::string& v) {
     const bool plain = !v.empty() && v.find_first_not_of(
                                          "abcdefghijklmnopqrstuvwxyz"

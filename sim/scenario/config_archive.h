@@ -28,7 +28,10 @@ class JsonWriter {
   static nlohmann::ordered_json Write(int v) { return v; }
   static nlohmann::ordered_json Write(std::uint64_t v) { return v; }
   static nlohmann::ordered_json Write(std::int64_t v) { return v; }
-  static nlohmann::ordered_json Write(double v) { return v; }
+  // A key left `auto` (config::AutoValue, before the scenario is resolved) as the word.
+  static nlohmann::ordered_json Write(double v) {
+    return config::IsAuto(v) ? nlohmann::ordered_json("auto") : nlohmann::ordered_json(v);
+  }
   static nlohmann::ordered_json Write(const std::string& v) { return v; }
   static nlohmann::ordered_json Write(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
   static nlohmann::ordered_json Write(const std::vector<double>& v) { return v; }

@@ -1,5 +1,6 @@
 #include "sim/scenario/sweep_config.h"
 
+#include <algorithm>
 #include <cctype>
 #include <set>
 #include <stdexcept>
@@ -65,6 +66,11 @@ void ValidatePrimary(const SweepPrimary& p, const std::vector<SweepAxisEntry>& v
 
 }  // namespace
 
+int SweepConfig::TrialsAt(size_t variant, size_t level) const {
+  const int n = levels[level].trials > 0 ? levels[level].trials : trials;
+  return variants[variant].trials > 0 ? std::min(n, variants[variant].trials) : n;
+}
+
 void SweepAxisEntry::Validate() const {
   config::CheckParams(*this);
   if (!ValidName(name)) {
@@ -91,6 +97,34 @@ void SweepConfig::Validate() const {
   ValidateAxis(variants, "variants");
   ValidateAxis(levels, "levels");
   ValidatePrimary(primary, variants, levels);
+  for (size_t i = 0; i < variants.size(); ++i) {
+    const std::string at = "variants[" + std::to_string(i) + "]";
+    const SweepSpeedMatch& m = variants[i].speed_matched;
+    if (m.empty()) continue;
+    const auto plain = [&](const std::string& name) {
+      for (const SweepAxisEntry& v : variants) {
+        if (v.name == name) return v.speed_matched.empty();
+      }
+      return false;
+    };
+    if (!plain(m.base) || m.base == variants[i].name) {
+      config::FailValue(
+          at + ".speed_matched.base", "\"" + m.base + "\"",
+          "another variant of the sweep, not speed-matched itself: " + Names(variants));
+    }
+    if (!plain(m.match) || m.match == variants[i].name) {
+      config::FailValue(
+          at + ".speed_matched.match", "\"" + m.match + "\"",
+          "another variant of the sweep, not speed-matched itself: " + Names(variants));
+    }
+  }
+  for (size_t i = 0; i < levels.size(); ++i) {
+    if (!levels[i].speed_matched.empty()) {
+      config::FailValue("levels[" + std::to_string(i) + "].speed_matched.base",
+                        "\"" + levels[i].speed_matched.base + "\"",
+                        "nothing (speed_matched is a variant key)");
+    }
+  }
 }
 
 }  // namespace quadloop::sim

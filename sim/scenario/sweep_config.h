@@ -10,17 +10,59 @@
 
 namespace quadloop::sim {
 
+/// A speed-matched control arm (variants only): variant `base` flown with planner.v_max set so
+/// that its calm-air time to goal equals variant `match`'s at each level's world, found by a
+/// bisection on calm flights (sim/montecarlo/speed_match.h). All empty: not speed-matched.
+struct SweepSpeedMatch {
+  std::string base;
+  std::string match;
+  double tolerance = 0.01;
+  int max_flights = 10;
+  double v_min_mps = 0.5;
+  bool scale_u_max = false;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("base", &base,
+             {"", "", "the variant whose sets this arm flies, with planner.v_max matched"});
+    a->Visit("match", &match, {"", "", "the variant whose calm-air time to goal the arm matches"});
+    a->Visit("tolerance", &tolerance,
+             {"", "(0, 0.5]", "stop when |T - T_match| <= tolerance T_match"});
+    a->Visit("max_flights", &max_flights,
+             {"", "[2, 40]", "calm flights of the bisection at most (per world)"});
+    a->Visit("v_min_mps", &v_min_mps,
+             {"m/s", "> 0", "lower end of the bisection (the upper: base's planner.v_max)"});
+    a->Visit("scale_u_max", &scale_u_max,
+             {"", "",
+              "scale planner.u_max with v_max (u_max v / v_max of base), so that the lattice's "
+              "velocity grid (steps of u_max dt) reaches the chosen v_max: without it the "
+              "search's top speed, and its time to goal, change only in steps of u_max dt"});
+  }
+  bool empty() const { return base.empty() && match.empty(); }
+};
+
 /// One value of a sweep axis (a planner variant or a disturbance level): a name and the scenario
 /// overrides it applies.
 struct SweepAxisEntry {
   std::string name;
   std::vector<std::string> sets;
+  int trials = 0;  // level: trials of its cells (0: the sweep's); variant: at most this many
+  SweepSpeedMatch speed_matched;  // variants only
 
   template <typename Archive>
   void Serialize(Archive* a) {
     a->Visit("name", &name,
              {"", "", "[A-Za-z0-9_.-]+, unique on its axis; names the cell in the outputs"});
     a->Visit("sets", &sets, {"", "", "key.path=value scenario overrides (as --set), may be empty"});
+    a->Visit("trials", &trials,
+             {"", "[0, 1000000]",
+              "on a level: trials per cell at this level (0: the sweep's `trials`); on a "
+              "variant: at most this many per cell (0: no cap)"});
+    a->Visit("speed_matched", &speed_matched,
+             {"", "",
+              "variants only: {base, match}: fly variant base's sets (then this entry's) with "
+              "planner.v_max bisected on calm flights so that the calm time to goal equals "
+              "variant match's"});
   }
   void Validate() const;  // throws std::invalid_argument "name: ...: allowed ..."
 };
@@ -68,6 +110,9 @@ struct SweepConfig {
               "trials are flown: its paired test is reported first (summary.json, pairs.csv)"});
   }
   void Validate() const;  // throws std::invalid_argument "<key>: <value>: allowed ..."
+  /// Trials of cell (variant, level): the level's `trials` (else the sweep's), at most the
+  /// variant's `trials` if that is set.
+  int TrialsAt(size_t variant, size_t level) const;
 };
 
 }  // namespace quadloop::sim

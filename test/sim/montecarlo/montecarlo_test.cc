@@ -351,6 +351,20 @@ TEST_F(Batch, KilledAndResumedLosesAndDuplicatesNothing) {
   EXPECT_EQ(RunMonteCarlo(SmallSweep(3), "test", o).ran, 0);
 }
 
+TEST_F(Batch, ARunStoppedEarlyHoldsWholePairs) {
+  // Trial k of every cell runs before trial k + 1 of any: two new trials are trial 0 of both
+  // variants, a pair, not trials 0 and 1 of one variant.
+  const fs::path dir = *root_ / "kmajor";
+  MonteCarloOptions o = Options(dir, 1);
+  o.max_new_trials = 2;
+  EXPECT_EQ(RunMonteCarlo(SmallSweep(3), "test", o).ran, 2);
+  std::set<std::pair<std::string, int>> got;
+  for (const nlohmann::json& t : ReadTrials(dir.string())) {
+    got.insert({t["variant"].get<std::string>(), t["trial"].get<int>()});
+  }
+  EXPECT_EQ(got, (std::set<std::pair<std::string, int>>{{"search", 0}, {"cc", 0}}));
+}
+
 TEST_F(Batch, RefusesMismatchedOrExistingBatches) {
   // Without --resume an existing batch is not overwritten.
   EXPECT_THROW(RunMonteCarlo(SmallSweep(3), "test", Options(*root_ / "j1", 1)), UserError);

@@ -251,3 +251,94 @@ TEST(SweepPrimary, ReadFromTheSweepFile) {
 
 }  // namespace
 }  // namespace quadloop::sim
+
+namespace quadloop::sim {
+namespace {
+
+TEST(StudentTQuantile, MatchesPublishedTables) {
+  // t_{0.975, df} (e.g. NIST/SEMATECH e-Handbook, table 1.3.6.7.2; scipy.stats.t.ppf).
+  EXPECT_NEAR(StudentTQuantile(0.975, 5), 2.570581835636314, 1e-3);
+  EXPECT_NEAR(StudentTQuantile(0.975, 10), 2.2281388519649385, 2e-4);
+  EXPECT_NEAR(StudentTQuantile(0.975, 30), 2.0422724563012373, 1e-5);
+  EXPECT_NEAR(StudentTQuantile(0.975, 100), 1.9839715184496334, 1e-6);
+  EXPECT_NEAR(StudentTQuantile(0.975, 799), 1.9629, 1e-4);
+  EXPECT_NEAR(StudentTQuantile(0.5, 10), 0.0, 1e-14);
+}
+
+TEST(PairedMeanInterval, ByHand) {
+  // d = 1, 2, 3, 4, 5: mean 3, sd sqrt(2.5), half width t_{0.975,4} sd / sqrt(5) = 2.776 * 0.7071.
+  const PairedMean m = PairedMeanInterval({1, 2, 3, 4, 5});
+  EXPECT_EQ(m.n, 5);
+  EXPECT_DOUBLE_EQ(m.mean, 3.0);
+  EXPECT_NEAR(m.sd, std::sqrt(2.5), 1e-12);
+  EXPECT_NEAR(m.hi95 - m.mean, 2.7764451051977987 * std::sqrt(2.5) / std::sqrt(5.0), 5e-3);
+  EXPECT_NEAR(m.mean - m.lo95, m.hi95 - m.mean, 1e-12);
+  // ((1.95996 + 0.84162) * 0.2 / 0.05)^2 = 125.6 -> 126
+  EXPECT_EQ(PairedTPairsNeeded(0.05, 0.2), 126.0);
+  EXPECT_EQ(PairedTPairsNeeded(-0.05, 0.2), 126.0);
+  EXPECT_TRUE(std::isnan(PairedTPairsNeeded(0.0, 0.2)));
+}
+
+// Two variants, one level, 6 trials: the restricted mean time (failures at tau = max_time) and
+// the paired clearance difference of the aggregates.
+TEST(PairedAggregates, RestrictedMeanTimeAndClearanceDifference) {
+  const fs::path dir = test::TempDir("restricted_mean");
+  nlohmann::ordered_json sweep;
+  sweep["format"] = "quadloop-montecarlo-1";
+  sweep["sweep"] = nlohmann::ordered_json::object();
+  sweep["sweep_hash"] = "0123";
+  sweep["total_trials"] = 12;
+  sweep["cells"] = nlohmann::ordered_json::array();
+  std::string lines;
+  int index = 0;
+  for (const std::string v : {"a", "b"}) {
+    nlohmann::ordered_json cell = {{"variant", v}, {"level", "l"}};
+    cell["config"] = {
+        {"mission", {{"max_time", 60.0}}},
+        {"planner",
+         {{"v_max", 2.0}, {"collision_cost", {{"d_thr", 0.4}, {"tunnel_radius", 0.8}}}}}};
+    sweep["cells"].push_back(cell);
+    for (int k = 0; k < 6; ++k) {
+      nlohmann::ordered_json t;
+      t["index"] = index++;
+      t["variant"] = v;
+      t["level"] = "l";
+      t["trial"] = k;
+      // a: goals in 20 s but a crash at k = 5; b: goals in 18 s, a timeout at k = 4.
+      const bool fail = (v == "a" && k == 5) || (v == "b" && k == 4);
+      t["outcome"] = !fail ? "goal" : v == "a" ? "crash" : "timeout";
+      if (v == "a" && fail) t["crash_cause"] = "tracking";
+      t["sim_time_s"] = fail ? (v == "a" ? 7.0 : 60.0) : (v == "a" ? 20.0 : 18.0);
+      t["tracking_error_rms_m"] = 0.05;
+      t["tracking_error_max_m"] = 0.1;
+      // a - b = 0.1 + 0.01 k
+      t["min_clearance_m"] = v == "a" ? 0.6 + 0.01 * k : 0.5;
+      t["funnel_bound_m"] = 0.12;
+      t["funnel_tracking_max_m"] = nlohmann::ordered_json::array();
+      t["funnel_ref_clearance_min_m"] = nlohmann::ordered_json::array();
+      lines += t.dump() + "\n";
+    }
+  }
+  test::WriteFile(dir / "sweep.json", sweep.dump(2));
+  test::WriteFile(dir / "trials.jsonl", lines);
+  WriteAggregates(dir.string());
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  const nlohmann::json& a = s["cells"][0];
+  const nlohmann::json& b = s["cells"][1];
+  EXPECT_DOUBLE_EQ(a["time_to_goal_mean_s"].get<double>(), 20.0);  // goals only
+  EXPECT_DOUBLE_EQ(a["time_to_goal_restricted_mean_s"].get<double>(), (5 * 20.0 + 60.0) / 6);
+  EXPECT_DOUBLE_EQ(b["time_to_goal_restricted_mean_s"].get<double>(), (5 * 18.0 + 60.0) / 6);
+  EXPECT_DOUBLE_EQ(a["time_to_goal_restricted_tau_s"].get<double>(), 60.0);
+  EXPECT_DOUBLE_EQ(a["collision_cost_d_thr_m"].get<double>(), 0.4);
+  EXPECT_DOUBLE_EQ(a["planner_v_max_mps"].get<double>(), 2.0);
+  const nlohmann::json& p = s["pairs"][0];
+  EXPECT_NEAR(p["min_clearance_diff_mean_m"].get<double>(), 0.125, 1e-12);
+  const PairedMean m = PairedMeanInterval({0.1, 0.11, 0.12, 0.13, 0.14, 0.15});
+  EXPECT_NEAR(p["min_clearance_diff_ci95_m"][0].get<double>(), m.lo95, 1e-12);
+  EXPECT_NEAR(p["min_clearance_diff_ci95_m"][1].get<double>(), m.hi95, 1e-12);
+  EXPECT_GT(m.lo95, 0.1);
+}
+
+}  // namespace
+}  // namespace quadloop::sim
