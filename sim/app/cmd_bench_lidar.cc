@@ -19,6 +19,7 @@
 #include "sim/app/commands.h"
 #include "sim/scenario/errors.h"
 #include "sim/sensors/lidar.h"
+#include "sim/sensors/spinning_lidar.h"
 
 namespace quadloop::app {
 namespace {
@@ -127,8 +128,10 @@ struct ScanComparison {
   long hit_mismatch = 0, geom_mismatch = 0, hits = 0;
 };
 
-// One scan with mj_ray per beam, then the fast one, from the current pose.
-void CompareOneScan(sim::Lidar* lidar, mjData* d, ScanComparison* c) {
+// One scan with mj_ray per beam, then the fast one, from the current pose (sim::Lidar or
+// sim::SpinningLidar).
+template <typename Sensor>
+void CompareOneScan(Sensor* lidar, mjData* d, ScanComparison* c) {
   using Clock = std::chrono::steady_clock;
   sim::LidarScan fast, ref;
   const auto t0 = Clock::now();
@@ -148,8 +151,9 @@ void CompareOneScan(sim::Lidar* lidar, mjData* d, ScanComparison* c) {
 }
 
 // `scans` random poses over the world's extent, both scans at each.
-ScanComparison CompareScans(const fs::path& world, const Extent& extent,
-                            const sim::LidarConfig& config, int scans, std::uint64_t seed) {
+template <typename Sensor, typename Config>
+ScanComparison CompareScans(const fs::path& world, const Extent& extent, const Config& config,
+                            int scans, std::uint64_t seed) {
   auto model = Compose(world);
   mjModel* m = model.get();
   std::unique_ptr<mjData, DataDeleter> data(mj_makeData(m));
@@ -157,7 +161,7 @@ ScanComparison CompareScans(const fs::path& world, const Extent& extent,
   const int vehicle = mj_name2id(m, mjOBJ_BODY, kVehicleBody);
   const int site = mj_name2id(m, mjOBJ_SITE, kLidarSite);
   const int qadr = m->jnt_qposadr[m->body_jntadr[vehicle]];
-  sim::Lidar lidar(m, config, site, vehicle, seed);
+  Sensor lidar(m, config, site, vehicle, seed);
   std::mt19937_64 rng(seed);
   ScanComparison c;
   for (int s = 0; s < scans; ++s) {
@@ -167,11 +171,8 @@ ScanComparison CompareScans(const fs::path& world, const Extent& extent,
   return c;
 }
 
-void PrintResult(const std::string& world_arg, int geoms, int beams, int scans, std::uint64_t seed,
-                 const ScanComparison& c) {
+nlohmann::ordered_json Row(int beams, int scans, const ScanComparison& c) {
   nlohmann::ordered_json out;
-  out["world"] = world_arg;
-  out["geoms"] = geoms;
   out["beams"] = beams;
   out["scans"] = scans;
   out["mj_ray_us_per_scan"] = c.ray_us / scans;
@@ -181,13 +182,27 @@ void PrintResult(const std::string& world_arg, int geoms, int beams, int scans, 
   out["hit_mismatches"] = c.hit_mismatch;
   out["geom_mismatches"] = c.geom_mismatch;
   out["hit_fraction"] = static_cast<double>(c.hits) / (static_cast<double>(scans) * beams);
+  return out;
+}
+
+// The planar lidar's row at the top level (as before the 3-D lidar), the VLP-16's under "vlp16".
+void PrintResult(const std::string& world_arg, int geoms, std::uint64_t seed,
+                 const nlohmann::ordered_json& planar, const nlohmann::ordered_json& vlp16) {
+  nlohmann::ordered_json out;
+  out["world"] = world_arg;
+  out["geoms"] = geoms;
+  for (const auto& [key, value] : planar.items()) out[key] = value;
   out["altitude_m"] = 1.5;
   out["seed"] = seed;
+  out["vlp16"] = vlp16;
   std::cout << out.dump() << std::endl;
 }
 
-void Run(const std::string& world_arg, int scans, std::uint64_t seed) {
+void Run(const std::string& world_arg, int scans, int scans_3d, std::uint64_t seed) {
   if (scans < 1) throw sim::UserError("--scans: " + std::to_string(scans) + ": allowed >= 1");
+  if (scans_3d < 1) {
+    throw sim::UserError("--scans-3d: " + std::to_string(scans_3d) + ": allowed >= 1");
+  }
   fs::path world(world_arg);
   if (!fs::exists(world)) throw sim::WorldError("--world " + world_arg + ": no such file");
   world = fs::absolute(world);
@@ -195,8 +210,12 @@ void Run(const std::string& world_arg, int scans, std::uint64_t seed) {
   auto world_model = LoadOrThrow(world.string(), "--world " + world_arg);
   const Extent extent = WorldExtent(world_model.get());
   const sim::LidarConfig config;
-  const ScanComparison c = CompareScans(world, extent, config, scans, seed);
-  PrintResult(world_arg, world_model->ngeom, config.beams, scans, seed, c);
+  const ScanComparison c = CompareScans<sim::Lidar>(world, extent, config, scans, seed);
+  const sim::SpinningLidarConfig config_3d;  // VLP-16 defaults
+  const ScanComparison c3 =
+      CompareScans<sim::SpinningLidar>(world, extent, config_3d, scans_3d, seed);
+  PrintResult(world_arg, world_model->ngeom, seed, Row(config.beams, scans, c),
+              Row(config_3d.channels * config_3d.azimuth_beams(), scans_3d, c3));
 }
 
 std::string DefaultWorld() {
@@ -211,20 +230,24 @@ void RegisterBenchLidarCommand(CLI::App& bench) {
   struct Options {
     std::string world = DefaultWorld();
     int scans = 200;
+    int scans_3d = 10;
     std::uint64_t seed = 1;
   };
   auto opts = std::make_shared<Options>();
   CLI::App* cmd = bench.add_subcommand(
       "lidar",
-      "Fast lidar scan vs one mj_ray per beam: cost per scan, speed-up, max range "
-      "difference before noise (JSON)");
+      "Fast lidar scan vs one mj_ray per beam, planar lidar and (\"vlp16\") the VLP-16 spinning "
+      "lidar: cost per scan, speed-up, max range difference before noise (JSON)");
   cmd->add_option("--world", opts->world, "MJCF world file (the vehicle is a stand-in free body)")
       ->capture_default_str();
   cmd->add_option("--scans", opts->scans, "Number of scans (random poses at 1.5 m altitude)")
       ->capture_default_str();
+  cmd->add_option("--scans-3d", opts->scans_3d,
+                  "Number of VLP-16 scans (16 x 1800 beams each; the \"vlp16\" row)")
+      ->capture_default_str();
   cmd->add_option("--seed", opts->seed, "Seed of the poses and the range noise")
       ->capture_default_str();
-  cmd->callback([opts] { Run(opts->world, opts->scans, opts->seed); });
+  cmd->callback([opts] { Run(opts->world, opts->scans, opts->scans_3d, opts->seed); });
 }
 
 }  // namespace quadloop::app

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -430,6 +431,25 @@ void LidarConfig::Validate() const {
   }
 }
 
+int SpinningLidarConfig::azimuth_beams() const {
+  return std::max(1, static_cast<int>(std::lround(360.0 / azimuth_resolution_deg)));
+}
+
+void SpinningLidarConfig::Validate() const {
+  config::CheckParams(*this);
+  if (!(range_min < range_max)) {
+    config::FailValue("range_min", config::FormatValue(range_min), "[0, range_max)");
+  }
+  if (channels > 1 && !(elevation_min_deg < elevation_max_deg)) {
+    config::FailValue("elevation_max_deg", config::FormatValue(elevation_max_deg),
+                      "(elevation_min_deg, 90] when channels > 1");
+  }
+  if (static_cast<long>(channels) * azimuth_beams() > 1000000) {
+    config::FailValue("azimuth_resolution_deg", config::FormatValue(azimuth_resolution_deg),
+                      "channels * round(360 / azimuth_resolution_deg) <= 1000000");
+  }
+}
+
 void SimConfig::Validate() const { config::CheckParams(*this); }
 
 void MissionConfig::Validate() const { config::CheckParams(*this); }
@@ -452,6 +472,7 @@ void ScenarioConfig::Validate() const {
   ValidateSection("vehicle", [&] { vehicle.Validate(); });
   ValidateSection("wind", [&] { wind.Validate(); });
   ValidateSection("lidar", [&] { lidar.Validate(); });
+  ValidateSection("lidar3d", [&] { lidar3d.Validate(); });
   ValidateSection("controller", [&] { controller.Validate(); });
   ValidateSection("planner", [&] { planner.Validate(); });
   ValidateSection("map", [&] { map.Validate(); });

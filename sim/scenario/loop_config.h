@@ -35,8 +35,8 @@ struct LoopConfig {
     a->Visit("altitude_m", &altitude_m, {"m", "(0, 100]", "flight altitude of 2-D planning"});
     a->Visit("ground_filter_m", &ground_filter_m,
              {"m", ">= 0",
-              "lidar hits below this height are the ground, not obstacles (the tilted scan plane "
-              "meets the floor)"});
+              "2-D planning: lidar hits below this height are the ground, not obstacles (the "
+              "tilted scan plane meets the floor); 3-D planning maps the floor"});
     a->Visit("stuck_time_s", &stuck_time_s,
              {"s", "> 0", "stuck: no progress toward the goal for this long ..."});
     a->Visit("stuck_progress_m", &stuck_progress_m, {"m", "> 0", "... of at least this much"});

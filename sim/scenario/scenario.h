@@ -85,6 +85,7 @@ struct ScenarioConfig {
   DragConfig vehicle;
   WindConfig wind;
   LidarConfig lidar;
+  SpinningLidarConfig lidar3d;
   controller::ControllerConfig controller;
   planner::PlannerConfig planner;
   planner::MapConfig map;
@@ -112,6 +113,10 @@ struct ScenarioConfig {
               "air velocity = mean + gusts + turbulence, plus a direct force (sim/core/wind.h)"});
     a->Visit("lidar", &lidar,
              {"", "", "Hokuyo UTM-30LX-class planar scanner on top (sim/sensors/lidar.h)"});
+    a->Visit("lidar3d", &lidar3d,
+             {"", "",
+              "Velodyne VLP-16-class spinning lidar, used when lidar.model selects it "
+              "(sim/sensors/spinning_lidar.h)"});
     a->Visit("controller", &controller,
              {"", "", "PD position loop + SO(3) attitude loop (controller/controller_config.h)"});
     a->Visit("planner", &planner,

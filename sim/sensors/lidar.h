@@ -8,19 +8,21 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
 #include "config/param.h"
-#include "sim/core/mujoco_ptr.h"
 #include "sim/scenario/lidar_config.h"
+#include "sim/sensors/ray_caster.h"
 
 namespace quadloop::sim {
 
 /// One beam of a scan. Frames: S = sensor (the site), W = world.
 struct LidarBeam {
   double angle = 0.0;       // rad, in the scan plane from sensor +x towards +y, [-fov/2, fov/2]
+  double elevation = 0.0;   // rad, above the sensor x-y plane (0 for the planar lidar)
   double range = 0.0;       // m, measured: range_true + noise, clamped to [range_min,
                             // range_max]; range_max when !hit
   double range_true = 0.0;  // m, exact distance to the nearest surface, before noise;
@@ -96,35 +98,21 @@ class Lidar {
   /// True if geom g belongs to the vehicle's body subtree (never hit).
   bool IsVehicleGeom(int g) const;
   /// Number of geoms the fast scan considers (visible, not the vehicle's).
-  int num_candidate_geoms() const { return static_cast<int>(visible_geoms_.size()); }
+  int num_candidate_geoms() const { return caster_->num_visible(); }
 
  private:
   // Construction stages, in order.
   void CheckArguments();
   void PrecomputeBeams();
-  // Fills vehicle_geom_, visible_geoms_, is_always_, box_half_; true if a vehicle geom sits on
-  // a child body of the root (then mj_ray needs a model copy).
-  bool ClassifyGeoms(const std::vector<char>& in_vehicle);
-  void MakeRayModel();
 
-  // The beams' angular layout: n beams from angle0 every step (0 for one beam), pad of slack.
-  struct BeamFan {
-    int n = 0;
-    double angle0 = 0.0, step = 0.0, pad = 0.0;
-  };
-  BeamFan Fan() const;
-  // Scan stages: culling appends to candidates_ (no allocation once it has grown), then tracing.
-  void CullGeom(const mjData* d, int k, const BeamFan& fan);  // k: index into visible_geoms_
-  void CullBox(const mjData* d, int g, const double v[3], const double* box, const BeamFan& fan);
-  void AddInterval(double near, int g, double a, double b, const BeamFan& fan);
-  void AddCandidate(double near, int g, int lo, int hi);
-  void TraceCandidates(const mjData* d);
+  AngleFan Fan() const;
+  // Scan stages: culling adds candidates to the caster, which then traces them.
+  void CullGeom(const mjData* d, int k, const AngleFan& fan);  // k: the caster's visible geom
+  void CullBox(const mjData* d, int g, const double v[3], const double* box, const AngleFan& fan);
 
   // Sensor pose and beam directions in world, shared by both scans so inputs are identical.
   void BeginScan(const mjData* d, LidarScan* out);
-  // Ray distance to geom g (as mj_ray dispatches it), -1 if none.
-  double RayGeom(const mjData* d, int g, const double* pnt, const double* vec) const;
-  // Apply range limits and noise to the nearest hits best_t_/best_g_, fill beams.
+  // Apply range limits and noise to the caster's nearest hits, fill beams.
   void FinishScan(LidarScan* out);
 
   const mjModel* m_;
@@ -133,26 +121,8 @@ class Lidar {
   int vehicle_root_body_;
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
-  ModelPtr ray_model_;  // model copy for ScanWithMjRay (only for multi-body vehicles)
-
-  std::vector<double> cos_, sin_;   // per beam, of the beam angle
-  std::vector<int> visible_geoms_;  // geoms mj_ray would test, ascending id
-  std::vector<char> is_always_;     // per visible_geoms_ entry
-  std::vector<double> box_half_;    // per visible_geoms_ entry: 3 half extents of a
-                                    // box containing the geom (geom frame), or 0s
-  std::vector<char> vehicle_geom_;  // per model geom
-  // scratch, per scan: geoms that may be hit, beams [lo, hi], hit no nearer than `near` (m)
-  struct Candidate {
-    double near;
-    int geom;
-    int lo, hi;
-  };
-  std::vector<Candidate> candidates_;
-  // scratch, per beam
-  std::vector<double> dir_;     // 3 x beams, world
-  std::vector<double> best_t_;  // nearest ray distance, -1 none
-  std::vector<int> best_g_;     // its geom
-  double origin_[3] = {0, 0, 0};
+  std::unique_ptr<PrunedRayCaster> caster_;  // visible geoms, candidates, nearest hits
+  std::vector<double> cos_, sin_;            // per beam, of the beam angle
 };
 
 }  // namespace quadloop::sim

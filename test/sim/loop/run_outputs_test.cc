@@ -365,7 +365,7 @@ TEST(RunOutputs, PlanJsonOfEveryVariant) {
 
 TEST(RunOutputs, BenchJson) {
   {
-    const test::CommandResult r = test::RunQuadloop("bench lidar --scans 2");
+    const test::CommandResult r = test::RunQuadloop("bench lidar --scans 2 --scans-3d 1");
     ASSERT_EQ(r.status, 0) << r.output;
     const json j = LastJson(r.output);
     EXPECT_EQ(j["scans"], 2);
@@ -379,6 +379,14 @@ TEST(RunOutputs, BenchJson) {
     EXPECT_LT(j["max_abs_range_diff_m"].get<double>(), 1e-9);
     EXPECT_GT(j["hit_fraction"].get<double>(), 0.0);
     EXPECT_LE(j["hit_fraction"].get<double>(), 1.0);
+    // The VLP-16 row: 16 x 1800 beams, equal to mj_ray too.
+    const json& v = j["vlp16"];
+    EXPECT_EQ(v["beams"], 16 * 1800);
+    EXPECT_EQ(v["scans"], 1);
+    EXPECT_EQ(v["hit_mismatches"], 0);
+    EXPECT_EQ(v["geom_mismatches"], 0);
+    EXPECT_LT(v["max_abs_range_diff_m"].get<double>(), 1e-9);
+    EXPECT_GT(v["hit_fraction"].get<double>(), 0.0);
   }
   {
     const test::CommandResult r = test::RunQuadloop("bench planner --runs 1");
