@@ -173,6 +173,13 @@ PlanResult PathBasedPlanner::Plan(const PlanRequest& request, const PlanningMap&
   if (ElapsedMs(t_begin) > c.max_time_ms) return finish(PlanStatus::kBudgetExhausted);
 
   const std::vector<Eigen::Vector3d> waypoints = PathWaypoints(c, map, request.start_p, goal, path);
+  out.grid_path = {request.start_p};
+  out.grid_path.insert(out.grid_path.end(), path.points_W.begin(), path.points_W.end());
+  out.grid_path.push_back(goal);
+  if (dim == 2) {
+    for (Eigen::Vector3d& p : out.grid_path) p.z() = request.start_p.z();
+  }
+  out.waypoints = waypoints;
   // The polynomial ends at rest at the goal, so goal_at_rest holds as it is; the stop check is
   // a post-check of the fitted trajectory. With the speed profile a plan that fails it is
   // fitted again with the profile's speed cap lowered (the search planner's stop check slows

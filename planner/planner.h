@@ -49,6 +49,11 @@ struct PlanResult {
                                  // field of the raw, un-inflated map), sampled
   std::int64_t expanded = 0;     // nodes expanded by the search (all passes)
   double planning_ms = 0.0;      // wall time of Plan()
+  // path_based only (empty for the search planners): the grid A* path it started from (start,
+  // the path's cell centres, goal) and the waypoints the polynomial was first fitted through
+  // (after the shortcut, before any refinement); `quadloop plan --out-path` writes them.
+  std::vector<Eigen::Vector3d> grid_path;
+  std::vector<Eigen::Vector3d> waypoints;
   explicit operator bool() const { return status == PlanStatus::kSuccess; }
 };
 

@@ -12,6 +12,7 @@
 #include "planner/map_file.h"
 #include "planner/planner.h"
 #include "sim/app/commands.h"
+#include "sim/loop/smoothness.h"
 #include "sim/scenario/config.h"
 #include "sim/scenario/errors.h"
 
@@ -25,7 +26,48 @@ struct PlanOptions {
   std::vector<std::string> sets;  // key.path=value overrides
   int repeat = 1;                 // planning runs; planning_ms is their median
   std::string out;                // CSV of the trajectory; empty: none
+  std::string out_path;           // CSV of the geometric path and the trajectory's joints
+  bool goal_at_rest = false;      // PlanRequest::goal_at_rest, as every plan of the closed loop
 };
+
+// kind,x,y,z rows: `grid` the grid A* path and `waypoint` the waypoints fitted through
+// (path_based only, PlanResult::grid_path and ::waypoints), `joint` the trajectory's segment
+// ends from its start (every planner: primitives of the search, polynomial pieces).
+void WritePathCsv(const std::string& path, const planner::PlanResult& result) {
+  std::ofstream f(path);
+  if (!f) throw sim::UserError("--out-path: " + path + ": cannot be written");
+  f << "kind,x,y,z\n" << std::setprecision(10);
+  const auto rows = [&f](const char* kind, const std::vector<Eigen::Vector3d>& points) {
+    for (const Eigen::Vector3d& p : points) {
+      f << kind << ',' << p.x() << ',' << p.y() << ',' << p.z() << '\n';
+    }
+  };
+  rows("grid", result.grid_path);
+  rows("waypoint", result.waypoints);
+  std::vector<Eigen::Vector3d> joints;
+  double t = 0.0;
+  if (!result.trajectory.empty()) joints.push_back(result.trajectory.Sample(0.0).p);
+  for (const planner::PolySegment& seg : result.trajectory.segments()) {
+    t += seg.duration;
+    joints.push_back(result.trajectory.Sample(t).p);
+  }
+  rows("joint", joints);
+  if (!f) throw sim::UserError("--out-path: " + path + ": write failed");
+}
+
+// The smoothness of a planned trajectory as the loop measures a reference (sim/loop/smoothness.h),
+// sampled at 500 Hz.
+sim::Smoothness TrajectorySmoothness(const planner::Trajectory& traj) {
+  sim::SmoothnessMeter meter;
+  const double dt = 0.002;
+  const long n = static_cast<long>(std::ceil(traj.duration() / dt));
+  for (long i = 0; i <= n; ++i) {
+    const double t = std::min(static_cast<double>(i) * dt, traj.duration());
+    const planner::TrajectorySample s = traj.Sample(t);
+    meter.AddReference(t, s.v, s.a);
+  }
+  return meter.Result();
+}
 
 void WriteTrajectoryCsv(const std::string& path, const planner::Trajectory& traj) {
   std::ofstream f(path);
@@ -56,6 +98,7 @@ void RunPlan(const PlanOptions& o) {
   request.start_p = config.IsGiven("mission.start") ? config.mission.start : map_file.start;
   request.goal_p = config.IsGiven("mission.goal") ? config.mission.goal : map_file.goal;
   request.start_v = config.mission.start_velocity;
+  request.goal_at_rest = o.goal_at_rest;
   std::unique_ptr<planner::Planner> planner = planner::MakePlanner(pc);
   planner::PlanResult result;
   std::vector<double> ms;
@@ -78,8 +121,16 @@ void RunPlan(const PlanOptions& o) {
   j["start"] = {request.start_p.x(), request.start_p.y(), request.start_p.z()};
   j["goal"] = {request.goal_p.x(), request.goal_p.y(), request.goal_p.z()};
   j["repeat"] = o.repeat;
+  const sim::Smoothness smooth = TrajectorySmoothness(result.trajectory);
+  const auto or_null = [&result](double v) {
+    return result ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+  };
+  j["jerk_sq_integral_m2ps5"] = or_null(smooth.jerk_sq_integral);
+  j["accel_max_mps2"] = or_null(smooth.accel_max);
+  j["curvature_max_per_m"] = or_null(smooth.curvature_max);
   std::cout << j.dump() << std::endl;
   if (!o.out.empty() && result) WriteTrajectoryCsv(o.out, result.trajectory);
+  if (!o.out_path.empty()) WritePathCsv(o.out_path, result);
 }
 
 }  // namespace
@@ -98,6 +149,14 @@ void RegisterPlanCommand(CLI::App& app) {
   cmd->add_option("--repeat", o->repeat, "Planning runs; planning_ms is their median (>= 1)");
   cmd->add_option("--out", o->out,
                   "Write the trajectory as CSV t,px,py,pz,vx,vy,vz,ax,ay,az every 0.01 s");
+  cmd->add_option("--out-path", o->out_path,
+                  "Write the path as CSV kind,x,y,z: kind grid (grid A* path) and waypoint "
+                  "(waypoints fitted through) for path_based, joint (the trajectory's segment "
+                  "ends) for every planner");
+  cmd->add_flag("--goal-at-rest", o->goal_at_rest,
+                "End the plan at rest at the goal, as every plan of the closed loop does (default: "
+                "any state in the goal box, as the reference planner; path_based always ends at "
+                "rest)");
   cmd->callback([o] { RunPlan(*o); });
 }
 

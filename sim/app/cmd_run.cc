@@ -18,8 +18,9 @@ namespace {
 struct RunOptions {
   ScenarioOptions scenario;
   std::string out = "out/run";
-  std::string video;   // MP4 path
-  std::string frames;  // PNG directory
+  std::string video;               // MP4 path
+  std::string frames;              // PNG directory
+  bool plan_trajectories = false;  // also write plan_trajectories.csv
 };
 }  // namespace
 
@@ -35,6 +36,10 @@ void RegisterRunCommand(CLI::App& app) {
   cmd->add_option("--video", opts->video,
                   "Render the flight to this MP4 (H.264; render.* keys set camera, size, fps)");
   cmd->add_option("--frames", opts->frames, "Render the flight as PNG frames into this directory");
+  cmd->add_flag("--plan-trajectories", opts->plan_trajectories,
+                "Also write plan_trajectories.csv: the trajectory each re-plan queued, sampled "
+                "every 0.05 s (columns plan,action,t0,t,px,py,pz,vx,vy,vz; plan = row of "
+                "plans.csv)");
   cmd->callback([opts] {
     const sim::ScenarioConfig config = LoadScenarioFromOptions(opts->scenario);
     std::error_code ec;
@@ -62,10 +67,16 @@ void RegisterRunCommand(CLI::App& app) {
     sim::LogWriter log(opts->out + "/log.csv");
     sim::PlanWriter plans(opts->out + "/plans.csv");
     sim::TimingWriter timing(opts->out + "/timing.csv");
+    std::unique_ptr<sim::PlanTrajectoryWriter> trajectories;
+    if (opts->plan_trajectories) {
+      trajectories =
+          std::make_unique<sim::PlanTrajectoryWriter>(opts->out + "/plan_trajectories.csv", loop);
+    }
     const sim::FlightSummary s = loop.Run([&](const sim::LogRow& r) { log.Write(r); },
                                           [&](const sim::PlanRecord& r) {
                                             plans.Write(r);
                                             timing.Write(r);
+                                            if (trajectories) trajectories->Write(r);
                                           });
     if (video) video->Close();
     nlohmann::ordered_json j = sim::SummaryToJson(s);

@@ -316,7 +316,12 @@ void ClosedLoop::Replan(FlightSummary* summary, const PlanFn& on_plan) {
     if (result.status == planner::PlanStatus::kInvalidStart) {
       EscapeInflation(cycle, &result, &rec, summary);
     }
+    const std::size_t queued_before = queue_.size();
     Decide(result, wall_ms, cycle, &rec, summary);
+    if (queue_.size() > queued_before) {
+      rec.queued = &queue_.back().traj;
+      rec.queued_t0 = queue_.back().t0;
+    }
   }
   if (on_plan) on_plan(rec);
 }
@@ -583,6 +588,8 @@ struct ClosedLoop::RunState {
   double best_goal_dist = 0.0;   // m, goal distance at the last progress (> stuck_progress_m)
   double last_progress_t = 0.0;  // s, when best_goal_dist last improved
   Eigen::Vector3d last_p{Eigen::Vector3d::Zero()};  // m, world, vehicle at the previous step
+  SmoothnessMeter ref_smoothness;                   // of the reference, per controller update
+  SmoothnessMeter flown_smoothness;                 // of the true velocity, per controller update
 };
 
 FlightSummary ClosedLoop::Run(const RowFn& on_row, const PlanFn& on_plan) {
@@ -687,6 +694,8 @@ void ClosedLoop::RecordRow(double t, const controller::VehicleState& truth, RunS
   run->err_sq += e * e;
   ++run->control_steps;
   summary.tracking_error_max_m = std::max(summary.tracking_error_max_m, e);
+  run->ref_smoothness.AddReference(t, ref_.v_W, ref_.a_W);
+  run->flown_smoothness.AddFlown(t, truth.v_W);
   LogRow row;
   if (parts_.clearance) {
     row.clearance_m = geometry_->Distance(truth.p_W);
@@ -789,6 +798,8 @@ FlightSummary ClosedLoop::Finish(RunState* run) const {
       std::chrono::duration<double>(Clock::now() - run->wall_begin).count();
   summary.timing.real_time_factor = summary.sim_time_s / std::max(1e-9, summary.timing.wall_time_s);
   summary.tracking_error_rms_m = std::sqrt(run->err_sq / std::max(1L, run->control_steps));
+  summary.ref_smoothness = run->ref_smoothness.Result();
+  summary.flown_smoothness = run->flown_smoothness.Result();
   summary.funnel_bound_m = funnel_.bound.radius_m;
   summary.funnel_bound_valid = funnel_.bound_valid;
   summary.funnel_bound_invalid_reason = funnel_.bound_invalid_reason;

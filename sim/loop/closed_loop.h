@@ -40,6 +40,7 @@
 #include "sim/core/simulator.h"
 #include "sim/loop/crash_cause.h"
 #include "sim/loop/funnel_analysis.h"
+#include "sim/loop/smoothness.h"
 #include "sim/scenario/scenario.h"
 
 namespace quadloop::sim {
@@ -88,6 +89,11 @@ struct PlanRecord {
   Eigen::Vector3d target{Eigen::Vector3d::Zero()};  // goal given to the planner
   double known_free_ahead_m = 0.0;  // known-free range from the start state along its velocity
   bool stop_known_free = false;     // a brake from the start state stays in known-free space
+  // The trajectory this cycle queued (a plan, escape, brake or stop) and the sim time it takes
+  // over; null when it queued none (keep, hold, failure without a fallback). Valid only during
+  // the on_plan call (plan_trajectories.csv, PlanTrajectoryWriter).
+  const planner::Trajectory* queued = nullptr;
+  double queued_t0 = 0.0;  // s
 };
 
 /// The plans.csv status of a cycle: the verdict's name, or the planner's status under kPlanner.
@@ -157,6 +163,10 @@ struct FlightSummary {
   double switch_jump_p_max_m = 0.0;      // largest reference position jump at a switch
   double switch_jump_v_max_mps = 0.0;    // largest reference velocity jump at a switch
   std::uint64_t seed = 0;
+  // Smoothness (smoothness.h) over the whole flight, at the controller updates: of the reference
+  // the controller was given, and of the true state flown.
+  Smoothness ref_smoothness;
+  Smoothness flown_smoothness;
   FlightTiming timing;  // measured, not part of the flight
 };
 

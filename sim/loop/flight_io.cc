@@ -1,6 +1,7 @@
 #include "sim/loop/flight_io.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -63,6 +64,15 @@ nlohmann::ordered_json SummaryToJson(const FlightSummary& s) {
   j["switch_jump_p_max_m"] = s.switch_jump_p_max_m;
   j["switch_jump_v_max_mps"] = s.switch_jump_v_max_mps;
   j["seed"] = s.seed;
+  // Smoothness (sim/loop/smoothness.h): reference given to the controller, then the flown path.
+  const auto smoothness = [&j](const std::string& prefix, const Smoothness& m) {
+    j[prefix + "jerk_sq_integral_m2ps5"] = m.jerk_sq_integral;
+    j[prefix + "accel_max_mps2"] = m.accel_max;
+    j[prefix + "curvature_max_per_m"] = m.curvature_max;
+  };
+  smoothness("ref_", s.ref_smoothness);
+  smoothness("flown_", s.flown_smoothness);
+  j["ref_accel_step_max_mps2"] = s.ref_smoothness.accel_step_max;
   nlohmann::ordered_json& t = j[kTimingKey];
   t["wall_time_s"] = s.timing.wall_time_s;
   t["real_time_factor"] = s.timing.real_time_factor;
@@ -186,6 +196,32 @@ TimingWriter::~TimingWriter() {
 
 void TimingWriter::Write(const PlanRecord& r) {
   std::fprintf(f_, "%ld,%.4f,%.4f\n", rows_++, r.time, r.planning_ms);
+  std::fflush(f_);
+}
+
+PlanTrajectoryWriter::PlanTrajectoryWriter(const std::string& path, const ClosedLoop& loop,
+                                           double sample_s)
+    : f_(Open(path)), loop_(loop), sample_s_(sample_s) {
+  std::fprintf(f_, "plan,action,t0,t,px,py,pz,vx,vy,vz\n");
+}
+
+PlanTrajectoryWriter::~PlanTrajectoryWriter() {
+  if (f_) std::fclose(f_);
+}
+
+void PlanTrajectoryWriter::Write(const PlanRecord& r) {
+  const long plan = rows_++;
+  if (r.queued == nullptr) return;
+  const double duration = r.queued->duration();
+  const long n = static_cast<long>(std::floor(duration / sample_s_ + 1e-9));
+  for (long i = 0; i <= n + 1; ++i) {
+    const double tau = std::min(static_cast<double>(i) * sample_s_, duration);
+    const controller::Reference ref = loop_.ReferenceAt(*r.queued, r.queued_t0, r.queued_t0 + tau);
+    std::fprintf(f_, "%ld,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f\n", plan, ToString(r.action),
+                 r.queued_t0, r.queued_t0 + tau, ref.p_W.x(), ref.p_W.y(), ref.p_W.z(), ref.v_W.x(),
+                 ref.v_W.y(), ref.v_W.z());
+    if (tau >= duration) break;
+  }
   std::fflush(f_);
 }
 

@@ -2,8 +2,9 @@
 // Files of one flight: scenario.yaml (the effective scenario, every key resolved: `quadloop run
 // --config DIR/scenario.yaml` flies the flight again), summary.json, log.csv (a row per
 // controller step), plans.csv (a row per re-plan), timing.csv (the planning wall time of each
-// re-plan). log.csv and plans.csv hold only what the flight is, so two runs of one scenario give
-// byte-identical files; what the machine measured (wall times) goes to timing.csv and to the
+// re-plan), and on request plan_trajectories.csv (the trajectory each re-plan queued). log.csv,
+// plans.csv and plan_trajectories.csv hold only what the flight is, so two runs of one scenario
+// give byte-identical files; what the machine measured (wall times) goes to timing.csv and to the
 // `timing` object of summary.json. Writers flush as they go, so a killed run keeps what it wrote.
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -66,6 +67,26 @@ class TimingWriter {
 
  private:
   std::FILE* f_ = nullptr;
+  long rows_ = 0;
+};
+
+/// CSV writer of the trajectory each re-planning cycle queued (PlanRecord::queued; `quadloop run
+/// --plan-trajectories`): a row every `sample_s` of it and its end, columns `plan` (row of
+/// plans.csv, from 0), `action` (as in plans.csv), `t0` (s, when it takes over), `t` (s, sim time
+/// of the sample), px,py,pz (m), vx,vy,vz (m/s), as ClosedLoop::ReferenceAt gives them (2-D
+/// flights at the flight altitude). Cycles that queued nothing write no row.
+class PlanTrajectoryWriter {
+ public:
+  PlanTrajectoryWriter(const std::string& path, const ClosedLoop& loop, double sample_s = 0.05);
+  ~PlanTrajectoryWriter();
+  PlanTrajectoryWriter(const PlanTrajectoryWriter&) = delete;
+  PlanTrajectoryWriter& operator=(const PlanTrajectoryWriter&) = delete;
+  void Write(const PlanRecord& r);
+
+ private:
+  std::FILE* f_ = nullptr;
+  const ClosedLoop& loop_;
+  double sample_s_;
   long rows_ = 0;
 };
 

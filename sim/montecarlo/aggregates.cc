@@ -69,7 +69,18 @@ struct CellTrials {
   std::int64_t bound_valid = 0, bound_known = 0;
   std::vector<std::int64_t> error_hist;
   std::map<std::int64_t, bool> crashed;  // trial k -> crashed (flight outcomes only)
+  // Smoothness of the trials that reached the goal, per kSmoothnessKeys entry (lines of older
+  // versions lack them).
+  std::vector<std::vector<double>> smoothness;
 };
+
+// The smoothness fields of a trial line (sim/loop/smoothness.h, summary.json), aggregated as
+// the mean over the trials that reached the goal: summary.json `<key>_mean`, summary.csv
+// `<key>_mean` (a crashed or timed-out flight's figures cover only part of the route).
+constexpr std::array<const char*, 7> kSmoothnessKeys = {
+    "ref_jerk_sq_integral_m2ps5",   "ref_accel_max_mps2",   "ref_curvature_max_per_m",
+    "flown_jerk_sq_integral_m2ps5", "flown_accel_max_mps2", "flown_curvature_max_per_m",
+    "ref_accel_step_max_mps2"};
 
 // Paired crash comparison of variants a and b at one level: trial k of a against trial k of b
 // (the same seed), over the k where both flew (errors excluded).
@@ -94,6 +105,7 @@ struct CellRates {
   double predicted_3sigma = kNaN;  // mean over trials (one scenario: the same in every trial)
   double tracking_p997 = kNaN;     // p99.7 of |p - p_ref| over all samples of the cell
   double tracking_max = kNaN;      // the largest over trials of each trial's maximum
+  std::array<double, kSmoothnessKeys.size()> smoothness_mean{};  // over goal trials; NaN: none
 };
 
 // The crash cause of crash line `t` into `c`'s counts.
@@ -139,6 +151,7 @@ std::vector<CellTrials> GroupByCell(const nlohmann::json& sweep,
     cell.level = c["level"].get<std::string>();
     cell.bin_te.resize(kFunnelBins);
     cell.bin_rc.resize(kFunnelBins);
+    cell.smoothness.resize(kSmoothnessKeys.size());
     at[{cell.variant, cell.level}] = cells.size();
     cells.push_back(std::move(cell));
   }
@@ -161,6 +174,10 @@ std::vector<CellTrials> GroupByCell(const nlohmann::json& sweep,
     if (outcome.Is(Outcome::kGoal)) {
       ++c.goals;
       c.time_to_goal.push_back(ToDouble(t["sim_time_s"]));
+      for (size_t k = 0; k < kSmoothnessKeys.size(); ++k) {
+        const auto it = t.find(kSmoothnessKeys[k]);
+        if (it != t.end() && it->is_number()) c.smoothness[k].push_back(it->get<double>());
+      }
     }
     c.rms.push_back(ToDouble(t["tracking_error_rms_m"]));
     c.max_err.push_back(ToDouble(t["tracking_error_max_m"]));
@@ -204,6 +221,7 @@ CellRates Rates(const CellTrials& c) {
   r.predicted_3sigma = Mean(c.predicted_3sigma);
   r.tracking_p997 = ErrorHistQuantile(c.error_hist, 0.997);
   r.tracking_max = Quantile(c.max_err, 1.0);
+  for (size_t k = 0; k < kSmoothnessKeys.size(); ++k) r.smoothness_mean[k] = Mean(c.smoothness[k]);
   return r;
 }
 
@@ -337,6 +355,9 @@ ojson CellJson(const CellTrials& c, const CellRates& r) {
   j["funnel_predicted_3sigma_m"] = NumberOrNull(r.predicted_3sigma);
   j["tracking_p997_m"] = NumberOrNull(r.tracking_p997);
   j["tracking_max_m"] = NumberOrNull(r.tracking_max);
+  for (size_t k = 0; k < kSmoothnessKeys.size(); ++k) {
+    j[std::string(kSmoothnessKeys[k]) + "_mean"] = NumberOrNull(r.smoothness_mean[k]);
+  }
   j["outcomes"] = c.outcomes;
   return j;
 }
@@ -384,7 +405,15 @@ ojson SummaryJson(const nlohmann::json& sweep, size_t trials_recorded,
        "test to detect the observed difference at 80 % power, two-sided alpha 0.05, n = "
        "(z_0.975 sqrt(psi) + z_0.8 sqrt(psi - delta^2))^2 / delta^2 with psi = (b + c) / pairs, "
        "delta = (b - c) / pairs (Connor 1987; null if b == c)"},
-      {"primary", "the sweep's pre-registered comparison (sweep primary), also first in pairs"}};
+      {"primary", "the sweep's pre-registered comparison (sweep primary), also first in pairs"},
+      {"<smoothness>_mean",
+       "mean over the trials that reached the goal of each trial's smoothness figure "
+       "(sim/loop/smoothness.h): ref_ = the reference given to the controller, flown_ = the true "
+       "state; jerk_sq_integral = integral of |jerk|^2 dt, jerk the second difference of the "
+       "velocity sampled every 20 ms; accel_max = largest |a| (reference: its own; flown: "
+       "central difference of that velocity); curvature_max = largest |v x a| / |v|^3 at "
+       "|v| >= 0.5 m/s; ref_accel_step_max = largest change of the reference acceleration "
+       "between two controller updates"}};
   ojson jcells = ojson::array();
   for (size_t i = 0; i < cells.size(); ++i) jcells.push_back(CellJson(cells[i], rates[i]));
   summary["cells"] = std::move(jcells);
@@ -411,7 +440,9 @@ std::string SummaryCsv(const std::vector<CellTrials>& cells, const std::vector<C
   }
   csv +=
       ",crash_unclassified,funnel_bound_valid,funnel_predicted_3sigma_m,tracking_p997_m,"
-      "tracking_max_m\n";
+      "tracking_max_m";
+  for (const char* key : kSmoothnessKeys) csv += std::string(",") + key + "_mean";
+  csv += "\n";
   for (size_t i = 0; i < cells.size(); ++i) {
     const CellTrials& c = cells[i];
     const CellRates& r = rates[i];
@@ -432,7 +463,9 @@ std::string SummaryCsv(const std::vector<CellTrials>& cells, const std::vector<C
     }
     csv += "," + std::to_string(c.crashes_unclassified) + "," +
            (c.bound_known > 0 && c.bound_valid == c.bound_known ? "true" : "false") + "," +
-           Fmt(r.predicted_3sigma) + "," + Fmt(r.tracking_p997) + "," + Fmt(r.tracking_max) + "\n";
+           Fmt(r.predicted_3sigma) + "," + Fmt(r.tracking_p997) + "," + Fmt(r.tracking_max);
+    for (double m : r.smoothness_mean) csv += "," + Fmt(m);
+    csv += "\n";
   }
   return csv;
 }

@@ -8,6 +8,8 @@
 // flights: one to a near goal, one timing out, one into a wall the lidar cannot see.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -105,6 +107,13 @@ const std::vector<std::pair<std::string, char>>& SummaryKeys() {
       {"switch_jump_p_max_m", 'n'},
       {"switch_jump_v_max_mps", 'n'},
       {"seed", 'i'},
+      {"ref_jerk_sq_integral_m2ps5", 'n'},
+      {"ref_accel_max_mps2", 'n'},
+      {"ref_curvature_max_per_m", 'n'},
+      {"flown_jerk_sq_integral_m2ps5", 'n'},
+      {"flown_accel_max_mps2", 'n'},
+      {"flown_curvature_max_per_m", 'n'},
+      {"ref_accel_step_max_mps2", 'n'},
       {"timing", 'o'},
       {"config", 'o'}};
   return keys;
@@ -146,6 +155,66 @@ const std::set<std::string> kStatuses = {
     "escape",           "dropped_late"};
 const std::set<std::string> kActions = {
     "replace", "escape", "keep", "brake", "stop", "stop_in_unknown", "brake_unchecked", "hold"};
+
+// The smoothness figures of summary.json (sim/loop/smoothness.h) recomputed from log.csv with a
+// row per controller update: velocities every 20 ms, their second difference (jerk) and central
+// difference (flown acceleration); the reference's own acceleration; curvature at >= 0.5 m/s.
+struct LogSmoothness {
+  double ref_jerk_sq = 0, ref_accel = 0, ref_curv = 0, ref_step = 0;
+  double flown_jerk_sq = 0, flown_accel = 0, flown_curv = 0;
+};
+LogSmoothness SmoothnessOfLog(const Csv& log) {
+  LogSmoothness out;
+  const auto vec = [&log](size_t r, const char* x, const char* y, const char* z) {
+    return std::array<double, 3>{log.Num(r, x), log.Num(r, y), log.Num(r, z)};
+  };
+  const auto norm = [](const std::array<double, 3>& a) {
+    return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+  };
+  const auto curvature = [&norm](const std::array<double, 3>& v, const std::array<double, 3>& a) {
+    const double speed = norm(v);
+    if (speed < 0.5) return 0.0;
+    const std::array<double, 3> c = {v[1] * a[2] - v[2] * a[1], v[2] * a[0] - v[0] * a[2],
+                                     v[0] * a[1] - v[1] * a[0]};
+    return norm(c) / (speed * speed * speed);
+  };
+  std::vector<double> ts;
+  std::vector<std::array<double, 3>> vr, vf;
+  const double t0 = log.Num(0, "t");
+  for (size_t r = 0; r < log.rows.size(); ++r) {
+    const auto v = vec(r, "ref_vx", "ref_vy", "ref_vz"), a = vec(r, "ref_ax", "ref_ay", "ref_az");
+    out.ref_accel = std::max(out.ref_accel, norm(a));
+    out.ref_curv = std::max(out.ref_curv, curvature(v, a));
+    if (r > 0) {
+      const auto p = vec(r - 1, "ref_ax", "ref_ay", "ref_az");
+      out.ref_step = std::max(out.ref_step, norm({a[0] - p[0], a[1] - p[1], a[2] - p[2]}));
+    }
+    const double t = log.Num(r, "t");
+    if (t < t0 + ts.size() * 0.02 - 1e-6) continue;
+    ts.push_back(t);
+    vr.push_back(v);
+    vf.push_back(vec(r, "vx", "vy", "vz"));
+  }
+  for (size_t k = 1; k + 1 < ts.size(); ++k) {
+    const double h1 = ts[k] - ts[k - 1], h2 = ts[k + 1] - ts[k];
+    std::array<double, 3> jr, jf, af;
+    for (int i = 0; i < 3; ++i) {
+      jr[i] = 2 * ((vr[k + 1][i] - vr[k][i]) / h2 - (vr[k][i] - vr[k - 1][i]) / h1) / (h1 + h2);
+      jf[i] = 2 * ((vf[k + 1][i] - vf[k][i]) / h2 - (vf[k][i] - vf[k - 1][i]) / h1) / (h1 + h2);
+      af[i] =
+          (h2 * (vf[k][i] - vf[k - 1][i]) / h1 + h1 * (vf[k + 1][i] - vf[k][i]) / h2) / (h1 + h2);
+    }
+    // Inner samples stand for half their two intervals, the first and last inner ones also for
+    // the outer half intervals.
+    const double w =
+        0.5 * (h1 + h2) + (k == 1 ? 0.5 * h1 : 0.0) + (k + 2 == ts.size() ? 0.5 * h2 : 0.0);
+    out.ref_jerk_sq += norm(jr) * norm(jr) * w;
+    out.flown_jerk_sq += norm(jf) * norm(jf) * w;
+    out.flown_accel = std::max(out.flown_accel, norm(af));
+    out.flown_curv = std::max(out.flown_curv, curvature(vf[k], af));
+  }
+  return out;
+}
 
 // A flight's files, checked against each other; returns summary.json.
 json CheckRunFiles(const fs::path& out, double log_period_s, double replan_period_s) {
@@ -244,6 +313,29 @@ json CheckRunFiles(const fs::path& out, double log_period_s, double replan_perio
   EXPECT_NEAR(s["tracking_error_rms_m"].get<double>(), std::sqrt(err_sq / log.rows.size()), 1e-4);
   EXPECT_NEAR(s["min_clearance_m"].get<double>(), clear_min, 1e-5);
   EXPECT_NEAR(s["path_length_m"].get<double>(), path, 0.02 * path + 0.01);
+  // Smoothness: non-negative, and with a row per update the rows' own (to their rounding, 1e-5
+  // m/s in a velocity: about 0.05 m/s^3 in a jerk).
+  for (const char* k :
+       {"ref_jerk_sq_integral_m2ps5", "ref_accel_max_mps2", "ref_curvature_max_per_m",
+        "flown_jerk_sq_integral_m2ps5", "flown_accel_max_mps2", "flown_curvature_max_per_m",
+        "ref_accel_step_max_mps2"}) {
+    EXPECT_GE(s[k].get<double>(), 0.0) << k;
+  }
+  EXPECT_GT(s["ref_accel_max_mps2"].get<double>(), 0.0);
+  EXPECT_GT(s["flown_jerk_sq_integral_m2ps5"].get<double>(), 0.0);
+  if (std::abs(log_period_s - 0.002) < 1e-9) {
+    const LogSmoothness m = SmoothnessOfLog(log);
+    const auto near = [&s](const char* key, double want, double rel, double abs) {
+      EXPECT_NEAR(s[key].get<double>(), want, rel * want + abs) << key;
+    };
+    near("ref_jerk_sq_integral_m2ps5", m.ref_jerk_sq, 0.02, 0.05 * t_end);
+    near("flown_jerk_sq_integral_m2ps5", m.flown_jerk_sq, 0.02, 0.05 * t_end);
+    near("ref_accel_max_mps2", m.ref_accel, 0.0, 2e-5);
+    near("ref_accel_step_max_mps2", m.ref_step, 0.0, 3e-5);
+    near("ref_curvature_max_per_m", m.ref_curv, 1e-3, 1e-4);
+    near("flown_accel_max_mps2", m.flown_accel, 0.01, 1e-3);
+    near("flown_curvature_max_per_m", m.flown_curv, 0.01, 1e-3);
+  }
 
   // plans.csv: one row per cycle, at the re-planning rate; what replans counts.
   const Csv plans = ReadCsv(out / "plans.csv");
@@ -275,14 +367,59 @@ json CheckRunFiles(const fs::path& out, double log_period_s, double replan_perio
   return s;
 }
 
+// plan_trajectories.csv (`run --plan-trajectories`): the columns; rows of each plan at 0.05 s from
+// its t0, for exactly the plans.csv rows that queued a trajectory (replace, escape, brake, stop),
+// with that row's action; each replacement takes over after its cycle (the planning budget) and
+// the reference of log.csv at t0 is the plan's first sample.
+void CheckPlanTrajectories(const fs::path& out) {
+  const Csv plans = ReadCsv(out / "plans.csv");
+  const Csv traj = ReadCsv(out / "plan_trajectories.csv");
+  const Csv log = ReadCsv(out / "log.csv");
+  EXPECT_EQ(traj.header, (std::vector<std::string>{"plan", "action", "t0", "t", "px", "py", "pz",
+                                                   "vx", "vy", "vz"}));
+  ASSERT_GT(traj.rows.size(), 0u);
+  std::set<int> seen;
+  int replaced = 0;
+  for (size_t r = 0; r < traj.rows.size(); ++r) {
+    const int plan = std::stoi(traj.rows[r][0]);
+    ASSERT_LT(plan, static_cast<int>(plans.rows.size()));
+    const std::string action = plans.rows[plan][static_cast<size_t>(plans.Col("action"))];
+    EXPECT_EQ(traj.rows[r][1], action) << "row " << r;
+    EXPECT_TRUE(action != "keep" && action != "hold") << action;
+    const double t0 = traj.Num(r, "t0"), t = traj.Num(r, "t");
+    if (seen.insert(plan).second) {
+      EXPECT_NEAR(t, t0, 1e-9) << "row " << r;
+      EXPECT_GE(t0, plans.Num(plan, "time") - 1e-9);
+      replaced += action == "replace";
+      // The log row nearest t0 (2 ms apart): its reference is the plan's start.
+      const size_t k = static_cast<size_t>(std::lround(t0 / 0.002));
+      if (k < log.rows.size()) {
+        EXPECT_NEAR(log.Num(k, "ref_px"), traj.Num(r, "px"), 0.01) << "plan " << plan;
+        EXPECT_NEAR(log.Num(k, "ref_py"), traj.Num(r, "py"), 0.01) << "plan " << plan;
+      }
+    } else {
+      EXPECT_EQ(std::stoi(traj.rows[r - 1][0]), plan) << "row " << r;  // a plan's rows together
+      EXPECT_LE(t - traj.Num(r - 1, "t"), 0.05 + 1e-6) << "row " << r;
+      EXPECT_GT(t, traj.Num(r - 1, "t") - 1e-9) << "row " << r;
+    }
+  }
+  int replaces = 0;
+  for (size_t r = 0; r < plans.rows.size(); ++r) {
+    replaces += plans.rows[r][static_cast<size_t>(plans.Col("action"))] == "replace";
+  }
+  EXPECT_EQ(replaced, replaces);
+  EXPECT_GT(replaces, 0);
+}
+
 TEST(RunOutputs, GoalTimeoutAndCrashFlights) {
   const fs::path dir = test::TempDir("run_outputs");
   // A near goal in the corridor (default: log every update at 500 Hz, re-plan at 3 Hz).
-  const test::CommandResult goal =
-      test::RunQuadloop("run --set mission.goal=[4,0,1.5] --set mission.max_time=15 --out '" +
-                        (dir / "goal").string() + "'");
+  const test::CommandResult goal = test::RunQuadloop(
+      "run --set mission.goal=[4,0,1.5] --set mission.max_time=15 --plan-trajectories --out '" +
+      (dir / "goal").string() + "'");
   ASSERT_EQ(goal.status, 0) << goal.output;
   const json g = CheckRunFiles(dir / "goal", 1.0 / 500.0, 1.0 / 3.0);
+  CheckPlanTrajectories(dir / "goal");
   EXPECT_EQ(g["outcome"], "goal");
   EXPECT_GT(g["sim_time_s"].get<double>(), 1.0);
   const Csv glog = ReadCsv(dir / "goal" / "log.csv");
@@ -298,6 +435,7 @@ TEST(RunOutputs, GoalTimeoutAndCrashFlights) {
       (dir / "timeout").string() + "'");
   ASSERT_EQ(timeout.status, 0) << timeout.output;
   const json t = CheckRunFiles(dir / "timeout", 5.0 / 500.0, 0.25);
+  EXPECT_FALSE(fs::exists(dir / "timeout" / "plan_trajectories.csv"));  // not asked for
   EXPECT_EQ(t["outcome"], "timeout");
   EXPECT_EQ(t["seed"], 9);
   EXPECT_EQ(t["config"]["seed"], 9);
@@ -360,7 +498,49 @@ TEST(RunOutputs, PlanJsonOfEveryVariant) {
     EXPECT_GE(j["duration_s"].get<double>(), 34.5 / 3.0);
     EXPECT_GT(j["min_clearance_m"].get<double>(), 0.3 - 1e-9);
     EXPECT_GT(j["expanded"].get<long>(), 0);
+    // The plan's smoothness, as the loop measures a reference (sim/loop/smoothness.h).
+    for (const char* k : {"jerk_sq_integral_m2ps5", "accel_max_mps2", "curvature_max_per_m"}) {
+      EXPECT_TRUE(j[k].is_number()) << k;
+      EXPECT_GT(j[k].get<double>(), 0.0) << k;
+    }
   }
+}
+
+// plan --out-path: path_based writes its grid A* path and its waypoints, from the start to the
+// goal; every planner the joints of its trajectory, from the start.
+TEST(RunOutputs, PlanOutPath) {
+  const fs::path dir = test::TempDir("plan_out_path");
+  for (const char* variant : {"search", "path_based"}) {
+    SCOPED_TRACE(variant);
+    const fs::path csv = dir / (std::string(variant) + ".csv");
+    const test::CommandResult r =
+        test::RunQuadloop(std::string("plan --set planner.variant=") + variant +
+                          " --set planner.robot_radius=0.3 --out-path '" + csv.string() + "'");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const Csv path = ReadCsv(csv);
+    EXPECT_EQ(path.header, (std::vector<std::string>{"kind", "x", "y", "z"}));
+    std::map<std::string, std::vector<size_t>> rows;
+    for (size_t i = 0; i < path.rows.size(); ++i) rows[path.rows[i][0]].push_back(i);
+    const bool path_based = std::string(variant) == "path_based";
+    EXPECT_EQ(rows.count("grid") > 0, path_based);
+    EXPECT_EQ(rows.count("waypoint") > 0, path_based);
+    ASSERT_GE(rows["joint"].size(), 2u);
+    const auto at = [&path](size_t i, double x, double y) {
+      EXPECT_NEAR(path.Num(i, "x"), x, 1e-6) << "row " << i;
+      EXPECT_NEAR(path.Num(i, "y"), y, 1e-6) << "row " << i;
+    };
+    at(rows["joint"].front(), 2.5, -3.5);
+    if (path_based) {
+      for (const char* kind : {"grid", "waypoint"}) {
+        at(rows[kind].front(), 2.5, -3.5);
+        at(rows[kind].back(), 37.0, 2.5);
+      }
+      // Grid cells are 0.05 m apart (8-connected), the shortcut keeps fewer points.
+      EXPECT_LT(rows["waypoint"].size(), rows["grid"].size());
+      at(rows["joint"].back(), 37.0, 2.5);
+    }
+  }
+  fs::remove_all(dir);
 }
 
 TEST(RunOutputs, BenchJson) {

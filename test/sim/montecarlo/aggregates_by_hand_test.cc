@@ -2,8 +2,9 @@
 // values worked out by hand here: per cell the trial, error, crash and goal counts, the rates
 // with Wilson 95 % intervals (one cell reproduces Newcombe's 1998 example, 81 of 263 ->
 // [0.2553, 0.3662]), the per-cause counts, the mean time to goal, the tracking and clearance
-// statistics (type-7 quantiles), the funnel bound, the outcome counts, and every row of
-// funnels.csv; errors and trials of cells outside sweep.json count nowhere.
+// statistics (type-7 quantiles), the funnel bound, the outcome counts, the smoothness means over
+// the goal trials, and every row of funnels.csv; errors and trials of cells outside sweep.json
+// count nowhere.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -25,6 +26,14 @@ namespace fs = std::filesystem;
 using ojson = nlohmann::ordered_json;
 
 const ojson kNull = nullptr;
+
+// The smoothness keys of a trial line (sim/loop/smoothness.h). Cell A's line i carries
+// (k + 1) * (i + 1) for key k; the goal lines are 0, 1 and 6, so the mean is (k + 1) * 10 / 3.
+// Cell B's lines carry none (an older version's): its means are null.
+const std::vector<std::string> kSmoothness = {
+    "ref_jerk_sq_integral_m2ps5",   "ref_accel_max_mps2",   "ref_curvature_max_per_m",
+    "flown_jerk_sq_integral_m2ps5", "flown_accel_max_mps2", "flown_curvature_max_per_m",
+    "ref_accel_step_max_mps2"};
 
 // One trial line of cell (variant, level).
 struct Line {
@@ -101,6 +110,9 @@ fs::path WriteBatch() {
     t["funnel_bound_m"] = l.funnel_bound_m;
     t["funnel_tracking_max_m"] = l.funnel_te;
     t["funnel_ref_clearance_min_m"] = l.funnel_rc;
+    if (l.variant != "B") {
+      for (size_t k = 0; k < kSmoothness.size(); ++k) t[kSmoothness[k]] = (k + 1.0) * (i + 1.0);
+    }
     text += t.dump() + "\n";
   }
   test::WriteFile(dir / "trials.jsonl", text);
@@ -207,6 +219,14 @@ TEST(AggregatesByHand, SummaryJsonOfTwoCells) {
   near_ci(b["crash_overpowered_rate_ci95"], 0.2553, 0.3662, "overpowered 81/263");
   near_ci(b["goal_rate_ci95"], 1 - 0.3662, 1 - 0.2553, "goal 182/263");
   EXPECT_NEAR(b["time_to_goal_mean_s"].get<double>(), 20.0, 1e-12);
+  // Smoothness: means over A's goal lines 0, 1, 6 (not the crashes, the timeout, the error);
+  // B's lines have none.
+  for (size_t k = 0; k < kSmoothness.size(); ++k) {
+    const std::string key = kSmoothness[k] + "_mean";
+    ASSERT_TRUE(a[key].is_number()) << key;
+    EXPECT_NEAR(a[key].get<double>(), (k + 1.0) * 10.0 / 3.0, 1e-12) << key;
+    EXPECT_TRUE(b[key].is_null()) << key;
+  }
   fs::remove_all(dir);
 }
 
@@ -244,6 +264,10 @@ TEST(AggregatesByHand, SummaryCsvAgreesWithTheHandValues) {
   EXPECT_NEAR(std::stod(b.at("crash_rate_lo95")), 0.2553, 5e-5);
   EXPECT_NEAR(std::stod(b.at("crash_rate_hi95")), 0.3662, 5e-5);
   EXPECT_NEAR(std::stod(b.at("crash_overpowered_rate_lo95")), 0.2553, 5e-5);
+  for (size_t k = 0; k < kSmoothness.size(); ++k) {
+    ExpectCsvNear(a, kSmoothness[k] + "_mean", (k + 1.0) * 10.0 / 3.0);
+    EXPECT_EQ(b.at(kSmoothness[k] + "_mean"), "") << kSmoothness[k];
+  }
   fs::remove_all(dir);
 }
 
