@@ -28,7 +28,8 @@ using ojson = nlohmann::ordered_json;
 const ojson kNull = nullptr;
 
 // The smoothness keys of a trial line (sim/loop/smoothness.h). Cell A's line i carries
-// (k + 1) * (i + 1) for key k; the goal lines are 0, 1 and 6, so the mean is (k + 1) * 10 / 3.
+// 0.3 (k + 1) (i + 1) for key k; the goal lines are 0, 1 and 6, so the mean is k + 1 (exact in
+// summary.csv's %.6g).
 // Cell B's lines carry none (an older version's): its means are null.
 const std::vector<std::string> kSmoothness = {
     "ref_jerk_sq_integral_m2ps5",   "ref_accel_max_mps2",   "ref_curvature_max_per_m",
@@ -111,7 +112,8 @@ fs::path WriteBatch() {
     t["funnel_tracking_max_m"] = l.funnel_te;
     t["funnel_ref_clearance_min_m"] = l.funnel_rc;
     if (l.variant != "B") {
-      for (size_t k = 0; k < kSmoothness.size(); ++k) t[kSmoothness[k]] = (k + 1.0) * (i + 1.0);
+      for (size_t k = 0; k < kSmoothness.size(); ++k)
+        t[kSmoothness[k]] = 0.3 * (k + 1.0) * (i + 1.0);
     }
     text += t.dump() + "\n";
   }
@@ -224,7 +226,7 @@ TEST(AggregatesByHand, SummaryJsonOfTwoCells) {
   for (size_t k = 0; k < kSmoothness.size(); ++k) {
     const std::string key = kSmoothness[k] + "_mean";
     ASSERT_TRUE(a[key].is_number()) << key;
-    EXPECT_NEAR(a[key].get<double>(), (k + 1.0) * 10.0 / 3.0, 1e-12) << key;
+    EXPECT_NEAR(a[key].get<double>(), k + 1.0, 1e-12) << key;
     EXPECT_TRUE(b[key].is_null()) << key;
   }
   fs::remove_all(dir);
@@ -265,7 +267,7 @@ TEST(AggregatesByHand, SummaryCsvAgreesWithTheHandValues) {
   EXPECT_NEAR(std::stod(b.at("crash_rate_hi95")), 0.3662, 5e-5);
   EXPECT_NEAR(std::stod(b.at("crash_overpowered_rate_lo95")), 0.2553, 5e-5);
   for (size_t k = 0; k < kSmoothness.size(); ++k) {
-    ExpectCsvNear(a, kSmoothness[k] + "_mean", (k + 1.0) * 10.0 / 3.0);
+    ExpectCsvNear(a, kSmoothness[k] + "_mean", k + 1.0);
     EXPECT_EQ(b.at(kSmoothness[k] + "_mean"), "") << kSmoothness[k];
   }
   fs::remove_all(dir);
