@@ -228,6 +228,16 @@ TEST_F(Batch, RecordsEveryTrialWithFunnelAndPath) {
     // Every flight names its crash cause: "none" exactly when it did not crash.
     ASSERT_TRUE(t.contains("crash_cause"));
     EXPECT_EQ(t["outcome"] == "crash", t["crash_cause"] != "none") << t["crash_cause"];
+    // The flight's smoothness, reference and flown (sim/loop/smoothness.h).
+    for (const char* k :
+         {"ref_jerk_sq_integral_m2ps5", "ref_accel_max_mps2", "ref_curvature_max_per_m",
+          "flown_jerk_sq_integral_m2ps5", "flown_accel_max_mps2", "flown_curvature_max_per_m",
+          "ref_accel_step_max_mps2"}) {
+      ASSERT_TRUE(t.contains(k) && t[k].is_number()) << k;
+      EXPECT_GE(t[k].get<double>(), 0.0) << k;
+    }
+    EXPECT_GT(t["ref_accel_max_mps2"].get<double>(), 0.0);
+    EXPECT_GT(t["flown_jerk_sq_integral_m2ps5"].get<double>(), 0.0);
     // What the machine measured is in the timing object, and only there.
     ASSERT_TRUE(t.contains(kTimingKey));
     for (const char* k : {"wall_time_s", "real_time_factor", "planning_ms_mean", "planning_ms_max",
