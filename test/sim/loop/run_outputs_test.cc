@@ -419,6 +419,17 @@ TEST(RunOutputs, BenchJson) {
       EXPECT_NEAR(v["sim_time_s"].get<double>(), 1.0, 2e-3) << k;
     }
     EXPECT_GE(parts, 2) << j.dump(1);
+    // The full loop's wall time by stage: every stage named, shares adding up to the whole.
+    const json& share = j["full_loop_stages"]["share"];
+    double sum = 0.0;
+    for (const char* stage : {"physics", "control", "lidar", "insertion", "distance_field",
+                              "planning", "logging", "other"}) {
+      ASSERT_TRUE(share.contains(stage)) << stage << " " << j.dump(1);
+      EXPECT_GE(share[stage].get<double>(), 0.0) << stage;
+      sum += share[stage].get<double>();
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-9);
+    EXPECT_GT(share["physics"].get<double>(), 0.0);
   }
   {
     const test::CommandResult r = test::RunQuadloop("bench render --frames 1");
