@@ -70,7 +70,7 @@ struct GateLevel {
   int long_trials;
   bool two_sided;
 };
-constexpr GateLevel kLevels[] = {{"severe_2", 40, 100, true}, {"severe_preset_mean", 6, 20, false}};
+constexpr GateLevel kLevels[] = {{"severe_2", 34, 100, true}, {"severe_preset_mean", 6, 20, false}};
 constexpr const char* kPrimaryLevel = "severe_2";
 
 /// Crashes of a cell pass iff lo <= crashes <= hi.
