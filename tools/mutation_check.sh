@@ -61,7 +61,7 @@ plan_stop_check_skipped @@ sim/loop/closed_loop.cc @@   if (usable && !planner::
 lidar_seed_ignored @@ sim/loop/closed_loop.cc @@ DeriveSeed(config_.seed, kSeedLidar) @@ DeriveSeed(0, kSeedLidar) @@ ^SeedStreams\. @@ sim_seed_streams_test @@
 EOF
 
-fields() { python3 -c 'import sys; [print(f) for f in sys.argv[1].split(" @@ ")]' "$1"; }
+fields() { python3 -c 'import re,sys; [print(f) for f in re.split(r" @@(?: |$)", sys.argv[1])]' "$1"; }
 
 if [[ $list -eq 1 ]]; then
   while IFS= read -r line; do

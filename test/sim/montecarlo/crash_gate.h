@@ -145,6 +145,10 @@ inline CrashTable FlyGate(std::uint64_t seed, int trials, const std::vector<std:
   }
   EXPECT_EQ(kept.size(), levels.size()) << "a gated level is missing from " << DerivationConfig();
   sweep.levels = kept;
+  // The sweep's primary comparison names a level; without it in this batch, none.
+  if (std::find(levels.begin(), levels.end(), sweep.primary.level) == levels.end()) {
+    sweep.primary = SweepPrimary{};
+  }
   sweep.trials = trials;
   sweep.seed = seed;
   const std::filesystem::path dir = test::TempDir(name);
