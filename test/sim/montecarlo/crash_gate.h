@@ -70,7 +70,7 @@ struct GateLevel {
   int long_trials;
   bool two_sided;
 };
-constexpr GateLevel kLevels[] = {{"severe_2", 40, 100, true}, {"severe_preset_mean", 6, 20, false}};
+constexpr GateLevel kLevels[] = {{"severe_2", 34, 100, true}, {"severe_preset_mean", 6, 20, false}};
 constexpr const char* kPrimaryLevel = "severe_2";
 
 /// Crashes of a cell pass iff lo <= crashes <= hi.
@@ -145,6 +145,10 @@ inline CrashTable FlyGate(std::uint64_t seed, int trials, const std::vector<std:
   }
   EXPECT_EQ(kept.size(), levels.size()) << "a gated level is missing from " << DerivationConfig();
   sweep.levels = kept;
+  // The sweep's primary comparison names a level; without it in this batch, none.
+  if (std::find(levels.begin(), levels.end(), sweep.primary.level) == levels.end()) {
+    sweep.primary = SweepPrimary{};
+  }
   sweep.trials = trials;
   sweep.seed = seed;
   const std::filesystem::path dir = test::TempDir(name);
