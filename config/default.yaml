@@ -158,15 +158,20 @@ planner:                       # search-based motion planner (planner/planner_co
                                # waypoints, kept only if collision-free and within limits
   collision_cost:              # planning with motion uncertainty (variant search_collision_cost)
     f_max: 1.0                 # > 0; potential at contact, U(0)
-    d_thr: 1.0                 # m, > 0; the potential is zero beyond this clearance
+    d_thr: 1.0                 # m, auto or > 0; the potential is zero beyond this clearance
+                               # (distance to the inflated obstacles); auto: the vehicle's hull
+                               # radius + the predicted 3-sigma statistical funnel of the scenario's
+                               # wind (sim/loop/funnel_analysis.h), resolved with the scenario
     k: 2.0                     # [1, 16]; exponent of (1 - d/d_thr)
     rho_c: 50.0                # s^-1, >= 0; weight of the collision cost Jc in the total cost
                                # (chosen by config/montecarlo_tune_rho_c.yaml, see README)
     rho_v: 0.0                 # >= 0; weight of the velocity term Jv = int max(0, grad U . v) |v|
                                # dt (Eq. 5.7: slow down when moving toward obstacles), same sampling
                                # and tunnel as Jc; 0: off
-    tunnel_radius: 1.0         # m, > 0; radius of the tunnel around the nominal plan in which the
-                               # collision cost is active (1e9: global)
+    tunnel_radius: 1.0         # m, auto or > 0; radius of the tunnel around the nominal plan in
+                               # which the collision cost is active (1e9: global); auto: 2 d_thr
+                               # (resolved d_thr), room for the plan to move d_thr off an obstacle
+                               # the nominal grazes plus a lattice step's swing
   path_based:                  # traditional baseline: grid path -> shortcut -> polynomial (variant
                                # path_based)
     connectivity: 8            # 4 | 8 | 6 | 26; grid neighbours: 4 | 8 on 2-D maps, 6 | 26 on 3-D

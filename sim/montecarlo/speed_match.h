@@ -3,11 +3,14 @@
 // nominal planner with planner.v_max set so that its calm-air time to goal equals another
 // variant's, so that a comparison against it cannot be won by flying slower.
 //
-// MatchVMax bisects v_max on the calm time to goal T(v), which falls as v rises. Each step fits
-// T = a + b / v (a cruise at v plus fixed costs) through the two bracketing flights and flies
-// the v where the fit meets the target, kept at least 10 % of the bracket away from its ends
-// (so the bracket shrinks even where the fit is poor). Candidates are rounded to 1 mm/s, so
-// the record reads back as the same number. Deterministic: the flights are seeded.
+// MatchVMax bisects v_max on the calm time to goal T(v), which falls as v rises. It flies v_max
+// of base first, then v_max T / T_target (time as 1 / v) until the target is bracketed; then
+// each step fits T = a + b / v (a cruise at v plus fixed costs) through the bracket's ends and
+// flies the v where the fit meets the target, kept at least 10 % of the bracket away from its
+// ends (so the bracket shrinks even where the fit is poor). A flight that does not reach the
+// goal counts as too slow (the midpoint is flown next). No flight goes below v_lo. Candidates are
+// rounded to 1 mm/s, so the record reads back as the same number. Deterministic: the flights are
+// seeded.
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <string>
