@@ -15,7 +15,7 @@
 #include "sim/core/world_geometry.h"
 #include "sim/scenario/config.h"
 #include "sim/scenario/errors.h"
-#include "sim/sensors/lidar.h"
+#include "sim/sensors/range_sensor.h"
 
 namespace quadloop::sim {
 namespace {
@@ -125,8 +125,9 @@ ClosedLoop::ClosedLoop(const ScenarioConfig& config, LoopParts parts)
   } catch (const std::invalid_argument& e) {
     throw ConfigError(config_.source + ": " + e.what());
   }
-  lidar_ = std::make_unique<Lidar>(sim_->model(), config_.lidar, sim_->lidar_site(),
-                                   sim_->vehicle_body(), DeriveSeed(config_.seed, kSeedLidar));
+  lidar_ = MakeRangeSensor(sim_->model(), config_.lidar, config_.lidar3d, config_.loop.planning_dim,
+                           sim_->lidar_site(), sim_->vehicle_body(),
+                           DeriveSeed(config_.seed, kSeedLidar));
   scan_ = std::make_unique<LidarScan>();
   const double z = config_.loop.planning_dim == 2 ? config_.loop.altitude_m : start.z();
   map_ = std::make_unique<planner::LocalMap>(config_.loop.planning_dim, config_.map.resolution,
@@ -178,14 +179,16 @@ void ClosedLoop::Scan() {
   lidar_->Scan(sim_->data(), scan_.get());
   if (!parts_.mapping) return;
   const Eigen::Vector3d from = scan_->p_WS;
+  const bool dim2 = config_.loop.planning_dim == 2;
   std::vector<planner::ScanRay> rays;
   rays.reserve(scan_->beams.size());
   for (const LidarBeam& b : scan_->beams) {
     planner::ScanRay r;
     r.end_W = b.point_W;
     r.hit = b.hit;
-    // The tilted scan plane meets the floor: such returns are free space up to the floor.
-    if (r.hit && b.point_W.z() < config_.loop.ground_filter_m) r.hit = false;
+    // The tilted scan plane meets the floor: such returns are free space up to the floor. In
+    // 3-D the floor is an obstacle like any other.
+    if (r.hit && dim2 && b.point_W.z() < config_.loop.ground_filter_m) r.hit = false;
     if (b.too_near) continue;
     rays.push_back(r);
   }
@@ -609,7 +612,7 @@ ClosedLoop::RunState ClosedLoop::BeginRun() {
   run.dt = sim_->timestep();
   run.steps_per_control =
       std::max(1, static_cast<int>(std::lround(1.0 / (config_.controller.rate_hz * run.dt))));
-  run.scan_period = 1.0 / config_.lidar.rate_hz;
+  run.scan_period = lidar_->period();
   run.plan_period = 1.0 / config_.loop.replan_hz;
   run.eps = 0.5 * run.dt;
   run.summary.min_clearance_m = std::numeric_limits<double>::infinity();

@@ -44,7 +44,7 @@
 
 namespace quadloop::sim {
 
-class Lidar;
+class RangeSensor;
 struct LidarScan;
 class WorldGeometry;
 
@@ -248,7 +248,7 @@ class ClosedLoop {
   std::unique_ptr<Simulator> sim_;
   std::unique_ptr<controller::Controller> controller_;  // the `controller` section's kind
   std::unique_ptr<controller::StateNoise> noise_;
-  std::unique_ptr<Lidar> lidar_;
+  std::unique_ptr<RangeSensor> lidar_;  // lidar.model: planar Lidar or SpinningLidar
   std::unique_ptr<LidarScan> scan_;
   std::unique_ptr<planner::LocalMap> map_;
   planner::PlanningMap planning_map_;     // rebuilt in place at every re-plan

@@ -1,0 +1,38 @@
+// 3-D flight in the loop: with loop.planning_dim 3 the loop flies the VLP-16-class spinning lidar
+// (lidar.model auto), maps in 3-D and reaches the goal in still air on the corridor, for
+// acceleration and jerk control.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "sim/loop/closed_loop.h"
+#include "sim/scenario/config.h"
+#include "sim/sensors/lidar.h"
+#include "test/sim/test_util.h"
+
+namespace quadloop::sim {
+namespace {
+
+class Flight3dTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Flight3dTest, ReachesTheCorridorGoalInStillAir) {
+  const ScenarioConfig config =
+      LoadScenario(DefaultConfigPath(), {"loop.planning_dim=3", "planner.control=" + GetParam()});
+  ClosedLoop loop(config);
+  const FlightSummary s = loop.Run();
+  EXPECT_EQ(s.outcome, Outcome::kGoal) << ToString(s.outcome) << ": " << s.outcome_detail;
+  EXPECT_GT(s.min_clearance_m, 0.35) << "closer than the hull radius";
+  EXPECT_GT(s.replans, 3);
+  EXPECT_LT(s.switch_jump_p_max_m, 1e-6);
+  const Eigen::Vector3d p = loop.simulator().TrueState().p_W;
+  EXPECT_LT((p - loop.simulator().mission_goal()).norm(), config.mission.goal_radius + 1e-9);
+  // the sensor was the spinning lidar: 16 x 1800 beams per scan
+  ASSERT_NE(loop.last_scan(), nullptr);
+  EXPECT_EQ(loop.last_scan()->beams.size(), 16u * 1800u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Control, Flight3dTest, ::testing::Values("acc", "jrk"),
+                         [](const auto& info) { return info.param; });
+
+}  // namespace
+}  // namespace quadloop::sim
