@@ -85,6 +85,9 @@ wind:                          # air velocity = mean + gusts + turbulence, plus 
                                # never closer than that in the wrap)
 
 lidar:                         # Hokuyo UTM-30LX-class planar scanner on top (sim/sensors/lidar.h)
+  model: auto                  # auto | planar | vlp16; sensor of the closed loop: auto = planar
+                               # when loop.planning_dim is 2, vlp16 when 3; planar = this section's
+                               # scanner; vlp16 = the lidar3d section's
   rate_hz: 40.0                # Hz, (0, 1000]; scans per second; the closed loop scans at this rate
   fov_deg: 270.0               # deg, (0, 360]; field of view centred on sensor +x
   beams: 1081                  # [1, 100000]; beams per scan, evenly spaced over fov_deg (first at
@@ -96,6 +99,24 @@ lidar:                         # Hokuyo UTM-30LX-class planar scanner on top (si
   noise_sigma_far: 0.03        # m, [0, 1]; Gaussian range noise beyond noise_switch_range
   noise_switch_range: 10.0     # m, [0, 1000]; true range where the noise switches from near to far
   enabled: true                # false: the closed loop takes no scans (no map: it flies blind)
+
+lidar3d:                       # Velodyne VLP-16-class spinning lidar, used when lidar.model selects
+                               # it (sim/sensors/spinning_lidar.h)
+  rate_hz: 10.0                # Hz, (0, 1000]; turns (scans) per second; VLP-16 data sheet: 5 to 20
+                               # Hz, default 10 Hz
+  channels: 16                 # [1, 256]; lasers, evenly spaced from elevation_min_deg to
+                               # elevation_max_deg; VLP-16: 16
+  elevation_min_deg: -15.0     # deg, [-90, 90]; lowest channel above the sensor x-y plane; VLP-16:
+                               # -15
+  elevation_max_deg: 15.0      # deg, [-90, 90]; highest channel; > elevation_min_deg when channels
+                               # > 1; VLP-16: +15
+  azimuth_resolution_deg: 0.2  # deg, [0.01, 360]; azimuth step, beams per channel = round(360 /
+                               # step); VLP-16 data sheet: 0.1 to 0.4 (0.2 at 10 Hz)
+  range_min: 0.1               # m, >= 0; nearer returns are invalid; < range_max
+  range_max: 100.0             # m, (0, 1000]; no return farther than this; VLP-16 data sheet: up to
+                               # 100 m
+  noise_sigma: 0.03            # m, [0, 1]; Gaussian range noise; VLP-16 data sheet: range accuracy
+                               # up to +-3 cm (typical)
 
 controller:                    # PD position loop + SO(3) attitude loop
                                # (controller/controller_config.h)
@@ -197,8 +218,9 @@ loop:                          # receding-horizon navigation loop (sim/scenario/
                                   # dropped)
   planning_dim: 2              # 2 | 3; 2: plan in the horizontal plane at altitude_m
   altitude_m: 1.5              # m, (0, 100]; flight altitude of 2-D planning
-  ground_filter_m: 0.3         # m, >= 0; lidar hits below this height are the ground, not obstacles
-                               # (the tilted scan plane meets the floor)
+  ground_filter_m: 0.3         # m, >= 0; 2-D planning: lidar hits below this height are the ground,
+                               # not obstacles (the tilted scan plane meets the floor); 3-D planning
+                               # maps the floor
   stuck_time_s: 10.0           # s, > 0; stuck: no progress toward the goal for this long ...
   stuck_progress_m: 0.5        # m, > 0; ... of at least this much
   goal_edge_margin_m: 1.0      # m, >= 0; a goal beyond the map is projected to its edge minus this
