@@ -152,17 +152,17 @@ void InsertRay(OccupancyGrid* grid, const Eigen::Vector3d& from_W, const Eigen::
     const double td0 = t_delta[0], td1 = t_delta[1];
     const long s0 = step[0] * stride[0], s1 = step[1] * stride[1];
     std::int8_t* cells = data.data();
-    // Branch-free: the axis choice is data-dependent (a diagonal ray alternates unpredictably),
-    // so it is made with selects; adding 0.0 leaves the other t_max bit-identical.
     while (left0 > 0 || left1 > 0) {
-      const bool along0 = left0 > 0 && (left1 == 0 || tm0 <= tm1);
-      tm0 += along0 ? td0 : 0.0;
-      tm1 += along0 ? 0.0 : td1;
-      idx += along0 ? s0 : s1;
-      left0 -= along0 ? 1 : 0;
-      left1 -= along0 ? 0 : 1;
-      const std::int8_t v = cells[idx];
-      cells[idx] = v == kOccupied ? kOccupied : kFree;
+      if (left0 > 0 && (left1 == 0 || tm0 <= tm1)) {
+        tm0 += td0;
+        idx += s0;
+        --left0;
+      } else {
+        tm1 += td1;
+        idx += s1;
+        --left1;
+      }
+      if (cells[idx] != kOccupied) cells[idx] = kFree;
     }
     last = idx;
     const bool end_inside = grid->InBounds(grid->CellOf(to_W));
