@@ -7,7 +7,7 @@
      take the middle; and two pillar fields (radius 0.3 m, 2.4 to 3.4 m between pillars) between
      them, with room to pass a pillar at 0.5 m or at more than 1 m. Obstacles from the floor to
      3 m. Hand-placed; opens on its own in MuJoCo's viewer.
-     `quadloop run --config config/default.yaml --set world=worlds/gaps.xml`. -->
+     `quadloop run` with world=worlds/gaps.xml set. -->
 <mujoco model="gaps">
   <custom>
     <numeric name="quadloop_start" data="1 0 1.5"/>
