@@ -63,9 +63,9 @@ inline std::string BadValueMessage(const std::string& key, const std::string& va
   throw std::invalid_argument(BadValueMessage(key, value, allowed));
 }
 
-/// A value as messages show it: numbers as std::ostream prints them, vectors as "[x, y, z]".
+/// A value as messages show it: numbers as std::ostream prints them (NaN as "nan", also in an
+/// "auto or" key: an admitted `auto` never reaches a message), vectors as "[x, y, z]".
 inline std::string FormatValue(double v) {
-  if (IsAuto(v)) return "auto";
   std::ostringstream s;
   s << v;
   return s.str();

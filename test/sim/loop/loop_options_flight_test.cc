@@ -79,10 +79,10 @@ TEST(LoopOptionsFlightTest, UnknownIsOccupiedWithAFullCircleLidarFliesToTheGoal)
 
 // 3-D planning from a planar lidar: the 3-D map above and below the scan plane stays unknown, so
 // no cell around the start is known free, every plan outruns the known free space, and the
-// vehicle never leaves the start; even in the empty world. (Flying in 3-D is another issue: it
-// needs a sensor that observes the volume.) The flight ends stuck, not a crash.
+// vehicle never leaves the start; even in the empty world. The flight ends stuck, not a crash.
+// (`lidar.model: auto` flies the VLP-16 in 3-D, which observes the volume; this forces planar.)
 TEST(LoopOptionsFlightTest, PlanningDim3NeverLeavesTheStartWithAPlanarLidar) {
-  const Recorded r = Fly({"world=worlds/empty.xml", "loop.planning_dim=3"});
+  const Recorded r = Fly({"world=worlds/empty.xml", "loop.planning_dim=3", "lidar.model=planar"});
   EXPECT_EQ(r.summary.outcome, Outcome::kStuck) << r.summary.outcome_detail;
   ASSERT_FALSE(r.plans.empty());
   for (const PlanRecord& p : r.plans) {
