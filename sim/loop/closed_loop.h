@@ -40,8 +40,8 @@
 #include "sim/core/simulator.h"
 #include "sim/loop/crash_cause.h"
 #include "sim/loop/funnel_analysis.h"
-#include "sim/loop/stage_timer.h"
 #include "sim/loop/smoothness.h"
+#include "sim/loop/stage_timer.h"
 #include "sim/scenario/scenario.h"
 
 namespace quadloop::sim {
