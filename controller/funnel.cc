@@ -4,7 +4,10 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 
@@ -109,6 +112,49 @@ ErrorGains ComputeErrorGains(const LinearLoop& loop, const Eigen::Vector3d& ref_
   return g;
 }
 
+namespace {
+
+// The bytes of everything ComputeErrorGains reads: shapes and values of A, B_w, B_a, C, then
+// ref_axes, window and dt. Equal keys, equal inputs (bit for bit), so equal results.
+std::string ErrorGainsKey(const LinearLoop& loop, const Eigen::Vector3d& ref_axes, double window_s,
+                          double dt_s) {
+  std::string key;
+  const auto put = [&key](const double* data, long count) {
+    key.append(reinterpret_cast<const char*>(data), static_cast<size_t>(count) * sizeof(double));
+  };
+  for (const Eigen::MatrixXd* m : {&loop.A, &loop.B_w, &loop.B_a, &loop.C}) {
+    const double shape[2] = {static_cast<double>(m->rows()), static_cast<double>(m->cols())};
+    put(shape, 2);
+    put(m->data(), m->size());
+  }
+  put(ref_axes.data(), 3);
+  put(&window_s, 1);
+  put(&dt_s, 1);
+  return key;
+}
+
+}  // namespace
+
+ErrorGains ComputeErrorGainsMemo(const LinearLoop& loop, const Eigen::Vector3d& ref_axes,
+                                 double window_s, double dt_s) {
+  // A pure function of its inputs, so a hit returns what the computation would: results do not
+  // depend on which flight of a process asked first. Bounded: cleared when full.
+  static std::mutex mutex;
+  static std::map<std::string, ErrorGains> memo;
+  constexpr size_t kMaxEntries = 256;
+  const std::string key = ErrorGainsKey(loop, ref_axes, window_s, dt_s);
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto it = memo.find(key);
+    if (it != memo.end()) return it->second;
+  }
+  const ErrorGains g = ComputeErrorGains(loop, ref_axes, window_s, dt_s);
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (memo.size() >= kMaxEntries) memo.clear();
+  memo.emplace(key, g);
+  return g;
+}
+
 WorstCaseFunnel ComputeWorstCaseFunnel(LinearLoopParams params, const WorstCaseInputs& in,
                                        const std::vector<double>& rotor_taus_s) {
   if (!(in.w_max_mps2 >= 0.0) || !(in.ref_step_mps2 >= 0.0) || in.steps_per_window < 0) {
@@ -124,7 +170,7 @@ WorstCaseFunnel ComputeWorstCaseFunnel(LinearLoopParams params, const WorstCaseI
     params.rotor_tau_s = tau;
     WorstCaseFunnel f;
     f.rotor_tau_s = tau;
-    f.gains = ComputeErrorGains(MakeLinearLoop(params), in.ref_axes, in.window_s);
+    f.gains = ComputeErrorGainsMemo(MakeLinearLoop(params), in.ref_axes, in.window_s);
     f.wind_term_m = in.w_max_mps2 == 0.0 ? 0.0 : in.w_max_mps2 * f.gains.impulse_l1;
     const double steps = in.steps_per_window * in.ref_step_mps2;
     f.ref_step_term_m = steps == 0.0 ? 0.0 : steps * f.gains.step_window_sum;

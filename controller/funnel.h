@@ -53,6 +53,11 @@ struct ErrorGains {
 // everywhere if loop.A is not Hurwitz.
 ErrorGains ComputeErrorGains(const LinearLoop& loop, const Eigen::Vector3d& ref_axes,
                              double window_s, double dt_s = 1e-4);
+// ComputeErrorGains, remembered per process (thread-safe) for inputs equal bit for bit: the
+// worst-case bound of every flight of a Monte Carlo cell has the same loop, and computing its
+// gains (30 time constants at dt = 1e-4 s) costs more instructions than the flight's scans.
+ErrorGains ComputeErrorGainsMemo(const LinearLoop& loop, const Eigen::Vector3d& ref_axes,
+                                 double window_s, double dt_s = 1e-4);
 
 // What the worst-case bound assumes about the disturbance and the reference.
 struct WorstCaseInputs {

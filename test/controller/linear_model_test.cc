@@ -81,6 +81,33 @@ TEST(LinearModelTest, InnerLoopsRaiseTheL1Gain) {
       std::isinf(ComputeErrorGains(MakeLinearLoop(bad), Eigen::Vector3d(1, 1, 0), 0.3).impulse_l1));
 }
 
+// The remembered gains are the computed ones, bit for bit, whichever loop is asked first and
+// however often; a loop that differs in one input (rotor lag, window, axes) is not confused with
+// a remembered one.
+TEST(LinearModelTest, MemoisedGainsEqualTheComputedOnes) {
+  const auto same = [](const ErrorGains& a, const ErrorGains& b) {
+    return a.impulse_l1 == b.impulse_l1 && a.step_window_sum == b.step_window_sum &&
+           a.impulse_l1_axis == b.impulse_l1_axis && a.step_peak_axis == b.step_peak_axis;
+  };
+  const Eigen::Vector3d xy(1, 1, 0);
+  const LinearLoop up = MakeLinearLoop(DefaultParams(0.0125));
+  const LinearLoop down = MakeLinearLoop(DefaultParams(0.025));
+  const ErrorGains up_direct = ComputeErrorGains(up, xy, 1.0 / 3.0, 1e-3);
+  const ErrorGains down_direct = ComputeErrorGains(down, xy, 1.0 / 3.0, 1e-3);
+  const ErrorGains down_window = ComputeErrorGains(down, xy, 0.5, 1e-3);
+  const ErrorGains down_xyz = ComputeErrorGains(down, Eigen::Vector3d(1, 1, 1), 1.0 / 3.0, 1e-3);
+  ASSERT_FALSE(same(up_direct, down_direct));
+  ASSERT_FALSE(same(down_direct, down_window));
+  ASSERT_FALSE(same(down_direct, down_xyz));
+  for (int round = 0; round < 2; ++round) {
+    EXPECT_TRUE(same(ComputeErrorGainsMemo(down, xy, 1.0 / 3.0, 1e-3), down_direct));
+    EXPECT_TRUE(same(ComputeErrorGainsMemo(up, xy, 1.0 / 3.0, 1e-3), up_direct));
+    EXPECT_TRUE(same(ComputeErrorGainsMemo(down, xy, 0.5, 1e-3), down_window));
+    EXPECT_TRUE(
+        same(ComputeErrorGainsMemo(down, Eigen::Vector3d(1, 1, 1), 1.0 / 3.0, 1e-3), down_xyz));
+  }
+}
+
 // x'' + c x' + k x = noise of intensity q: P = diag(q / (2 c k), q / (2 c)).
 TEST(LinearModelTest, LyapunovMatchesTheOscillatorSolution) {
   const double k = 4.0, c = 1.5, q = 3.0;
