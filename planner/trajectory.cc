@@ -35,9 +35,52 @@ Eigen::Vector3d EvaluateSegment(const PolySegment& s, double t, int order) {
   return r;
 }
 
+void Trajectory::AppendYaw(YawSegment s) {
+  if (!(s.duration >= 0.0) || !std::isfinite(s.duration)) {
+    throw std::invalid_argument("Trajectory::AppendYaw: duration: " + std::to_string(s.duration) +
+                                ": allowed finite >= 0");
+  }
+  if (s.coeffs.size() == 0) {
+    throw std::invalid_argument("Trajectory::AppendYaw: coeffs: 0 values: allowed >= 1");
+  }
+  yaw_start_times_.push_back(yaw_duration_);
+  yaw_duration_ += s.duration;
+  yaw_segments_.push_back(std::move(s));
+}
+
+double EvaluateYawSegment(const YawSegment& s, double t, int order) {
+  const int n = static_cast<int>(s.coeffs.size());
+  double r = 0.0;
+  for (int k = n - 1; k >= order; --k) {
+    double fall = 1.0;
+    for (int m = 0; m < order; ++m) fall *= k - m;
+    r = r * t + fall * s.coeffs[k];
+  }
+  return r;
+}
+
+void Trajectory::SampleYaw(double t, double* yaw_out, double* yaw_rate_out) const {
+  if (yaw_segments_.empty()) {
+    *yaw_out = yaw;
+    *yaw_rate_out = 0.0;
+    return;
+  }
+  if (!(t > 0.0)) t = 0.0;  // also maps NaN to 0
+  const bool held = t > yaw_duration_;
+  if (held) t = yaw_duration_;
+  auto it = std::upper_bound(yaw_start_times_.begin(), yaw_start_times_.end(), t);
+  std::size_t i = it == yaw_start_times_.begin()
+                      ? 0
+                      : static_cast<std::size_t>(it - yaw_start_times_.begin()) - 1;
+  const YawSegment& s = yaw_segments_[i];
+  const double tl = std::min(std::max(t - yaw_start_times_[i], 0.0), s.duration);
+  *yaw_out = EvaluateYawSegment(s, tl, 0);
+  *yaw_rate_out = held ? 0.0 : EvaluateYawSegment(s, tl, 1);
+}
+
 TrajectorySample Trajectory::Sample(double t) const {
   TrajectorySample out;
-  out.yaw = yaw;
+  SampleYaw(t, &out.yaw, &out.yaw_rate);
   if (segments_.empty()) return out;
   if (!(t > 0.0)) t = 0.0;  // also maps NaN to 0
   if (t > duration_) t = duration_;
@@ -112,6 +155,19 @@ Trajectory MakeQuinticToRest(const TrajectorySample& s, const Eigen::Vector3d& g
 }
 
 void AppendTrajectory(Trajectory* head, const Trajectory& tail) {
+  if (tail.has_yaw_profile()) {
+    // Hold head's heading up to its end, then tail's profile.
+    const double gap = head->duration() - head->yaw_duration();
+    if (!head->has_yaw_profile() || gap > 0.0) {
+      double psi = 0.0, rate = 0.0;
+      head->SampleYaw(head->yaw_duration(), &psi, &rate);
+      YawSegment hold;
+      hold.duration = std::max(0.0, gap);
+      hold.coeffs = Eigen::VectorXd::Constant(1, psi);
+      head->AppendYaw(hold);
+    }
+    for (const YawSegment& s : tail.yaw_segments()) head->AppendYaw(s);
+  }
   for (const PolySegment& s : tail.segments()) head->Append(s);
 }
 
