@@ -137,7 +137,7 @@ bool LatticeSearch::Key::operator==(const Key& o) const {
   for (int i = 0; i < 9; ++i) {
     if (q[i] != o.q[i]) return false;
   }
-  return layer == o.layer;
+  return qy[0] == o.qy[0] && qy[1] == o.qy[1] && layer == o.layer;
 }
 
 void LatticeRestTolerances(const std::vector<double>& axis_controls, double dt, ControlOrder order,
@@ -156,13 +156,16 @@ void LatticeRestTolerances(const std::vector<double>& axis_controls, double dt, 
   }
 }
 
-LatticeSearch::Key LatticeSearch::MakeKey(const double* p, const double* v, const double* a) const {
+LatticeSearch::Key LatticeSearch::MakeKey(const double* p, const double* v, const double* a,
+                                          double psi, double r) const {
   Key k;
   for (int i = 0; i < 3; ++i) {
     k.q[3 * i] = Round(p[i] * (1.0 / kStateQuantum));
     k.q[3 * i + 1] = Round(v[i] * (1.0 / kStateQuantum));
     k.q[3 * i + 2] = Round(a[i] * (1.0 / kStateQuantum));
   }
+  k.qy[0] = Round(psi * (1.0 / kStateQuantum));
+  k.qy[1] = Round(r * (1.0 / kStateQuantum));
   k.layer = 0;
   return k;
 }
@@ -182,11 +185,19 @@ inline std::uint64_t CombineAxisHashes(std::uint64_t hx, std::uint64_t hy, std::
 inline std::uint64_t WithLayer(std::uint64_t h, std::int32_t layer) {
   return layer == 0 ? h : Mix(h ^ (static_cast<std::uint64_t>(layer) * 0xd6e8feb86659fd93ULL));
 }
+// The state hash with the key's yaw part (unchanged when it is 0, i.e. always without yaw).
+inline std::uint64_t WithYaw(std::uint64_t h, const std::int64_t* qy) {
+  if (qy[0] == 0 && qy[1] == 0) return h;
+  return Mix(h ^ (static_cast<std::uint64_t>(qy[0]) * 0x9fb21c651e98df25ULL) ^
+             (static_cast<std::uint64_t>(qy[1]) * 0xa0761d6478bd642fULL));
+}
 }  // namespace
 
 std::uint64_t LatticeSearch::Hash(const Key& k) {
   return WithLayer(
-      CombineAxisHashes(AxisHash(&k.q[0], 0), AxisHash(&k.q[3], 1), AxisHash(&k.q[6], 2)), k.layer);
+      WithYaw(CombineAxisHashes(AxisHash(&k.q[0], 0), AxisHash(&k.q[3], 1), AxisHash(&k.q[6], 2)),
+              k.qy),
+      k.layer);
 }
 
 LatticeSearch::Slot& LatticeSearch::FindSlot(const Key& key, std::uint64_t hash) {
@@ -197,7 +208,7 @@ LatticeSearch::Slot& LatticeSearch::FindSlot(const Key& key, std::uint64_t hash)
     if (s.generation != generation_) return s;
     if (s.hash == hash) {
       const Node& n = nodes_[static_cast<std::size_t>(s.node)];
-      Key nk = MakeKey(n.p, n.v, n.a);
+      Key nk = MakeKey(n.p, n.v, n.a, n.psi, n.r);
       nk.layer = n.layer;
       if (nk == key) return s;
     }
@@ -291,6 +302,10 @@ struct LatticeSearch::SearchSetup {
   std::int32_t stop_last_depth = -1;
   int stop_samples = 0;
   const std::vector<std::uint8_t>* known_free = nullptr;
+  // Planned yaw: on, the ny yaw inputs (a single 0 when off).
+  bool yaw = false;
+  int ny = 1;
+  const double* yctrl = nullptr;
 };
 
 // The expanded node, copied (nodes_ may reallocate while its successors are added), with what
@@ -298,7 +313,8 @@ struct LatticeSearch::SearchSetup {
 struct LatticeSearch::Expansion {
   std::int32_t index = -1;
   double p[3], v[3], a[3];
-  double g, jq, jc;
+  double psi, r;
+  double g, jq, jc, jy;
   int block_base[3] = {0, 0, 0};  // block * nc of axis i in the axis cache
   double clearance = 0.0;         // clearance of its cell minus a cell diagonal (or 0)
   std::int32_t layer = 0;         // Node::layer
@@ -389,13 +405,17 @@ LatticeSearch::SearchSetup LatticeSearch::MakeSetup(const PrimitiveState& start,
   s.hp.a_bound = s.jrk ? opt.a_max : std::min(u_abs, opt.a_max);
   s.hp.j_bound = s.jrk ? u_abs : 0.0;
   const double pz[3] = {0.0, 0.0, start.p.z()}, zero[3] = {0.0, 0.0, 0.0};
-  s.fixed_key = MakeKey(pz, zero, zero);
+  s.fixed_key = MakeKey(pz, zero, zero, 0.0, 0.0);
   s.fixed_axis_hash = AxisHash(&s.fixed_key.q[6], 2);
   s.goal_anywhere = opt.goal_anywhere;
   s.goal_at_rest = opt.goal_at_rest || opt.goal_anywhere;
   s.rest_speed = opt.rest_speed;
   s.rest_acc = opt.rest_acc;
   s.stop_h_step = opt.a_max * opt.dt;
+  static constexpr double kNoYawInput = 0.0;
+  s.yaw = !opt.yaw_controls.empty();
+  s.ny = s.yaw ? static_cast<int>(opt.yaw_controls.size()) : 1;
+  s.yctrl = s.yaw ? opt.yaw_controls.data() : &kNoYawInput;
   s.stop_check = opt.stop_check_s > 0.0;
   if (s.stop_check) {
     QUADLOOP_CHECK(opt.known_free != nullptr &&
@@ -455,7 +475,11 @@ void LatticeSearch::ResetWorkspace(const SearchSetup& s) {
   sweep_lo_.assign(static_cast<std::size_t>(s.n_samples), 0);
   sweep_hi_.assign(static_cast<std::size_t>(s.n_samples), 0);
   sweep_end_.assign(static_cast<std::size_t>(s.n_samples), 0);
-  candidates_.resize(static_cast<std::size_t>(s.dim == 3 ? s.nc * s.nc * s.nc : s.nc * s.nc));
+  candidates_.resize(
+      static_cast<std::size_t>((s.dim == 3 ? s.nc * s.nc * s.nc : s.nc * s.nc) * s.ny));
+  exp_yaw_end_.assign(2 * static_cast<std::size_t>(s.ny), 0.0);
+  exp_yaw_q_.assign(2 * static_cast<std::size_t>(s.ny), 0);
+  exp_yaw_ok_.assign(static_cast<std::size_t>(s.ny), 1);
 }
 
 void LatticeSearch::PushStart(const SearchSetup& s, const PrimitiveState& start) {
@@ -465,13 +489,16 @@ void LatticeSearch::PushStart(const SearchSetup& s, const PrimitiveState& start)
     n.v[i] = i < s.dim ? start.v[i] : 0.0;
     n.a[i] = (s.jrk && i < s.dim) ? start.a[i] : 0.0;
   }
+  n.psi = s.yaw ? start.yaw : 0.0;
+  n.r = s.yaw ? start.yaw_rate : 0.0;
   n.g = 0.0;
   n.h = NodeHeuristic(s, n);
   n.parent = -1;
   n.control = -1;
+  n.ycontrol = -1;
   n.layer = s.stop_check ? 1 : 0;  // depth 0
   n.closed = false;
-  Key key = MakeKey(n.p, n.v, n.a);
+  Key key = MakeKey(n.p, n.v, n.a, n.psi, n.r);
   key.layer = n.layer;
   const std::uint64_t hash = Hash(key);
   Slot& slot = FindSlot(key, hash);
@@ -515,10 +542,28 @@ QUADLOOP_STAGE void LatticeSearch::Expand(const SearchSetup& s, std::int32_t ind
     e.v[i] = cur.v[i];
     e.a[i] = cur.a[i];
   }
+  e.psi = cur.psi;
+  e.r = cur.r;
   e.g = cur.g;
   e.jq = cur.jq;
   e.jc = cur.jc;
+  e.jy = cur.jy;
   e.layer = cur.layer;
+  // Yaw inputs: end yaw states and the rate limit (r is linear: its ends bound it).
+  if (s.yaw) {
+    constexpr double kRateSlack = 1e-9;
+    for (int yc = 0; yc < s.ny; ++yc) {
+      const double w = s.yctrl[yc];
+      const double psi1 = e.psi + YawOffset(e.r, w, s.opt->dt);
+      const double r1 = YawRate(e.r, w, s.opt->dt);
+      exp_yaw_ok_[static_cast<std::size_t>(yc)] =
+          std::abs(r1) <= s.opt->yaw_rate_max + kRateSlack ? 1 : 0;
+      exp_yaw_end_[2 * yc] = psi1;
+      exp_yaw_end_[2 * yc + 1] = r1;
+      exp_yaw_q_[2 * yc] = Round(psi1 * (1.0 / kStateQuantum));
+      exp_yaw_q_[2 * yc + 1] = Round(r1 * (1.0 / kStateQuantum));
+    }
+  }
   // Per axis: the cached block of this axis state, then its end states from this node.
   for (int i = 0; i < s.dim; ++i) {
     e.block_base[i] = AxisBlock(s, e, i) * s.nc;
@@ -614,7 +659,7 @@ QUADLOOP_STAGE int LatticeSearch::CollectCandidates(const SearchSetup& s, const 
       }
     }
     bool ok = true;
-    bool still = true;  // the primitive would leave the state unchanged
+    bool still_p = true;  // the position primitive would leave the position state unchanged
     double jq = 0.0;
     for (int i = 0; i < dim; ++i) {
       if (!axis_ok_[static_cast<std::size_t>(e.block_base[i] + ci[i])]) {
@@ -623,39 +668,56 @@ QUADLOOP_STAGE int LatticeSearch::CollectCandidates(const SearchSetup& s, const 
       }
       const double u = s.ctrl[ci[i]];
       jq += u * u;
-      if (u != 0.0 || e.v[i] != 0.0 || e.a[i] != 0.0) still = false;
+      if (u != 0.0 || e.v[i] != 0.0 || e.a[i] != 0.0) still_p = false;
     }
-    if (!ok || still) continue;
-    Candidate& cd = candidates_[static_cast<std::size_t>(n_cand++)];
-    cd.jq = jq * s.opt->dt;
-    cd.combo = combo;
-    for (int i = 0; i < 3; ++i) {
-      cd.ci[i] = ci[i];
-      if (i < dim) {
-        const int ic = i * nc + ci[i];
-        cd.p[i] = exp_end_[3 * ic];
-        cd.v[i] = exp_end_[3 * ic + 1];
-        cd.a[i] = exp_end_[3 * ic + 2];
+    if (!ok) continue;
+    // Without yaw: one yaw input, 0, with a zero yaw state.
+    for (int yc = 0; yc < s.ny; ++yc) {
+      const double w = s.yctrl[yc];
+      if (!exp_yaw_ok_[static_cast<std::size_t>(yc)]) continue;
+      if (still_p && w == 0.0 && e.r == 0.0) continue;  // the state would not change
+      Candidate& cd = candidates_[static_cast<std::size_t>(n_cand++)];
+      cd.jq = jq * s.opt->dt;
+      cd.jy = w * w * s.opt->dt;
+      cd.combo = combo;
+      cd.yc = yc;
+      if (s.yaw) {
+        cd.psi = exp_yaw_end_[2 * yc];
+        cd.r = exp_yaw_end_[2 * yc + 1];
+        cd.key.qy[0] = exp_yaw_q_[2 * yc];
+        cd.key.qy[1] = exp_yaw_q_[2 * yc + 1];
       } else {
-        cd.p[i] = e.p[i];
-        cd.v[i] = 0.0;
-        cd.a[i] = 0.0;
+        cd.psi = cd.r = 0.0;
+        cd.key.qy[0] = cd.key.qy[1] = 0;
       }
-    }
-    // Key and hash from the per-axis parts (identical to MakeKey/Hash of the state).
-    std::uint64_t ah[3] = {s.fixed_axis_hash, s.fixed_axis_hash, s.fixed_axis_hash};
-    for (int i = 0; i < 3; ++i) {
-      if (i < dim) {
-        const int ic = i * nc + ci[i];
-        for (int k = 0; k < 3; ++k) cd.key.q[3 * i + k] = exp_q_[3 * ic + k];
-        ah[i] = exp_hash_[ic];
-      } else {
-        for (int k = 0; k < 3; ++k) cd.key.q[3 * i + k] = s.fixed_key.q[3 * i + k];
+      for (int i = 0; i < 3; ++i) {
+        cd.ci[i] = ci[i];
+        if (i < dim) {
+          const int ic = i * nc + ci[i];
+          cd.p[i] = exp_end_[3 * ic];
+          cd.v[i] = exp_end_[3 * ic + 1];
+          cd.a[i] = exp_end_[3 * ic + 2];
+        } else {
+          cd.p[i] = e.p[i];
+          cd.v[i] = 0.0;
+          cd.a[i] = 0.0;
+        }
       }
+      // Key and hash from the per-axis parts (identical to MakeKey/Hash of the state).
+      std::uint64_t ah[3] = {s.fixed_axis_hash, s.fixed_axis_hash, s.fixed_axis_hash};
+      for (int i = 0; i < 3; ++i) {
+        if (i < dim) {
+          const int ic = i * nc + ci[i];
+          for (int k = 0; k < 3; ++k) cd.key.q[3 * i + k] = exp_q_[3 * ic + k];
+          ah[i] = exp_hash_[ic];
+        } else {
+          for (int k = 0; k < 3; ++k) cd.key.q[3 * i + k] = s.fixed_key.q[3 * i + k];
+        }
+      }
+      cd.key.layer = child_layer;
+      cd.hash = WithLayer(WithYaw(CombineAxisHashes(ah[0], ah[1], ah[2]), cd.key.qy), child_layer);
+      __builtin_prefetch(&table_[static_cast<std::size_t>(cd.hash) & mask]);
     }
-    cd.key.layer = child_layer;
-    cd.hash = WithLayer(CombineAxisHashes(ah[0], ah[1], ah[2]), child_layer);
-    __builtin_prefetch(&table_[static_cast<std::size_t>(cd.hash) & mask]);
   }
   return n_cand;
 }
@@ -671,7 +733,8 @@ QUADLOOP_STAGE void LatticeSearch::Relax(const SearchSetup& s, const Expansion& 
     if (n.closed) return;
     old_g = n.g;
   }
-  if (e.g + cd.jq + s.edge_time_cost >= old_g) return;  // cannot improve (Jc >= 0)
+  const double yaw_cost = s.opt->yaw_weight * cd.jy;               // 0 without yaw
+  if (e.g + cd.jq + s.edge_time_cost + yaw_cost >= old_g) return;  // cannot improve (Jc >= 0)
 
   std::size_t base[3] = {0, 0, 0};  // per axis: offset of its sample table
   if (!FreeByClearance(s, e, cd)) {
@@ -682,9 +745,11 @@ QUADLOOP_STAGE void LatticeSearch::Relax(const SearchSetup& s, const Expansion& 
     ++stop_rejected_;
     return;
   }
+  if (s.yaw && !HeadingCheckPasses(s, e, cd)) return;
   double jc = 0.0;
   const double weighted = s.potential != nullptr ? CollisionCost(s, base, &jc) : 0.0;
-  const double g_new = e.g + cd.jq + s.edge_time_cost + weighted;
+  const double g_new = s.yaw ? e.g + cd.jq + s.edge_time_cost + weighted + yaw_cost
+                             : e.g + cd.jq + s.edge_time_cost + weighted;
   if (g_new >= old_g) return;
 
   std::int32_t child;
@@ -697,8 +762,10 @@ QUADLOOP_STAGE void LatticeSearch::Relax(const SearchSetup& s, const Expansion& 
   cn.g = g_new;
   cn.jq = e.jq + cd.jq;
   cn.jc = e.jc + jc;
+  cn.jy = e.jy + cd.jy;
   cn.parent = e.index;
   cn.control = cd.combo;
+  cn.ycontrol = cd.yc;
   heap_.push_back({g_new + s.opt->epsilon * cn.h, g_new, child});
   std::push_heap(heap_.begin(), heap_.end(), HeapLess{});
 }
@@ -844,6 +911,8 @@ QUADLOOP_STAGE std::int32_t LatticeSearch::AddNode(const SearchSetup& s, const C
     n.v[i] = cd.v[i];
     n.a[i] = cd.a[i];
   }
+  n.psi = cd.psi;
+  n.r = cd.r;
   n.h = NodeHeuristic(s, n);
   n.layer = cd.key.layer;
   n.closed = false;
@@ -880,9 +949,28 @@ bool LatticeSearch::StopCheckPasses(const SearchSetup& s, const Expansion& e,
   return true;
 }
 
+bool LatticeSearch::HeadingCheckPasses(const SearchSetup& s, const Expansion& e,
+                                       const Candidate& cd) const {
+  Primitive pr;
+  pr.dt = s.opt->dt;
+  pr.order = s.opt->order;
+  for (int i = 0; i < s.dim; ++i) {
+    pr.start.p[i] = e.p[i];
+    pr.start.v[i] = e.v[i];
+    pr.start.a[i] = e.a[i];
+    pr.u[i] = s.ctrl[cd.ci[i]];
+  }
+  pr.has_yaw = true;
+  pr.start.yaw = e.psi;
+  pr.start.yaw_rate = e.r;
+  pr.yaw_u = s.yctrl[cd.yc];
+  return PrimitiveKeepsHeading(pr, s.opt->heading);
+}
+
 QUADLOOP_STAGE bool LatticeSearch::IsGoal(const SearchSetup& s, const Node& n) const {
   if (!s.goal_anywhere && !InGoalBox(s.hp, n.p)) return false;
   if (!s.goal_at_rest) return true;
+  if (s.yaw && std::abs(n.r) > s.opt->rest_yaw_rate) return false;
   for (int i = 0; i < s.dim; ++i) {
     if (std::abs(n.v[i]) > s.rest_speed) return false;
     if (s.jrk && std::abs(n.a[i]) > s.rest_acc) return false;
@@ -907,6 +995,7 @@ void LatticeSearch::Reconstruct(const SearchSetup& s, std::int32_t goal_node,
   result->cost = gn.g;
   result->control_cost = gn.jq;
   result->collision_cost = gn.jc;
+  result->yaw_cost = gn.jy;
   for (int n = goal_node; nodes_[static_cast<std::size_t>(n)].parent >= 0;
        n = nodes_[static_cast<std::size_t>(n)].parent) {
     const Node& child = nodes_[static_cast<std::size_t>(n)];
@@ -927,6 +1016,12 @@ void LatticeSearch::Reconstruct(const SearchSetup& s, std::int32_t goal_node,
     for (int i = 0; i < s.dim; ++i) {
       pr.u[i] = s.ctrl[c % s.nc];
       c /= s.nc;
+    }
+    if (s.yaw) {
+      pr.has_yaw = true;
+      pr.start.yaw = par.psi;
+      pr.start.yaw_rate = par.r;
+      pr.yaw_u = s.yctrl[child.ycontrol];
     }
     result->primitives.push_back(pr);
   }

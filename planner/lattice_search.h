@@ -35,6 +35,19 @@
 // stay admissible and consistent on it. Off (the default), every key has depth part 0 and the
 // search is the same as without the check, bit for bit.
 //
+// Planned yaw (LatticeSearchOptions::yaw_controls non-empty; thesis section 5.2): the state
+// gains the heading psi and yaw rate r, a 4th jointly searched dimension with its own primitive
+// (constant yaw acceleration w for dt, |w| <= acc_max by the control set, |r| <= yaw_rate_max
+// at both ends, hence throughout: r is linear). A successor combines every feasible position
+// control with every feasible yaw input and is kept only if PrimitiveKeepsHeading holds (the
+// field-of-view constraint, checked in continuous time and conservatively on every piece of the
+// primitive). Edge cost + yaw_weight w^2 dt. The key includes the rounded (psi, r) (psi is not
+// wrapped: headings 2 pi apart are distinct nodes). The heuristic is still the position one:
+// it ignores the yaw cost (>= 0) and the heading constraint (which only removes edges), and
+// every 4-D edge projects onto a position edge of the same position cost, so it stays
+// admissible and consistent on the 4-D lattice. Without yaw (empty yaw_controls) every key's
+// yaw part is 0, the hash is unchanged and the search is the one without yaw, bit for bit.
+//
 // Speed: the per-axis limit checks and sample cells of the (2 samples + 1) controls of an axis
 // are computed once per distinct axis state in a search (cached: many nodes share the state of
 // one axis) and combined for the (2s+1)^dim primitives (one add and one load per sample); the
@@ -118,6 +131,13 @@ struct LatticeSearchOptions {
   double latency_s = 0.0;                // s
   double a_brake = 0.0;                  // m/s^2
   bool brake_keeps_acceleration = true;  // PlanRequest::brake_keeps_acceleration
+  // Planned yaw (see above), off if yaw_controls is empty (the start's yaw and yaw rate are
+  // then ignored and every node's are 0).
+  std::vector<double> yaw_controls;  // yaw accelerations w, rad/s^2 (YawControlValues)
+  double yaw_rate_max = 0.0;         // rad/s
+  double yaw_weight = 0.0;           // cost weight of int w^2 dt
+  HeadingConstraint heading;         // field-of-view constraint (PrimitiveKeepsHeading)
+  double rest_yaw_rate = 0.0;        // rad/s: goal_at_rest also asks |r| <= rest_yaw_rate
 };
 
 /// Rest tolerances on the lattice of `axis_controls` (per-axis control values; du = the least
@@ -138,6 +158,7 @@ struct LatticeSearchResult {
   double cost = 0.0;                  // Jq + rho T + rho_c Jc + rho_v Jv
   double control_cost = 0.0;          // Jq
   double collision_cost = 0.0;        // Jc (with the given potential)
+  double yaw_cost = 0.0;              // Jy = int w^2 dt (planned yaw; weighted in `cost`)
   std::int64_t expanded = 0;
   std::int64_t stop_rejected = 0;  // successors rejected by the stop check
 };
@@ -152,15 +173,18 @@ class LatticeSearch {
  private:
   struct Key {
     std::int64_t q[9];   // rounded p, v, a per axis
+    std::int64_t qy[2];  // rounded yaw, yaw rate (0 without planned yaw)
     std::int32_t layer;  // stop check: depth + 1 for depth <= D, else 0 (always 0 when off)
     bool operator==(const Key& o) const;
   };
   struct Node {
     double p[3], v[3], a[3];
-    double g, h, jq, jc;
+    double psi, r;  // yaw, yaw rate (0 without planned yaw)
+    double g, h, jq, jc, jy;
     std::int32_t parent;
-    std::int32_t control;  // combo index of the primitive from the parent
-    std::int32_t layer;    // Key::layer
+    std::int32_t control;   // combo index of the primitive from the parent
+    std::int32_t ycontrol;  // yaw input index of the primitive from the parent
+    std::int32_t layer;     // Key::layer
     bool closed;
   };
   struct Slot {  // 16 bytes: the key itself lives in the node
@@ -173,7 +197,7 @@ class LatticeSearch {
     std::int32_t node;
   };
 
-  Key MakeKey(const double* p, const double* v, const double* a) const;
+  Key MakeKey(const double* p, const double* v, const double* a, double psi, double r) const;
   static std::uint64_t Hash(const Key& k);
   // Returns the slot holding key (generation current) or the empty slot to insert into.
   Slot& FindSlot(const Key& key, std::uint64_t hash);
@@ -206,9 +230,12 @@ class LatticeSearch {
   std::vector<double> axis_extent_;            // [ic] max |x(t) - x(0)| on [0, dt]
   std::vector<std::uint8_t> axis_box_inside_;  // [ic] x(0) +- extent inside the grid
   // Per expansion (from the node's own state, so successors do not depend on the cache):
-  std::vector<std::int64_t> exp_q_;      // [axis][c][p,v,a] rounded end state (key part)
-  std::vector<std::uint64_t> exp_hash_;  // [axis][c] hash of the key part
-  std::vector<double> exp_end_;          // [axis][c][p,v,a]
+  std::vector<std::int64_t> exp_q_;       // [axis][c][p,v,a] rounded end state (key part)
+  std::vector<std::uint64_t> exp_hash_;   // [axis][c] hash of the key part
+  std::vector<double> exp_end_;           // [axis][c][p,v,a]
+  std::vector<double> exp_yaw_end_;       // [yc][psi, r] end yaw state of yaw input yc
+  std::vector<std::int64_t> exp_yaw_q_;   // [yc][psi, r] rounded
+  std::vector<std::uint8_t> exp_yaw_ok_;  // [yc] within the yaw rate limit
   // Sample tables, n_samples entries per table.
   std::vector<std::int64_t> axis_lo_;       // [table][j] stride-multiplied lowest cell
   std::vector<std::int32_t> axis_span_;     // [table][j] number of cells - 1 in piece j
@@ -219,9 +246,11 @@ class LatticeSearch {
     Key key;
     std::uint64_t hash;
     double p[3], v[3], a[3];
-    double jq;
+    double psi, r;
+    double jq, jy;  // position effort, yaw effort (unweighted)
     int combo;
     int ci[3];
+    int yc;  // yaw input index
   };
   std::vector<Candidate> candidates_;
   std::int64_t stop_rejected_ = 0;  // this search's stop-check rejections
@@ -253,6 +282,8 @@ class LatticeSearch {
   bool FreeByClearance(const SearchSetup& s, const Expansion& e, const Candidate& cd) const;
   // The stop check of cd's primitive from a node of the first layers (see above).
   bool StopCheckPasses(const SearchSetup& s, const Expansion& e, const Candidate& cd) const;
+  // Planned yaw: PrimitiveKeepsHeading of cd's primitive.
+  bool HeadingCheckPasses(const SearchSetup& s, const Expansion& e, const Candidate& cd) const;
   bool IsGoal(const SearchSetup& s, const Node& n) const;
   double NodeHeuristic(const SearchSetup& s, const Node& n) const;
   // Per axis the offset of cd's sample table in axis_lo_ etc. (built on first use) in base[i];

@@ -1,5 +1,7 @@
 #include "planner/planner.h"
 
+#include <cmath>
+
 #include "planner/path_based_planner.h"
 #include "planner/search_planner.h"
 
@@ -29,7 +31,19 @@ void CollisionCostConfig::Validate() const { config::CheckParams(*this, "collisi
 
 void PathBasedConfig::Validate() const { config::CheckParams(*this, "path_based."); }
 
-void PlannerConfig::Validate() const { config::CheckParams(*this); }
+double YawConfig::HalfAngleRad() const { return (0.5 * fov_deg - margin_deg) * M_PI / 180.0; }
+
+void PlannerConfig::Validate() const {
+  config::CheckParams(*this);
+  if (!(yaw.margin_deg < 0.5 * yaw.fov_deg)) {
+    config::FailValue("yaw.margin_deg", config::FormatValue(yaw.margin_deg),
+                      "< yaw.fov_deg / 2 = " + config::FormatValue(0.5 * yaw.fov_deg));
+  }
+  if (yaw.mode == YawMode::kPlanned && variant == PlannerVariant::kPathBased) {
+    config::FailValue("yaw.mode", "planned",
+                      "none with variant path_based (planned yaw needs a search variant)");
+  }
+}
 
 std::unique_ptr<Planner> MakePlanner(const PlannerConfig& config) {
   config.Validate();

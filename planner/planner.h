@@ -20,6 +20,13 @@ struct PlanRequest {
   Eigen::Vector3d start_v{Eigen::Vector3d::Zero()};  // start velocity, m/s
   Eigen::Vector3d start_a{Eigen::Vector3d::Zero()};  // start acceleration, m/s^2 (jrk control)
   Eigen::Vector3d goal_p{Eigen::Vector3d::Zero()};   // goal position, m
+  // Planned yaw (PlannerConfig::yaw.mode planned, search variants): the start heading and yaw
+  // rate (the reference's at the plan's start, as for start_p/v/a). The plan's trajectory then
+  // has a yaw profile from start_yaw (Trajectory::Sample fills yaw, yaw_rate from it) and its
+  // constant `yaw` is start_yaw. A start with |start_yaw_rate| > yaw.rate_max, or whose heading
+  // violates the field-of-view constraint at its speed, is kInvalidStart. Ignored otherwise.
+  double start_yaw = 0.0;       // rad
+  double start_yaw_rate = 0.0;  // rad/s
   // The plan ends at rest: the search's goal is a state in the goal box with per-axis
   // |v_i| <= rest speed (and |a_i| <= rest acceleration under jrk; LatticeRestTolerances), then
   // a checked quintic to exact rest (at the goal, else straight braking) is appended. false: the
@@ -43,8 +50,9 @@ struct PlanRequest {
 struct PlanResult {
   PlanStatus status = PlanStatus::kNoPath;
   Trajectory trajectory;         // valid iff success
-  double cost = 0.0;             // Jq + rho T (+ rho_c Jc)
+  double cost = 0.0;             // Jq + rho T (+ rho_c Jc) (+ yaw.weight Jy)
   double collision_cost = 0.0;   // Jc of the returned trajectory (always evaluated)
+  double yaw_cost = 0.0;         // Jy = int w^2 dt of the planned yaw (0 without planned yaw)
   double min_clearance_m = 0.0;  // min distance of the trajectory to an obstacle (distance
                                  // field of the raw, un-inflated map), sampled
   std::int64_t expanded = 0;     // nodes expanded by the search (all passes)

@@ -130,6 +130,59 @@ struct PathBasedConfig {
   void Validate() const;  // keys reported as "path_based.<key>"
 };
 
+/// `planner.yaw.mode`: the heading of the plan.
+enum class YawMode {
+  kNone,     // no yaw in the search: the trajectory's constant `yaw` (the loop's), as before
+  kPlanned,  // yaw jointly searched as a 4th dimension, heading kept on the motion (below)
+};
+inline const auto& EnumNames(YawMode) {
+  static constexpr config::EnumName<YawMode> kNames[] = {{YawMode::kNone, "none"},
+                                                         {YawMode::kPlanned, "planned"}};
+  return kNames;
+}
+
+/// Planning with a limited field of view (thesis section 5.2; planner/lattice_search.h): the
+/// yaw psi is a 4th dimension of the lattice with its own primitive, a constant yaw
+/// acceleration w in {-acc_max .. acc_max} (`samples` steps per side) for dt, state (psi, r),
+/// |r| <= rate_max. Constraint: wherever the horizontal speed exceeds speed_threshold, the
+/// angle between the horizontal velocity direction and the heading stays within
+/// +-(fov_deg / 2 - margin_deg). Cost: + weight * int w^2 dt. Search variants only.
+struct YawConfig {
+  YawMode mode = YawMode::kNone;
+  double rate_max = 1.5;
+  double acc_max = 3.0;
+  int samples = 1;
+  double fov_deg = 90.0;
+  double margin_deg = 10.0;
+  double speed_threshold = 0.5;
+  double weight = 1.0;
+
+  template <typename Archive>
+  void Serialize(Archive* a) {
+    a->Visit("mode", &mode,
+             {"", "",
+              "none: constant heading (the loop's); planned: yaw searched jointly with the "
+              "position, keeping the motion inside the sensor's field of view"});
+    a->Visit("rate_max", &rate_max, {"rad/s", "> 0", "yaw rate limit |r| of the yaw primitives"});
+    a->Visit("acc_max", &acc_max,
+             {"rad/s^2", "> 0", "bound of the yaw primitive's input, the yaw acceleration |w|"});
+    a->Visit("samples", &samples,
+             {"", "[1, 10]", "yaw input grid steps on each side of 0 (2 samples + 1 values)"});
+    a->Visit("fov_deg", &fov_deg, {"deg", "(0, 360]", "field of view the heading must keep"});
+    a->Visit("margin_deg", &margin_deg,
+             {"deg", ">= 0",
+              "the velocity direction stays within +-(fov_deg / 2 - margin_deg) of the heading; "
+              "must be < fov_deg / 2"});
+    a->Visit("speed_threshold", &speed_threshold,
+             {"m/s", "> 0",
+              "the constraint applies where the horizontal speed exceeds this (below it the "
+              "vehicle may turn on the spot)"});
+    a->Visit("weight", &weight, {"", ">= 0", "weight of the yaw effort int w^2 dt in the cost"});
+  }
+  /// fov_deg / 2 - margin_deg, rad.
+  double HalfAngleRad() const;
+};
+
 /// Search-based motion planner (lattice of constant-control primitives + A*) and the variants.
 /// The state dimension (2-D or 3-D) is taken from the map.
 struct PlannerConfig {
@@ -154,6 +207,7 @@ struct PlannerConfig {
   SearchSmoothing smoothing = SearchSmoothing::kNone;
   CollisionCostConfig collision_cost;
   PathBasedConfig path_based;
+  YawConfig yaw;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -213,6 +267,10 @@ struct PlannerConfig {
              {"", "",
               "traditional baseline: grid path -> shortcut -> polynomial (variant "
               "path_based)"});
+    a->Visit("yaw", &yaw,
+             {"", "",
+              "planning with a limited field of view: yaw as a 4th searched dimension (search "
+              "variants)"});
   }
   void Validate() const;
 

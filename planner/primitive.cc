@@ -58,6 +58,8 @@ bool AxisWithinLimits(double v0, double a0, double u, double dt, ControlOrder or
 
 PrimitiveState Primitive::Evaluate(double t) const {
   PrimitiveState s;
+  s.yaw = has_yaw ? start.yaw + YawOffset(start.yaw_rate, yaw_u, t) : start.yaw;
+  s.yaw_rate = has_yaw ? YawRate(start.yaw_rate, yaw_u, t) : start.yaw_rate;
   for (int i = 0; i < 3; ++i) {
     const double a0 = order == ControlOrder::kAcc ? 0.0 : start.a[i];
     s.p[i] = start.p[i] + AxisOffset(start.v[i], a0, u[i], t, order);
@@ -89,6 +91,76 @@ PolySegment Primitive::ToSegment() const {
     s.coeffs.col(2) = 0.5 * u;
   }
   return s;
+}
+
+YawSegment Primitive::ToYawSegment() const {
+  YawSegment s;
+  s.duration = dt;
+  if (!has_yaw) {
+    s.coeffs = Eigen::VectorXd::Constant(1, start.yaw);
+    return s;
+  }
+  s.coeffs.resize(3);
+  s.coeffs << start.yaw, start.yaw_rate, 0.5 * yaw_u;
+  return s;
+}
+
+double HeadingError(double vx, double vy, double yaw) {
+  if (vx == 0.0 && vy == 0.0) return 0.0;
+  const double d = std::remainder(std::atan2(vy, vx) - yaw, 2.0 * M_PI);  // [-pi, pi]
+  return std::abs(d);
+}
+
+int HeadingCheckPieces(int n_samples, double dt, double a_max, double speed_threshold) {
+  constexpr double kMaxPiece_s = 0.025;
+  const int by_time = static_cast<int>(std::ceil(dt / kMaxPiece_s - 1e-9));
+  const int by_speed =
+      static_cast<int>(std::ceil(2.0 * std::sqrt(2.0) * a_max * dt / speed_threshold - 1e-9));
+  return std::max({n_samples, by_time, by_speed, 1});
+}
+
+bool PrimitiveKeepsHeading(const Primitive& pr, const HeadingConstraint& hc) {
+  const int n = std::max(1, hc.pieces);
+  const double h = pr.dt / n;
+  const bool jrk = pr.order == ControlOrder::kJrk;
+  const double a0x = jrk ? pr.start.a.x() : 0.0, a0y = jrk ? pr.start.a.y() : 0.0;
+  // The state at local time t: horizontal velocity, acceleration, heading and yaw rate.
+  auto at = [&](double t, double* vx, double* vy, double* ax, double* ay, double* psi, double* r) {
+    *vx = AxisVelocity(pr.start.v.x(), a0x, pr.u.x(), t, pr.order);
+    *vy = AxisVelocity(pr.start.v.y(), a0y, pr.u.y(), t, pr.order);
+    *ax = AxisAcceleration(a0x, pr.u.x(), t, pr.order);
+    *ay = AxisAcceleration(a0y, pr.u.y(), t, pr.order);
+    *psi = pr.start.yaw + YawOffset(pr.start.yaw_rate, pr.yaw_u, t);
+    *r = YawRate(pr.start.yaw_rate, pr.yaw_u, t);
+  };
+  double vx0, vy0, ax0, ay0, psi0, r0;
+  at(0.0, &vx0, &vy0, &ax0, &ay0, &psi0, &r0);
+  double s0 = std::hypot(vx0, vy0), e0 = HeadingError(vx0, vy0, psi0);
+  for (int j = 1; j <= n; ++j) {
+    const double t1 = j == n ? pr.dt : j * h;
+    double vx1, vy1, ax1, ay1, psi1, r1;
+    at(t1, &vx1, &vy1, &ax1, &ay1, &psi1, &r1);
+    const double s1 = std::hypot(vx1, vy1), e1 = HeadingError(vx1, vy1, psi1);
+    const double a_bound = std::max(std::hypot(ax0, ay0), std::hypot(ax1, ay1));
+    if (0.5 * (s0 + s1 + a_bound * h) > hc.speed_threshold) {
+      const double s_low = 0.5 * (s0 + s1 - a_bound * h);
+      if (!(s_low > 0.0)) return false;
+      const double lipschitz = a_bound / s_low + std::max(std::abs(r0), std::abs(r1));
+      if (0.5 * (e0 + e1 + lipschitz * h) > hc.half_angle) return false;
+    }
+    s0 = s1;
+    e0 = e1;
+    ax0 = ax1;
+    ay0 = ay1;
+    r0 = r1;
+  }
+  return true;
+}
+
+std::vector<double> YawControlValues(double acc_max, int samples) {
+  std::vector<double> values;
+  for (int k = -samples; k <= samples; ++k) values.push_back(k * (acc_max / samples));
+  return values;
 }
 
 std::vector<double> AxisControlValues(double u_max, int samples, double limit) {

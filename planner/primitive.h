@@ -56,7 +56,32 @@ struct PrimitiveState {
   Eigen::Vector3d p{Eigen::Vector3d::Zero()};  // m
   Eigen::Vector3d v{Eigen::Vector3d::Zero()};  // m/s
   Eigen::Vector3d a{Eigen::Vector3d::Zero()};  // m/s^2 (zero under acc control)
+  double yaw = 0.0;                            // rad (planned yaw only, else 0)
+  double yaw_rate = 0.0;                       // rad/s (planned yaw only, else 0)
 };
+
+/// Yaw primitive (planned yaw, PlannerConfig::yaw): constant yaw acceleration w for dt,
+///   psi(t) = psi0 + r0 t + w t^2 / 2,   r(t) = r0 + w t.
+inline double YawOffset(double r0, double w, double t) { return t * (r0 + 0.5 * w * t); }
+inline double YawRate(double r0, double w, double t) { return r0 + w * t; }
+
+/// |wrap(atan2(vy, vx) - yaw)| in [0, pi]: the angle between the horizontal velocity direction
+/// and the heading, rad (0 if the velocity is zero).
+double HeadingError(double vx, double vy, double yaw);
+
+/// The field-of-view constraint of planned yaw: wherever the horizontal speed |(v_x, v_y)|
+/// exceeds speed_threshold, HeadingError <= half_angle.
+struct HeadingConstraint {
+  double half_angle = 0.0;       // rad, fov / 2 - margin
+  double speed_threshold = 0.0;  // m/s, > 0
+  int pieces = 1;                // pieces per primitive of the check (below)
+};
+
+/// Pieces per primitive of the heading check: max(n_samples, ceil(dt / 0.025 s),
+/// ceil(2 sqrt(2) a_max dt / speed_threshold)); the last makes a piece's speed change
+/// (<= sqrt(2) a_max h) at most half the threshold, so a piece near rest is never rejected for
+/// its direction being undefined (HeadingConstraint, PrimitiveKeepsHeading).
+int HeadingCheckPieces(int n_samples, double dt, double a_max, double speed_threshold);
 
 /// One primitive: constant u for dt from `start`.
 struct Primitive {
@@ -64,6 +89,8 @@ struct Primitive {
   Eigen::Vector3d u{Eigen::Vector3d::Zero()};  // m/s^2 (acc) or m/s^3 (jrk)
   double dt = 0.0;                             // s
   ControlOrder order = ControlOrder::kAcc;
+  bool has_yaw = false;  // planned yaw: start.yaw, start.yaw_rate and yaw_u are the yaw primitive
+  double yaw_u = 0.0;    // rad/s^2, yaw acceleration
 
   /// State at local time t in [0, dt].
   PrimitiveState Evaluate(double t) const;
@@ -73,7 +100,23 @@ struct Primitive {
   bool WithinLimits(int dim, double v_max, double a_max) const;
   /// The primitive as a polynomial segment (degree 2 or 3).
   PolySegment ToSegment() const;
+  /// The yaw primitive as a yaw segment (degree 2; degree 0 at start.yaw without has_yaw).
+  YawSegment ToYawSegment() const;
+  /// Yaw effort integral of w^2 over [0, dt] (0 without has_yaw).
+  double YawCost() const { return has_yaw ? yaw_u * yaw_u * dt : 0.0; }
 };
+
+/// The heading constraint on [0, dt] of a primitive with has_yaw, in continuous time and
+/// conservatively (a primitive that passes never violates it; some that would not are
+/// rejected). Cut into hc.pieces pieces of length h; on a piece with end speeds s0, s1 (of the
+/// horizontal velocity), end heading errors e0, e1, horizontal acceleration bound A (acc: |u_xy|,
+/// jrk: the larger end |a_xy|, a is linear) and yaw rate bound R (the larger end |r|):
+///  - |v(t)| <= (s0 + s1 + A h) / 2 on the piece: if that is <= speed_threshold, the piece is
+///    below the threshold throughout and passes;
+///  - else |v(t)| >= s_low = (s0 + s1 - A h) / 2, which must be > 0 (the direction is defined
+///    and continuous), the error e(t) is Lipschitz with L = A / s_low + R (|d atan2 / dt| <=
+///    |a| / |v|), so max e <= (e0 + e1 + L h) / 2, which must be <= half_angle.
+bool PrimitiveKeepsHeading(const Primitive& pr, const HeadingConstraint& hc);
 
 /// The per-axis control values {-u_max..u_max} with `samples` steps per side, dropping values
 /// whose magnitude exceeds `limit` (a_max for acc, j_max for jrk) by more than 1e-9.
@@ -82,5 +125,8 @@ std::vector<double> AxisControlValues(double u_max, int samples, double limit);
 /// All control vectors of the lattice: the Cartesian product of AxisControlValues over `dim`
 /// axes (z = 0 in 2-D), x fastest.
 std::vector<Eigen::Vector3d> ControlSet(int dim, double u_max, int samples, double limit);
+
+/// The yaw inputs of the lattice: {-acc_max .. acc_max}, `samples` steps per side.
+std::vector<double> YawControlValues(double acc_max, int samples);
 
 }  // namespace quadloop::planner

@@ -38,7 +38,36 @@ Trajectory TrajectoryFromPrimitives(const std::vector<Primitive>& primitives,
     return traj;
   }
   for (const Primitive& pr : primitives) traj.Append(pr.ToSegment());
+  if (primitives.front().has_yaw) {
+    for (const Primitive& pr : primitives) traj.AppendYaw(pr.ToYawSegment());
+    traj.yaw = primitives.front().start.yaw;
+  }
   return traj;
+}
+
+void AddYawOptions(const PlannerConfig& c, int n_samples, LatticeSearchOptions* opt) {
+  if (c.yaw.mode != YawMode::kPlanned) return;
+  opt->yaw_controls = YawControlValues(c.yaw.acc_max, c.yaw.samples);
+  opt->yaw_rate_max = c.yaw.rate_max;
+  opt->yaw_weight = c.yaw.weight;
+  opt->heading.half_angle = c.yaw.HalfAngleRad();
+  opt->heading.speed_threshold = c.yaw.speed_threshold;
+  opt->heading.pieces = HeadingCheckPieces(n_samples, opt->dt, opt->a_max, c.yaw.speed_threshold);
+  // Yaw rates move in steps of (acc_max / samples) dt: one is within half a step of 0.
+  opt->rest_yaw_rate = 0.5 * (c.yaw.acc_max / c.yaw.samples) * opt->dt + 1e-9;
+}
+
+double HeadingErrorExcess(const Trajectory& traj, const HeadingConstraint& hc, double t0, double t1,
+                          double step) {
+  double worst = -hc.half_angle;
+  for (long k = 0;; ++k) {
+    const double t = t0 + static_cast<double>(k) * step;
+    if (t > t1 + 1e-12) break;
+    const TrajectorySample x = traj.Sample(t);
+    if (std::hypot(x.v.x(), x.v.y()) <= hc.speed_threshold) continue;
+    worst = std::max(worst, HeadingError(x.v.x(), x.v.y(), x.yaw) - hc.half_angle);
+  }
+  return worst;
 }
 
 std::vector<float> CollisionPotentialGrid(const PlanningMap& map, const CollisionCostConfig& cc) {
@@ -152,9 +181,13 @@ double ElapsedMs(Clock::time_point t_begin) {
 
 // The search's start state: the first dim axes of the request's derivatives (acceleration only
 // under jrk control, where it is part of the state).
-PrimitiveState SearchStart(const PlanRequest& request, int dim, bool jrk) {
+PrimitiveState SearchStart(const PlanRequest& request, int dim, bool jrk, bool yaw) {
   PrimitiveState start;
   start.p = request.start_p;
+  if (yaw) {
+    start.yaw = request.start_yaw;
+    start.yaw_rate = request.start_yaw_rate;
+  }
   for (int i = 0; i < dim; ++i) {
     start.v[i] = request.start_v[i];
     if (jrk) start.a[i] = request.start_a[i];
@@ -169,6 +202,14 @@ PlanStatus CheckEnds(const PlannerConfig& c, const PlanningMap& map, const Primi
   for (int i = 0; i < map.dim(); ++i) {
     if (!(std::abs(start.v[i]) <= c.v_max + kStartSlack) ||
         !(std::abs(start.a[i]) <= c.a_max + kStartSlack)) {
+      return PlanStatus::kInvalidStart;
+    }
+  }
+  if (c.yaw.mode == YawMode::kPlanned) {
+    // The heading must be in view at the start if it is fast (the search checks from there).
+    const bool fast = std::hypot(start.v.x(), start.v.y()) > c.yaw.speed_threshold;
+    if (!(std::abs(start.yaw_rate) <= c.yaw.rate_max + kStartSlack) || !std::isfinite(start.yaw) ||
+        (fast && HeadingError(start.v.x(), start.v.y(), start.yaw) > c.yaw.HalfAngleRad())) {
       return PlanStatus::kInvalidStart;
     }
   }
@@ -205,6 +246,7 @@ namespace {
 LatticeSearchOptions NominalOptions(const PlannerConfig& c, const PlanningMap& map,
                                     const PlanRequest& request) {
   LatticeSearchOptions opt = LatticeOptionsFromConfig(c, map);
+  AddYawOptions(c, LatticeSamplesPerPrimitive(c.v_max, c.dt, map.resolution()), &opt);
   if (request.goal_at_rest) {
     opt.goal_at_rest = true;
     LatticeRestTolerances(opt.axis_controls, opt.dt, opt.order, &opt.rest_speed, &opt.rest_acc);
@@ -265,7 +307,8 @@ PlanResult SearchPlanner::Plan(const PlanRequest& request, const PlanningMap& ma
   const int dim = map.dim();
   if (dim != 2 && dim != 3) return finish(PlanStatus::kInvalidStart);
   CheckStopRequest(request, map);
-  const PrimitiveState start = SearchStart(request, dim, c.control == ControlOrder::kJrk);
+  const bool yaw = c.yaw.mode == YawMode::kPlanned;
+  const PrimitiveState start = SearchStart(request, dim, c.control == ControlOrder::kJrk, yaw);
   const PlanStatus ends = CheckEnds(c, map, start, request.goal_p);
   if (ends != PlanStatus::kSuccess) return finish(ends);
 
@@ -278,6 +321,7 @@ PlanResult SearchPlanner::Plan(const PlanRequest& request, const PlanningMap& ma
   if (nominal.status != PlanStatus::kSuccess) return finish(nominal.status);
   std::vector<Primitive> primitives = std::move(nominal.primitives);
   out.cost = nominal.cost;
+  out.yaw_cost = nominal.yaw_cost;
 
   // search_collision_cost: the nominal plan stays if the re-plan in its tunnel fails.
   if (c.variant == PlannerVariant::kSearchCollisionCost &&
@@ -286,7 +330,9 @@ PlanResult SearchPlanner::Plan(const PlanRequest& request, const PlanningMap& ma
   }
 
   out.trajectory = TrajectoryFromPrimitives(primitives, start.p);
-  const bool smoothed = c.smoothing != SearchSmoothing::kNone && !primitives.empty() &&
+  if (yaw) out.trajectory.yaw = start.yaw;
+  // Planned yaw: no smoothing (the heading check holds for the primitives, not a polynomial).
+  const bool smoothed = !yaw && c.smoothing != SearchSmoothing::kNone && !primitives.empty() &&
                         SmoothIfValid(c, map, request, start, primitives, &out.trajectory);
   if (request.goal_at_rest) {
     Eigen::Vector3d goal = request.goal_p;
@@ -326,6 +372,17 @@ bool SearchPlanner::AppendRestTail(const PlanRequest& request, const PlanningMap
     Trajectory full = out->trajectory;
     AppendTrajectory(&full, tail);
     if (!StopCheckPasses(request, map, full)) continue;
+    if (c.yaw.mode == YawMode::kPlanned) {
+      // The tail holds the last heading (AppendTrajectory): its motion must stay in view.
+      HeadingConstraint hc;
+      hc.half_angle = c.yaw.HalfAngleRad();
+      hc.speed_threshold = c.yaw.speed_threshold;
+      constexpr double kTailCheckStep_s = 1e-3;
+      if (HeadingErrorExcess(full, hc, out->trajectory.duration(), full.duration(),
+                             kTailCheckStep_s) > 0.0) {
+        continue;
+      }
+    }
     out->trajectory = std::move(full);
     out->cost += IntegralSquaredDerivative(tail, c.control == ControlOrder::kJrk ? 3 : 2) +
                  c.rho * tail.duration();
@@ -362,6 +419,7 @@ void SearchPlanner::RefineInTunnel(const PrimitiveState& start, const Eigen::Vec
   if (refined.status == PlanStatus::kSuccess) {
     *primitives = std::move(refined.primitives);
     out->cost = refined.cost;
+    out->yaw_cost = refined.yaw_cost;
   }
 }
 

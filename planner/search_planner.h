@@ -23,6 +23,14 @@
 //   with TrajectoryStopsInKnownFree over [0, stop_check_s]. A search that fails with successors
 //   rejected by the check, or a failed post-check, gives kOutrunsKnownFree. The start itself is
 //   not rejected for being too fast (the loop then uses PlanStop, planner/safe_stop.h).
+// config.yaw.mode planned (limited field of view, planner/lattice_search.h): the nominal search,
+//   the tunnel re-plan and the rest search are 4-D (yaw from PlanRequest::start_yaw /
+//   start_yaw_rate); the trajectory gets the yaw profile of the primitives (one quadratic per
+//   primitive); smoothing is not applied (the heading check holds for the primitives only); the
+//   rest tail holds the last heading and is kept only if its horizontal velocity stays in view
+//   (HeadingErrorExcess, sampled every 1 ms, <= 0), else the next tail is tried. With goal at
+//   rest the search's goal also has |r| <= yaw.acc_max / yaw.samples * dt / 2. PlanStop
+//   (planner/safe_stop.h) does not plan yaw: its trajectory holds the heading the loop gives it.
 #include <chrono>
 #include <cstdint>
 #include <vector>
@@ -63,9 +71,21 @@ class SearchPlanner : public Planner {
 LatticeSearchOptions LatticeOptionsFromConfig(const PlannerConfig& config, const PlanningMap& map);
 
 /// The trajectory of a primitive sequence (one segment per primitive); a single zero-length
-/// segment at `start` if `primitives` is empty.
+/// segment at `start` if `primitives` is empty. Primitives with has_yaw also give the yaw
+/// profile (one yaw segment per primitive); without, there is none (yaw stays the constant).
 Trajectory TrajectoryFromPrimitives(const std::vector<Primitive>& primitives,
                                     const Eigen::Vector3d& start);
+
+/// The search options of planned yaw from config.yaw (mode planned) on top of `opt` (whose dt,
+/// a_max and the map's samples per primitive set the heading check's pieces); `opt` unchanged
+/// with mode none.
+void AddYawOptions(const PlannerConfig& config, int n_samples, LatticeSearchOptions* opt);
+
+/// The largest excess HeadingError - half_angle over the samples t0, t0 + step, ..., <= t1 of
+/// `traj` whose horizontal speed exceeds speed_threshold (<= 0: the samples keep the heading;
+/// -half_angle if no sample is fast), rad.
+double HeadingErrorExcess(const Trajectory& traj, const HeadingConstraint& hc, double t0, double t1,
+                          double step);
 
 /// Per cell of map.inflated: U(d) with d = inflated-map distance (0 where U = 0).
 std::vector<float> CollisionPotentialGrid(const PlanningMap& map, const CollisionCostConfig& cc);
