@@ -206,6 +206,22 @@ planner:                       # search-based motion planner (planner/planner_co
                                # each segment from rest to rest
     max_refinements: 5         # [0, 50]; times a colliding segment is split at its midpoint before
                                # giving up
+  yaw:                         # planning with a limited field of view: yaw as a 4th searched
+                               # dimension (search variants)
+    mode: none                 # none | planned; none: constant heading (the loop's); planned: yaw
+                               # searched jointly with the position, keeping the motion inside the
+                               # sensor's field of view
+    rate_max: 1.5              # rad/s, > 0; yaw rate limit |r| of the yaw primitives
+    acc_max: 3.0               # rad/s^2, > 0; bound of the yaw primitive's input, the yaw
+                               # acceleration |w|
+    samples: 1                 # [1, 10]; yaw input grid steps on each side of 0 (2 samples + 1
+                               # values)
+    fov_deg: 90.0              # deg, (0, 360]; field of view the heading must keep
+    margin_deg: 10.0           # deg, >= 0; the velocity direction stays within +-(fov_deg / 2 -
+                               # margin_deg) of the heading; must be < fov_deg / 2
+    speed_threshold: 0.5       # m/s, > 0; the constraint applies where the horizontal speed exceeds
+                               # this (below it the vehicle may turn on the spot)
+    weight: 1.0                # >= 0; weight of the yaw effort int w^2 dt in the cost
 
 map:                           # occupancy grid built from the lidar (planner/map_config.h)
   resolution: 0.1              # m, [0.01, 2]; cell side
