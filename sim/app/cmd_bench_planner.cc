@@ -3,7 +3,13 @@
 // samples 1; 3-D start velocity (1,0,0)), ours beside the reference implementation's numbers.
 // Rows: collision_check "samples" (the reference's point-sampling test, same lattice) and
 // "sweep" (our default: exact swept-box test, never clips a corner, may cost more).
+// 4-D rows (planned yaw, PlannerConfig::yaw): 2-D position + yaw (corridor) and 3-D + yaw
+// (skir), acc control, sweep, cheap heuristic, the same settings plus yaw (kYawBench: 90 deg
+// field of view, 10 deg margin, speed threshold 0.3 m/s, |r| <= 1 rad/s, |w| <= 1 rad/s^2,
+// samples 1, weight 1), start heading along the goal direction (2-D) or the start velocity
+// (3-D); beside each, the same case without yaw and the ratios of expansions and times.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <iostream>
@@ -173,6 +179,81 @@ void RunCase(const BenchOptions& o, const BenchCase& bc,
   }
 }
 
+// The 4-D rows: the case, then the same case with planned yaw.
+struct YawBenchCase {
+  const char* map;
+  double u;
+};
+constexpr YawBenchCase kYawCases[] = {{"corridor", 0.5}, {"skir", 1.0}};
+
+planner::PlannerConfig WithYaw(planner::PlannerConfig c) {
+  c.yaw.mode = planner::YawMode::kPlanned;
+  c.yaw.fov_deg = 90.0;
+  c.yaw.margin_deg = 10.0;
+  c.yaw.speed_threshold = 0.3;
+  c.yaw.rate_max = 1.0;
+  c.yaw.acc_max = 1.0;
+  c.yaw.samples = 1;
+  c.yaw.weight = 1.0;
+  return c;
+}
+
+void PrintYawTableHeader() {
+  std::printf("\n4-D rows (planned yaw; acc, sweep, cheap)\n");
+  std::printf("%-8s %-9s %4s | %8s %6s %8s %7s %9s %9s | %8s %9s | %7s %7s\n", "map", "dims", "u",
+              "expanded", "T[s]", "cost", "Jy", "ms(med)", "cpu_ms", "exp_noyaw", "ms_noyaw",
+              "exp_x", "ms_x");
+}
+
+void RunYawCase(const BenchOptions& o, const YawBenchCase& yc, nlohmann::ordered_json* rows) {
+  const planner::MapFile mf = planner::LoadMapFile(o.maps_dir + "/" + yc.map + ".yaml");
+  const bool three = mf.grid.dim() == 3;
+  const planner::PlanningMap map = planner::BuildPlanningMap(mf.grid, 0.0, false);
+  const BenchCase bc{yc.map, kAcc, yc.u, 0, 0, 0, 0};
+  const planner::PlannerConfig base =
+      CaseConfig(bc, three, planner::HeuristicKind::kCheap, planner::CollisionCheck::kSweep);
+  planner::PlanRequest rq;
+  rq.start_p = mf.start;
+  rq.goal_p = mf.goal;
+  if (three) rq.start_v = Eigen::Vector3d(1.0, 0.0, 0.0);
+  rq.start_yaw = three ? 0.0 : std::atan2(mf.goal.y() - mf.start.y(), mf.goal.x() - mf.start.x());
+  std::unique_ptr<planner::Planner> plain = planner::MakePlanner(base);
+  std::unique_ptr<planner::Planner> yawed = planner::MakePlanner(WithYaw(base));
+  const TimedPlan t0 = PlanRepeatedly(plain.get(), rq, map, o.runs);
+  const TimedPlan t1 = PlanRepeatedly(yawed.get(), rq, map, o.runs);
+  const planner::PlanResult& r = t1.result;
+  const double exp_ratio =
+      static_cast<double>(r.expanded) / std::max<double>(1.0, t0.result.expanded);
+  const double ms_ratio = t1.median_ms / std::max(1e-9, t0.median_ms);
+  const double jy = r.yaw_cost;
+  const char* dims = three ? "3-D+yaw" : "2-D+yaw";
+  nlohmann::ordered_json j;
+  j["map"] = yc.map;
+  j["dims"] = dims;
+  j["control"] = "acc";
+  j["u_max"] = yc.u;
+  j["status"] = planner::ToString(r.status);
+  j["expanded"] = r.expanded;
+  j["duration_s"] = r.trajectory.duration();
+  j["cost"] = r.cost;
+  j["yaw_effort"] = jy;
+  j["median_ms"] = t1.median_ms;
+  j["median_cpu_ms"] = t1.median_cpu_ms;
+  j["noyaw_expanded"] = t0.result.expanded;
+  j["noyaw_cost"] = t0.result.cost;
+  j["noyaw_median_ms"] = t0.median_ms;
+  j["expanded_ratio"] = exp_ratio;
+  j["ms_ratio"] = ms_ratio;
+  rows->push_back(j);
+  if (o.table) {
+    std::printf(
+        "%-8s %-9s %4.1f | %8lld %6.1f %8.2f %7.3f %9.3f %9.3f | %8lld %9.3f | %6.1fx %6.1fx\n",
+        yc.map, dims, yc.u, static_cast<long long>(r.expanded), r.trajectory.duration(), r.cost, jy,
+        t1.median_ms, t1.median_cpu_ms, static_cast<long long>(t0.result.expanded), t0.median_ms,
+        exp_ratio, ms_ratio);
+  }
+}
+
 void RunBench(const BenchOptions& o) {
   if (o.runs < 1) throw sim::UserError("--runs: " + std::to_string(o.runs) + ": allowed >= 1");
   if (o.table) PrintTableHeader();
@@ -183,10 +264,14 @@ void RunBench(const BenchOptions& o) {
   }
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const BenchCase& bc : kCases) RunCase(o, bc, heuristics, &rows);
+  nlohmann::ordered_json yaw_rows = nlohmann::ordered_json::array();
+  if (o.table) PrintYawTableHeader();
+  for (const YawBenchCase& yc : kYawCases) RunYawCase(o, yc, &yaw_rows);
   if (!o.table) {
     nlohmann::ordered_json out;
     out["runs"] = o.runs;
     out["cases"] = rows;
+    out["yaw_cases"] = yaw_rows;
     std::cout << out.dump(2) << std::endl;
   }
 }
