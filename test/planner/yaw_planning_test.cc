@@ -164,6 +164,36 @@ TEST(YawPlanningTest, HeadingKeepsTheMotionInViewAtEverySample) {
   EXPECT_EQ(plans, 3 * 3 * 2 + 2);
 }
 
+// Receding horizon, as the loop will use it: every 0.35 s a new plan starts from the previous
+// plan's sample (position, velocity, acceleration, yaw and yaw rate). Each start is in view
+// (the previous plan kept it so), so every re-plan succeeds and the vehicle reaches the goal.
+TEST(YawPlanningTest, RecedingHorizonFromThePlannedYawReachesTheGoal) {
+  const PlanningMap map = BuildPlanningMap(RandomMap(2, 2), 0.1, false);
+  const PlannerConfig c = YawConfigured(ControlOrder::kAcc);
+  std::unique_ptr<Planner> planner = MakePlanner(c);
+  TrajectorySample x;
+  x.p = Eigen::Vector3d(0.35, 0.35, 0.0);
+  x.yaw = -2.5;  // facing away from the goal
+  const Eigen::Vector3d goal(5.6, 5.5, 0.0);
+  int replans = 0;
+  for (; replans < 60 && (x.p - goal).cwiseAbs().maxCoeff() > c.goal_tolerance; ++replans) {
+    PlanRequest rq;
+    rq.start_p = x.p;
+    rq.start_v = x.v;
+    rq.start_yaw = x.yaw;
+    rq.start_yaw_rate = x.yaw_rate;
+    rq.goal_p = goal;
+    rq.goal_at_rest = true;
+    const PlanResult r = planner->Plan(rq, map);
+    ASSERT_EQ(r.status, PlanStatus::kSuccess) << "re-plan " << replans;
+    EXPECT_LE(CheckYaw(r.trajectory, c.yaw).worst_excess, 0.0) << "re-plan " << replans;
+    x = r.trajectory.Sample(std::min(0.35, r.trajectory.duration()));
+    x.a.setZero();  // acc control: the state is (p, v)
+  }
+  EXPECT_LT(replans, 60);
+  EXPECT_LE((x.p - goal).cwiseAbs().maxCoeff(), c.goal_tolerance);
+}
+
 TEST(YawPlanningTest, HeadingInViewIn3D) {
   const PlanningMap map = BuildPlanningMap(RandomMap(1, 3), 0.1, false);
   PlannerConfig c = YawConfigured(ControlOrder::kAcc);
