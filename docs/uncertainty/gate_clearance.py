@@ -44,6 +44,7 @@ def at_gate(arr, xg):
 
 
 def main(batch, out_dir):
+    os.makedirs(out_dir, exist_ok=True)
     sweep = json.load(open(os.path.join(batch, "sweep.json")))
     summary = json.load(open(os.path.join(batch, "summary.json")))
     world = {}
@@ -52,6 +53,7 @@ def main(batch, out_dir):
     variants = list(dict.fromkeys(c["variant"] for c in sweep["cells"]))
     levels = list(dict.fromkeys(c["level"] for c in sweep["cells"]))
     flown, ref = {}, {}
+    tightest = {}  # (variant, level) -> each flight's smallest flown clearance over its gates
     for line in open(os.path.join(batch, "trials.jsonl")):
         if not line.endswith("\n"):
             continue
@@ -60,15 +62,19 @@ def main(batch, out_dir):
         gates = GATES.get(world.get(key, ""), [])
         fc = t.get("funnel_clearance_min_m")
         rc = t.get("funnel_ref_clearance_min_m")
+        at_gates = []
         for g, xg in enumerate(gates):
             if fc:
                 v = at_gate(fc, xg)
                 if v is not None:
                     flown.setdefault(key + (g,), []).append(v)
+                    at_gates.append(v)
             if rc:
                 v = at_gate(rc, xg)
                 if v is not None:
                     ref.setdefault(key + (g,), []).append(v)
+        if gates and len(at_gates) == len(gates):
+            tightest.setdefault(key, []).append(min(at_gates))
     rows = []
     for lv in levels:
         for v in variants:
@@ -131,6 +137,22 @@ def main(batch, out_dir):
                 print(f"  {v:24s} pooled {pooled[v]:.3f}  per gate {per_gate}  (n={len(allv)})")
         if "search_cc_auto" in pooled and "search" in pooled:
             print(f"  search_cc_auto - search: {pooled['search_cc_auto'] - pooled['search']:+.3f} m")
+            for g in range(3):
+                a, b = flown.get(("search_cc_auto", lv, g)), flown.get(("search", lv, g))
+                if a and b:
+                    print(f"  gate {g + 1}: search_cc_auto - search "
+                          f"{statistics.median(a) - statistics.median(b):+.3f} m")
+        # Per flight: the clearance at its tightest gate (the smallest over the gates it flew
+        # through), median over the flights.
+        print(f"[{lv}] median over flights of the clearance at each flight's tightest gate (m):")
+        for v in variants:
+            t = tightest.get((v, lv))
+            if t:
+                print(f"  {v:24s} {statistics.median(t):.3f}  (n={len(t)})")
+        if tightest.get(("search_cc_auto", lv)) and tightest.get(("search", lv)):
+            d = (statistics.median(tightest[("search_cc_auto", lv)]) -
+                 statistics.median(tightest[("search", lv)]))
+            print(f"  search_cc_auto - search: {d:+.3f} m")
         print(f"[{lv}] mean time to goal (s):")
         for v in variants:
             c = cells.get((v, lv))
