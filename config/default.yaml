@@ -89,9 +89,13 @@ lidar:                         # Hokuyo UTM-30LX-class planar scanner on top (si
                                # when loop.planning_dim is 2, vlp16 when 3; planar = this section's
                                # scanner; vlp16 = the lidar3d section's
   rate_hz: 40.0                # Hz, (0, 1000]; scans per second; the closed loop scans at this rate
-  fov_deg: 270.0               # deg, (0, 360]; field of view centred on sensor +x
+  fov_deg: 270.0               # deg, (0, 360]; field of view, centred on yaw_offset_deg from sensor
+                               # +x
+  yaw_offset_deg: 0.0          # deg, [-180, 180]; where the field of view points: its centre,
+                               # counter-clockwise from the body heading (sensor +x) about sensor z;
+                               # the map learns only what the beams cover
   beams: 1081                  # [1, 100000]; beams per scan, evenly spaced over fov_deg (first at
-                               # -fov/2, last at +fov/2)
+                               # yaw_offset - fov/2, last at yaw_offset + fov/2)
   range_min: 0.1               # m, >= 0; nearer returns are invalid; < range_max
   range_max: 30.0              # m, (0, 1000]; no return farther than this (reported as range_max,
                                # flagged)
@@ -231,6 +235,22 @@ loop:                          # receding-horizon navigation loop (sim/scenario/
   goal_edge_margin_m: 1.0      # m, >= 0; a goal beyond the map is projected to its edge minus this
                                # margin
   log_every: 1                 # >= 1; controller steps per log.csv row
+  yaw_mode: fixed              # fixed | velocity | planned; heading reference: fixed =
+                               # mission.start_yaw throughout; velocity = the sensor's field of view
+                               # (lidar.yaw_offset_deg) turned toward the reference's horizontal
+                               # velocity after the fact, within yaw_rate_max and yaw_acc_max, held
+                               # below yaw_hold_speed_mps; planned = the trajectory's own yaw
+                               # profile (its Sample), which flies as fixed until the planner plans
+                               # yaw (issue 19: every plan keeps the heading it starts from)
+  yaw_rate_max: 1.5            # rad/s, (0, 20]; yaw_mode velocity: largest yaw rate of the heading
+                               # reference
+  yaw_acc_max: 3.0             # rad/s^2, (0, 200]; yaw_mode velocity: largest yaw acceleration (the
+                               # yaw-rate feed-forward stays continuous)
+  yaw_hold_speed_mps: 0.3      # m/s, >= 0; yaw_mode velocity: below this horizontal reference speed
+                               # the heading is held
+  seen_speed_mps: 1.0          # m/s, >= 0; the seen-before-entered metric (summary seen_fraction)
+                               # is also given over the path flown faster than this
+                               # (seen_fast_fraction)
 
 render:                        # off-screen videos (sim/scenario/render_config.h); used by run
                                # --video/--frames

@@ -201,8 +201,9 @@ controller::Reference ClosedLoop::ReferenceAt(const planner::Trajectory& traj, d
     r.a_W = s.a;
     r.j_W = s.j;
   }
-  r.yaw = traj.yaw;
-  r.yaw_rate = 0.0;
+  // The trajectory's own heading (loop.yaw_mode planned; Command overrides it in the others).
+  r.yaw = s.yaw;
+  r.yaw_rate = tau < traj.duration() ? s.yaw_rate : 0.0;
   if (config_.loop.planning_dim == 2) {
     r.p_W.z() = config_.loop.altitude_m;
     r.v_W.z() = r.a_W.z() = r.j_W.z() = 0.0;
@@ -342,6 +343,7 @@ void ClosedLoop::Replan(FlightSummary* summary, const PlanFn& on_plan) {
   RebuildPlanningMap();
   PlanRecord rec;
   rec.time = cycle.t_c;
+  rec.start_yaw = StartYaw(cycle);
   RecordKnownFree(cycle, &rec, summary);
   // Already on a trajectory that comes to rest at the goal and is still safe to keep.
   if (cycle.latest->ends_at_goal && KeepIsSafe(cycle)) {
@@ -375,6 +377,20 @@ ClosedLoop::Cycle ClosedLoop::BeginCycle() const {
   cycle.start = cycle.latest->traj.Sample(cycle.t_s - cycle.latest->t0);
   cycle.start_ref = ReferenceAt(cycle.latest->traj, cycle.latest->t0, cycle.t_s);
   return cycle;
+}
+
+// The heading reference a cycle's plan starts from (PlanRecord::start_yaw).
+double ClosedLoop::StartYaw(const Cycle& cycle) const {
+  switch (config_.loop.yaw_mode) {
+    case YawMode::kFixed:
+      return config_.mission.start_yaw;
+    case YawMode::kVelocity:
+      return yaw_follower_.yaw();
+    case YawMode::kPlanned:
+      return cycle.start_ref.yaw;
+  }
+  QUADLOOP_CHECK(false, "a YawMode outside its names");
+  return 0.0;
 }
 
 // The planner and the keep/brake check see the local map as of now, inflated (in place: no
@@ -550,6 +566,8 @@ void ClosedLoop::ScheduleReplacement(const planner::Trajectory& plan, const Cycl
                                      const Eigen::Vector3d& target) {
   Scheduled next;
   next.traj = plan;
+  // The planner plans no heading yet (issue 19's yaw search comes with planner/): a plan keeps
+  // the heading of the trajectory it continues, so loop.yaw_mode planned flies as fixed.
   next.traj.yaw = cycle.latest->traj.yaw;
   next.t0 = cycle.t_s;
   const planner::TrajectorySample end = next.traj.Sample(next.traj.duration());
@@ -630,6 +648,7 @@ struct ClosedLoop::RunState {
   Eigen::Vector3d last_p{Eigen::Vector3d::Zero()};  // m, world, vehicle at the previous step
   SmoothnessMeter ref_smoothness;                   // of the reference, per controller update
   SmoothnessMeter flown_smoothness;                 // of the true velocity, per controller update
+  SeenPathMeter seen;                               // path through cells known free at entry
 };
 
 FlightSummary ClosedLoop::Run(const RowFn& on_row, const PlanFn& on_plan) {
@@ -669,6 +688,12 @@ ClosedLoop::RunState ClosedLoop::BeginRun() {
   flown_.clear();
   flown_.push_back(run.last_p);
   run.hover_N = sim_->vehicle().mass_kg * sim_->vehicle().gravity / 4.0;
+  run.seen = SeenPathMeter(config_.loop.seen_speed_mps);
+  run.seen.Start(run.last_p, map_->grid());
+  constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+  yaw_follower_ =
+      YawFollower(config_.mission.start_yaw, config_.loop.yaw_rate_max, config_.loop.yaw_acc_max,
+                  config_.loop.yaw_hold_speed_mps, config_.lidar.yaw_offset_deg * kDegToRad);
   // Crash-cause samples at the controller updates' actual rate (a whole number of steps each).
   crash_tracker_.Reset(1.0 / (run.steps_per_control * run.dt));
   return run;
@@ -723,11 +748,31 @@ void ClosedLoop::ControlIfDue(double t, RunState* run, const RowFn& on_row) {
 void ClosedLoop::Command(double t, const controller::VehicleState& truth, const RunState& run) {
   const ScopedStage stage(parts_.timer, LoopStage::kControl);
   ref_ = ReferenceAt(active_.traj, active_.t0, t);
+  ApplyYawMode(run, &ref_);
   if (parts_.control) {
     sim_->SetRotorThrustCommand(controller_->Update(noise_->Apply(truth), ref_));
   } else {
     sim_->SetRotorThrustCommand(Eigen::Vector4d::Constant(run.hover_N));
   }
+}
+
+// The heading reference of loop.yaw_mode: the trajectory's own (planned), mission.start_yaw
+// (fixed), or the follower turned toward the reference velocity by one update (velocity).
+void ClosedLoop::ApplyYawMode(const RunState& run, controller::Reference* ref) {
+  switch (config_.loop.yaw_mode) {
+    case YawMode::kFixed:
+      ref->yaw = config_.mission.start_yaw;
+      ref->yaw_rate = 0.0;
+      return;
+    case YawMode::kVelocity:
+      yaw_follower_.Update(ref->v_W, run.steps_per_control * run.dt);
+      ref->yaw = yaw_follower_.yaw();
+      ref->yaw_rate = yaw_follower_.yaw_rate();
+      return;
+    case YawMode::kPlanned:
+      return;
+  }
+  QUADLOOP_CHECK(false, "a YawMode outside its names");
 }
 
 // Tracking error and clearances of this update into the summary; every loop.log_every-th
@@ -772,9 +817,11 @@ controller::VehicleState ClosedLoop::StepPhysics(RunState* run) {
   return sim_->TrueState();
 }
 
-// Path length every step; the flown path (for renderers and plots) every 20 steps.
+// Path length every step, and whether it runs through cells seen before they were entered; the
+// flown path (for renderers and plots) every 20 steps.
 void ClosedLoop::TrackPath(const controller::VehicleState& s, RunState* run) {
   run->summary.path_length_m += (s.p_W - run->last_p).norm();
+  run->seen.Step(run->last_p, s.p_W, s.v_W.norm(), map_->grid());
   run->last_p = s.p_W;
   if (run->step % 20 == 0) flown_.push_back(s.p_W);
 }
@@ -847,6 +894,7 @@ FlightSummary ClosedLoop::Finish(RunState* run) const {
   summary.tracking_error_rms_m = std::sqrt(run->err_sq / std::max(1L, run->control_steps));
   summary.ref_smoothness = run->ref_smoothness.Result();
   summary.flown_smoothness = run->flown_smoothness.Result();
+  summary.seen = run->seen.result();
   summary.funnel_bound_m = funnel_.bound.radius_m;
   summary.funnel_bound_valid = funnel_.bound_valid;
   summary.funnel_bound_invalid_reason = funnel_.bound_invalid_reason;

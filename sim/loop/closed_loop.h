@@ -39,6 +39,7 @@
 #include "planner/planning_map.h"
 #include "sim/core/simulator.h"
 #include "sim/loop/crash_cause.h"
+#include "sim/loop/field_of_view.h"
 #include "sim/loop/funnel_analysis.h"
 #include "sim/loop/smoothness.h"
 #include "sim/loop/stage_timer.h"
@@ -90,6 +91,9 @@ struct PlanRecord {
   Eigen::Vector3d target{Eigen::Vector3d::Zero()};  // goal given to the planner
   double known_free_ahead_m = 0.0;  // known-free range from the start state along its velocity
   bool stop_known_free = false;     // a brake from the start state stays in known-free space
+  double start_yaw = 0.0;  // rad, the heading reference the plan starts from (loop.yaw_mode:
+                           // fixed: mission.start_yaw; velocity: the follower's at t_c;
+                           // planned: the flown trajectory's at t_s)
   // The trajectory this cycle queued (a plan, escape, brake or stop) and the sim time it takes
   // over; null when it queued none (keep, hold, failure without a fallback). Valid only during
   // the on_plan call (plan_trajectories.csv, PlanTrajectoryWriter).
@@ -168,6 +172,9 @@ struct FlightSummary {
   // the controller was given, and of the true state flown.
   Smoothness ref_smoothness;
   Smoothness flown_smoothness;
+  // The path flown through cells the map knew free when the vehicle entered them
+  // (field_of_view.h), over every physics step.
+  SeenPath seen;
   FlightTiming timing;  // measured, not part of the flight
 };
 
@@ -224,6 +231,7 @@ class ClosedLoop {
   void ReplanIfDue(double t, RunState* run, const PlanFn& on_plan);
   void ControlIfDue(double t, RunState* run, const RowFn& on_row);
   void Command(double t, const controller::VehicleState& truth, const RunState& run);
+  void ApplyYawMode(const RunState& run, controller::Reference* ref);
   void RecordRow(double t, const controller::VehicleState& truth, RunState* run,
                  const RowFn& on_row);
   controller::VehicleState StepPhysics(RunState* run);
@@ -237,6 +245,7 @@ class ClosedLoop {
   // The stages of one re-planning cycle.
   void Replan(FlightSummary* summary, const PlanFn& on_plan);
   Cycle BeginCycle() const;
+  double StartYaw(const Cycle& cycle) const;
   void RebuildPlanningMap();
   planner::PlanResult PlanFromReference(const Cycle& cycle, PlanRecord* rec, double* wall_ms);
   void RecordPlan(const planner::PlanResult& result, double wall_ms, const Cycle& cycle,
@@ -290,6 +299,7 @@ class ClosedLoop {
   std::string last_status_ = "none";
   Eigen::Vector3d goal_{Eigen::Vector3d::Zero()};
   double a_brake_ = 1.0;
+  YawFollower yaw_follower_;  // loop.yaw_mode velocity: the heading reference, per control update
 
   // Crash-cause evidence: one sample per controller update (RecordRow), classified in Finish.
   CrashCauseTracker crash_tracker_;

@@ -73,6 +73,17 @@ nlohmann::ordered_json SummaryToJson(const FlightSummary& s) {
   smoothness("ref_", s.ref_smoothness);
   smoothness("flown_", s.flown_smoothness);
   j["ref_accel_step_max_mps2"] = s.ref_smoothness.accel_step_max;
+  // Limited field of view (sim/loop/field_of_view.h): the path flown through cells the map knew
+  // free when they were entered; fractions null where no path (or none fast) was flown.
+  const auto number_or_null = [](double v) {
+    return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+  };
+  j["seen_fraction"] = number_or_null(s.seen.fraction());
+  j["seen_fast_fraction"] = number_or_null(s.seen.fast_fraction());
+  j["seen_path_m"] = s.seen.seen_m;
+  j["fast_path_m"] = s.seen.fast_path_m;
+  j["unseen_cell_entries"] = s.seen.unseen_entries;
+  j["unseen_fast_cell_entries"] = s.seen.unseen_fast_entries;
   nlohmann::ordered_json& t = j[kTimingKey];
   t["wall_time_s"] = s.timing.wall_time_s;
   t["real_time_factor"] = s.timing.real_time_factor;
@@ -143,7 +154,7 @@ LogWriter::LogWriter(const std::string& path) : f_(Open(path)) {
   std::fprintf(f_,
                "t,px,py,pz,vx,vy,vz,qw,qx,qy,qz,roll,pitch,yaw,ref_px,ref_py,ref_pz,ref_vx,ref_vy,"
                "ref_vz,ref_ax,ref_ay,ref_az,tracking_error_m,clearance_m,ref_clearance_m,air_vx,"
-               "air_vy,air_vz,thrust0,thrust1,thrust2,thrust3\n");
+               "air_vy,air_vz,thrust0,thrust1,thrust2,thrust3,ref_yaw,ref_yaw_rate\n");
 }
 
 LogWriter::~LogWriter() {
@@ -159,19 +170,19 @@ void LogWriter::Write(const LogRow& r) {
   std::fprintf(f_,
                "%.4f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.6f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.6f,%.6f,"
                "%.6f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.6f,%.5f,%.5f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
-               "%.4f\n",
+               "%.4f,%.5f,%.5f\n",
                r.t, s.p_W.x(), s.p_W.y(), s.p_W.z(), s.v_W.x(), s.v_W.y(), s.v_W.z(), s.q_WB.w(),
                s.q_WB.x(), s.q_WB.y(), s.q_WB.z(), roll, pitch, yaw, r.ref.p_W.x(), r.ref.p_W.y(),
                r.ref.p_W.z(), r.ref.v_W.x(), r.ref.v_W.y(), r.ref.v_W.z(), r.ref.a_W.x(),
                r.ref.a_W.y(), r.ref.a_W.z(), r.tracking_error_m, r.clearance_m, r.ref_clearance_m,
                r.air_W.x(), r.air_W.y(), r.air_W.z(), r.thrust_N[0], r.thrust_N[1], r.thrust_N[2],
-               r.thrust_N[3]);
+               r.thrust_N[3], r.ref.yaw, r.ref.yaw_rate);
 }
 
 PlanWriter::PlanWriter(const std::string& path) : f_(Open(path)) {
   std::fprintf(f_,
                "time,status,action,expanded,cost,collision_cost,min_clearance_m,target_x,target_y,"
-               "target_z,known_free_ahead_m,stop_known_free\n");
+               "target_z,known_free_ahead_m,stop_known_free,start_yaw\n");
 }
 
 PlanWriter::~PlanWriter() {
@@ -179,10 +190,10 @@ PlanWriter::~PlanWriter() {
 }
 
 void PlanWriter::Write(const PlanRecord& r) {
-  std::fprintf(f_, "%.4f,%s,%s,%lld,%.6g,%.6g,%.4f,%.3f,%.3f,%.3f,%.3f,%d\n", r.time, StatusText(r),
-               ToString(r.action), static_cast<long long>(r.expanded), r.cost, r.collision_cost,
-               r.min_clearance_m, r.target.x(), r.target.y(), r.target.z(), r.known_free_ahead_m,
-               r.stop_known_free ? 1 : 0);
+  std::fprintf(f_, "%.4f,%s,%s,%lld,%.6g,%.6g,%.4f,%.3f,%.3f,%.3f,%.3f,%d,%.5f\n", r.time,
+               StatusText(r), ToString(r.action), static_cast<long long>(r.expanded), r.cost,
+               r.collision_cost, r.min_clearance_m, r.target.x(), r.target.y(), r.target.z(),
+               r.known_free_ahead_m, r.stop_known_free ? 1 : 0, r.start_yaw);
   std::fflush(f_);
 }
 

@@ -26,6 +26,7 @@ struct LidarConfig {
   LidarModel model = LidarModel::kAuto;
   double rate_hz = 40.0;
   double fov_deg = 270.0;
+  double yaw_offset_deg = 0.0;
   int beams = 1081;
   double range_min = 0.1;
   double range_max = 30.0;
@@ -42,10 +43,16 @@ struct LidarConfig {
               "3; planar = this section's scanner; vlp16 = the lidar3d section's"});
     a->Visit("rate_hz", &rate_hz,
              {"Hz", "(0, 1000]", "scans per second; the closed loop scans at this rate"});
-    a->Visit("fov_deg", &fov_deg, {"deg", "(0, 360]", "field of view centred on sensor +x"});
+    a->Visit("fov_deg", &fov_deg,
+             {"deg", "(0, 360]", "field of view, centred on yaw_offset_deg from sensor +x"});
+    a->Visit("yaw_offset_deg", &yaw_offset_deg,
+             {"deg", "[-180, 180]",
+              "where the field of view points: its centre, counter-clockwise from the body "
+              "heading (sensor +x) about sensor z; the map learns only what the beams cover"});
     a->Visit("beams", &beams,
              {"", "[1, 100000]",
-              "beams per scan, evenly spaced over fov_deg (first at -fov/2, last at +fov/2)"});
+              "beams per scan, evenly spaced over fov_deg (first at yaw_offset - fov/2, last at "
+              "yaw_offset + fov/2)"});
     a->Visit("range_min", &range_min, {"m", ">= 0", "nearer returns are invalid; < range_max"});
     a->Visit("range_max", &range_max,
              {"m", "(0, 1000]", "no return farther than this (reported as range_max, flagged)"});

@@ -7,6 +7,18 @@
 
 namespace quadloop::sim {
 
+/// Where the heading reference of the controller comes from (loop.yaw_mode).
+enum class YawMode {
+  kFixed,     // mission.start_yaw throughout, yaw rate 0
+  kVelocity,  // turned toward the reference's horizontal velocity after the fact (YawFollower)
+  kPlanned,   // the flown trajectory's own yaw profile (planner::Trajectory::Sample)
+};
+inline const auto& EnumNames(YawMode) {
+  static constexpr config::EnumName<YawMode> kNames[] = {
+      {YawMode::kFixed, "fixed"}, {YawMode::kVelocity, "velocity"}, {YawMode::kPlanned, "planned"}};
+  return kNames;
+}
+
 struct LoopConfig {
   double replan_hz = 3.0;
   double planning_budget_s = 0.1;
@@ -18,6 +30,11 @@ struct LoopConfig {
   double stuck_progress_m = 0.5;
   double goal_edge_margin_m = 1.0;
   int log_every = 1;
+  YawMode yaw_mode = YawMode::kFixed;
+  double yaw_rate_max = 1.5;
+  double yaw_acc_max = 3.0;
+  double yaw_hold_speed_mps = 0.3;
+  double seen_speed_mps = 1.0;
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -43,6 +60,27 @@ struct LoopConfig {
     a->Visit("goal_edge_margin_m", &goal_edge_margin_m,
              {"m", ">= 0", "a goal beyond the map is projected to its edge minus this margin"});
     a->Visit("log_every", &log_every, {"", ">= 1", "controller steps per log.csv row"});
+    a->Visit("yaw_mode", &yaw_mode,
+             {"", "",
+              "heading reference: fixed = mission.start_yaw throughout; velocity = the sensor's "
+              "field of view (lidar.yaw_offset_deg) turned toward the reference's horizontal "
+              "velocity after the fact, within yaw_rate_max and yaw_acc_max, held below "
+              "yaw_hold_speed_mps; planned = the trajectory's own yaw profile (its Sample), which "
+              "flies as fixed until the planner plans yaw (issue 19: every plan keeps the heading "
+              "it starts from)"});
+    a->Visit("yaw_rate_max", &yaw_rate_max,
+             {"rad/s", "(0, 20]", "yaw_mode velocity: largest yaw rate of the heading reference"});
+    a->Visit("yaw_acc_max", &yaw_acc_max,
+             {"rad/s^2", "(0, 200]",
+              "yaw_mode velocity: largest yaw acceleration (the yaw-rate feed-forward stays "
+              "continuous)"});
+    a->Visit("yaw_hold_speed_mps", &yaw_hold_speed_mps,
+             {"m/s", ">= 0",
+              "yaw_mode velocity: below this horizontal reference speed the heading is held"});
+    a->Visit("seen_speed_mps", &seen_speed_mps,
+             {"m/s", ">= 0",
+              "the seen-before-entered metric (summary seen_fraction) is also given over the path "
+              "flown faster than this (seen_fast_fraction)"});
   }
   void Validate() const;
 };

@@ -80,13 +80,20 @@ void Lidar::CheckArguments() {
   }
 }
 
-void Lidar::PrecomputeBeams() {
+// Beam i of n over the field of view, from sensor +x: yaw_offset - fov/2 + fov i / (n - 1).
+double Lidar::BeamAngle(int i) const {
   const int n = config_.beams;
   const double fov = config_.fov_deg * kPi / 180.0;
+  const double offset = config_.yaw_offset_deg * kPi / 180.0;
+  return offset + (n == 1 ? 0.0 : -0.5 * fov + fov * i / (n - 1));
+}
+
+void Lidar::PrecomputeBeams() {
+  const int n = config_.beams;
   cos_.resize(n);
   sin_.resize(n);
   for (int i = 0; i < n; ++i) {
-    const double angle = n == 1 ? 0.0 : -0.5 * fov + fov * i / (n - 1);
+    const double angle = BeamAngle(i);
     cos_[i] = std::cos(angle);
     sin_[i] = std::sin(angle);
   }
@@ -127,7 +134,7 @@ AngleFan Lidar::Fan() const {
   AngleFan fan;
   fan.n = config_.beams;
   const double fov = config_.fov_deg * kPi / 180.0;
-  fan.angle0 = fan.n == 1 ? 0.0 : -0.5 * fov;
+  fan.angle0 = BeamAngle(0);
   fan.step = fan.n == 1 ? 0.0 : fov / (fan.n - 1);
   fan.pad = std::max(fan.step, 1e-9);  // one beam of slack on each side
   return fan;
@@ -192,13 +199,12 @@ void Lidar::ScanWithMjRay(const mjData* d, LidarScan* out) {
 
 void Lidar::FinishScan(LidarScan* out) {
   const int n = config_.beams;
-  const double fov = config_.fov_deg * kPi / 180.0;
   const LidarConfig& c = config_;
   out->beams.resize(n);
   out->num_hits = 0;
   for (int i = 0; i < n; ++i) {
     LidarBeam& beam = out->beams[i];
-    beam.angle = n == 1 ? 0.0 : -0.5 * fov + fov * i / (n - 1);
+    beam.angle = BeamAngle(i);
     const double* dir = caster_->dir(i);
     beam.dir_W = Eigen::Vector3d(dir[0], dir[1], dir[2]);
     const double t = caster_->best_t(i);

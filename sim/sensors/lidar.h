@@ -21,7 +21,8 @@ namespace quadloop::sim {
 
 /// One beam of a scan. Frames: S = sensor (the site), W = world.
 struct LidarBeam {
-  double angle = 0.0;       // rad, in the scan plane from sensor +x towards +y, [-fov/2, fov/2]
+  double angle = 0.0;       // rad, in the scan plane from sensor +x towards +y,
+                            // yaw_offset + [-fov/2, fov/2]
   double elevation = 0.0;   // rad, above the sensor x-y plane (0 for the planar lidar)
   double range = 0.0;       // m, measured: range_true + noise, clamped to [range_min,
                             // range_max]; range_max when !hit
@@ -49,7 +50,8 @@ struct LidarScan {
 ///
 /// Inputs: an mjData whose kinematics are current (after mj_forward, mj_step or mj_kinematics):
 /// the sensor pose is site_xpos/site_xmat of the site, geom poses are geom_xpos/geom_xmat.
-/// The scan plane is the site's x-y plane, beam 0 at angle -fov/2 (right, looking along +x).
+/// The scan plane is the site's x-y plane, beam 0 at angle yaw_offset - fov/2 (right, looking
+/// along the field of view's centre; yaw_offset 0: along +x).
 ///
 /// What a beam sees is exactly what mj_ray(m, d, p, dir, geomgroup=NULL, flg_static=1,
 /// bodyexclude, ...) sees: every geom except those of the vehicle's body subtree, geoms whose
@@ -106,6 +108,7 @@ class Lidar {
   void PrecomputeBeams();
 
   AngleFan Fan() const;
+  double BeamAngle(int i) const;  // rad, from sensor +x (lidar.yaw_offset_deg included)
   // Scan stages: culling adds candidates to the caster, which then traces them.
   void CullGeom(const mjData* d, int k, const AngleFan& fan);  // k: the caster's visible geom
   void CullBox(const mjData* d, int g, const double v[3], const double* box, const AngleFan& fan);

@@ -128,7 +128,8 @@ void PrunedRayCaster::AddCandidate(double near, int g, int lo, int hi) {
 void PrunedRayCaster::AddInterval(double near, int g, double a, double b, const AngleFan& fan,
                                   int base) {
   if (fan.step == 0.0) {
-    const double c = std::remainder(0.5 * (a + b), 2.0 * kPi);  // single ray at angle 0
+    // the single ray, at fan.angle0
+    const double c = std::remainder(0.5 * (a + b) - fan.angle0, 2.0 * kPi);
     if (std::abs(c) <= 0.5 * (b - a) + fan.pad) AddCandidate(near, g, base, base);
     return;
   }

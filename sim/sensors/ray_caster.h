@@ -31,7 +31,7 @@ enum class Arc {
 Arc ArcOfPoints(const double* qx, const double* qy, int n, double* from, double* width,
                 double* near);
 
-/// Rays at evenly spaced angles: ray j at angle0 + j * step (step 0: one ray at angle0 = 0), and
+/// Rays at evenly spaced angles: ray j at angle0 + j * step (step 0: one ray at angle0), and
 /// one ray of slack (pad) on each side of an interval.
 struct AngleFan {
   int n = 0;
