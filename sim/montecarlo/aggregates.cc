@@ -80,6 +80,9 @@ struct CellTrials {
   // Smoothness of the trials that reached the goal, per kSmoothnessKeys entry (lines of older
   // versions lack them).
   std::vector<std::vector<double>> smoothness;
+  // Limited field of view (sim/loop/field_of_view.h): each flight's share of its path through
+  // cells the map knew free at entry, all of it and the part flown fast (null: no such path).
+  std::vector<double> seen, seen_fast;
 };
 
 // The smoothness fields of a trial line (sim/loop/smoothness.h, summary.json), aggregated as
@@ -119,6 +122,7 @@ struct CellRates {
   double tracking_p997 = kNaN;     // p99.7 of |p - p_ref| over all samples of the cell
   double tracking_max = kNaN;      // the largest over trials of each trial's maximum
   std::array<double, kSmoothnessKeys.size()> smoothness_mean{};  // over goal trials; NaN: none
+  double seen_mean = kNaN, seen_min = kNaN, seen_fast_mean = kNaN, seen_fast_min = kNaN;
 };
 
 // The crash cause of crash line `t` into `c`'s counts.
@@ -214,6 +218,11 @@ std::vector<CellTrials> GroupByCell(const nlohmann::json& sweep,
         if (it != t.end() && it->is_number()) c.smoothness[k].push_back(it->get<double>());
       }
     }
+    for (const auto& [key, values] :
+         {std::pair{"seen_fraction", &c.seen}, std::pair{"seen_fast_fraction", &c.seen_fast}}) {
+      const auto it = t.find(key);
+      if (it != t.end() && it->is_number()) values->push_back(it->get<double>());
+    }
     c.rms.push_back(ToDouble(t["tracking_error_rms_m"]));
     c.max_err.push_back(ToDouble(t["tracking_error_max_m"]));
     c.min_clear.push_back(ToDouble(t["min_clearance_m"]));
@@ -257,6 +266,10 @@ CellRates Rates(const CellTrials& c) {
   r.tracking_p997 = ErrorHistQuantile(c.error_hist, 0.997);
   r.tracking_max = Quantile(c.max_err, 1.0);
   for (size_t k = 0; k < kSmoothnessKeys.size(); ++k) r.smoothness_mean[k] = Mean(c.smoothness[k]);
+  r.seen_mean = Mean(c.seen);
+  r.seen_min = MinOf(c.seen);
+  r.seen_fast_mean = Mean(c.seen_fast);
+  r.seen_fast_min = MinOf(c.seen_fast);
   return r;
 }
 
@@ -421,6 +434,10 @@ ojson CellJson(const CellTrials& c, const CellRates& r) {
   for (size_t k = 0; k < kSmoothnessKeys.size(); ++k) {
     j[std::string(kSmoothnessKeys[k]) + "_mean"] = NumberOrNull(r.smoothness_mean[k]);
   }
+  j["seen_fraction_mean"] = NumberOrNull(r.seen_mean);
+  j["seen_fraction_min"] = NumberOrNull(r.seen_min);
+  j["seen_fast_fraction_mean"] = NumberOrNull(r.seen_fast_mean);
+  j["seen_fast_fraction_min"] = NumberOrNull(r.seen_fast_min);
   j["outcomes"] = c.outcomes;
   return j;
 }
@@ -491,7 +508,12 @@ ojson SummaryJson(const nlohmann::json& sweep, size_t trials_recorded,
        "velocity sampled every 20 ms; accel_max = largest |a| (reference: its own; flown: "
        "central difference of that velocity); curvature_max = largest |v x a| / |v|^3 at "
        "|v| >= 0.5 m/s; ref_accel_step_max = largest change of the reference acceleration "
-       "between two controller updates"}};
+       "between two controller updates"},
+      {"seen_fraction_mean",
+       "limited field of view (sim/loop/field_of_view.h): mean and min over the trials with a "
+       "flight outcome of each flight's seen_fraction, the share of its path flown through map "
+       "cells known free when the vehicle entered them; seen_fast_fraction_*: the same over the "
+       "path flown faster than loop.seen_speed_mps (flights with none left out)"}};
   ojson jcells = ojson::array();
   for (size_t i = 0; i < cells.size(); ++i) jcells.push_back(CellJson(cells[i], rates[i]));
   summary["cells"] = std::move(jcells);
@@ -520,7 +542,7 @@ std::string SummaryCsv(const std::vector<CellTrials>& cells, const std::vector<C
       ",crash_unclassified,funnel_bound_valid,funnel_predicted_3sigma_m,tracking_p997_m,"
       "tracking_max_m";
   for (const char* key : kSmoothnessKeys) csv += std::string(",") + key + "_mean";
-  csv += "\n";
+  csv += ",seen_fraction_mean,seen_fraction_min,seen_fast_fraction_mean,seen_fast_fraction_min\n";
   for (size_t i = 0; i < cells.size(); ++i) {
     const CellTrials& c = cells[i];
     const CellRates& r = rates[i];
@@ -543,7 +565,8 @@ std::string SummaryCsv(const std::vector<CellTrials>& cells, const std::vector<C
            (c.bound_known > 0 && c.bound_valid == c.bound_known ? "true" : "false") + "," +
            Fmt(r.predicted_3sigma) + "," + Fmt(r.tracking_p997) + "," + Fmt(r.tracking_max);
     for (double m : r.smoothness_mean) csv += "," + Fmt(m);
-    csv += "\n";
+    csv += "," + Fmt(r.seen_mean) + "," + Fmt(r.seen_min) + "," + Fmt(r.seen_fast_mean) + "," +
+           Fmt(r.seen_fast_min) + "\n";
   }
   return csv;
 }

@@ -114,6 +114,12 @@ const std::vector<std::pair<std::string, char>>& SummaryKeys() {
       {"flown_accel_max_mps2", 'n'},
       {"flown_curvature_max_per_m", 'n'},
       {"ref_accel_step_max_mps2", 'n'},
+      {"seen_fraction", '?'},
+      {"seen_fast_fraction", '?'},
+      {"seen_path_m", 'n'},
+      {"fast_path_m", 'n'},
+      {"unseen_cell_entries", 'i'},
+      {"unseen_fast_cell_entries", 'i'},
       {"timing", 'o'},
       {"config", 'o'}};
   return keys;
@@ -135,7 +141,8 @@ const std::vector<std::string> kLogColumns = {"t",           "px",
                                               "air_vx",      "air_vy",
                                               "air_vz",      "thrust0",
                                               "thrust1",     "thrust2",
-                                              "thrust3"};
+                                              "thrust3",     "ref_yaw",
+                                              "ref_yaw_rate"};
 const std::vector<std::string> kPlanColumns = {"time",
                                                "status",
                                                "action",
@@ -147,7 +154,8 @@ const std::vector<std::string> kPlanColumns = {"time",
                                                "target_y",
                                                "target_z",
                                                "known_free_ahead_m",
-                                               "stop_known_free"};
+                                               "stop_known_free",
+                                               "start_yaw"};
 // planner::ToString of every PlanStatus, and what the loop writes in their place.
 const std::set<std::string> kStatuses = {
     "success",          "invalid_start",      "invalid_goal",      "no_path",

@@ -15,6 +15,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace quadloop::sim {
@@ -385,6 +386,55 @@ TEST_F(LidarTest, FastScanEqualsMjRayAcrossTheWrapAngle) {
     Pose(Eigen::Vector3d(0, 0, 1.5), Rpy(0, 0, deg * kPi / 180));
     EXPECT_EQ(ExpectScansAgree("yaw " + std::to_string(deg)), 1081);
     if (HasFailure()) return;
+  }
+}
+
+// lidar.yaw_offset_deg turns the fan about the sensor's z axis: beam i lies at offset - fov/2 +
+// fov i / (n - 1) from sensor +x, a box to the left is seen and one ahead is not, and the fast
+// scan still equals mj_ray's (the culling's fan starts at the offset), also past the +-180 deg
+// wrap and for a single beam.
+TEST_F(LidarTest, YawOffsetTurnsTheFieldOfView) {
+  LidarConfig config = NoiseFree();
+  config.fov_deg = 60.0;
+  config.beams = 61;
+  config.yaw_offset_deg = 90.0;
+  Build(Wrap("<geom name=\"ahead\" type=\"box\" pos=\"3 0 1.6\" size=\"0.2 1 1\"/>\n"
+             "<geom name=\"left\" type=\"box\" pos=\"0 4 1.6\" size=\"1 0.2 1\"/>\n" +
+             VehicleXml()),
+        config);
+  Pose(Eigen::Vector3d(0, 0, 1.5), Rpy(0, 0, 0));
+  LidarScan scan;
+  lidar_->Scan(d_.get(), &scan);
+  ASSERT_EQ(scan.beams.size(), 61u);
+  const int left = mj_name2id(m_.get(), mjOBJ_GEOM, "left");
+  for (int i = 0; i < 61; ++i) {
+    const LidarBeam& b = scan.beams[i];
+    const double angle = (60.0 + i) * kPi / 180.0;  // 90 - 30 + i degrees
+    EXPECT_NEAR(b.angle, angle, 1e-12) << i;
+    EXPECT_NEAR(b.dir_W.x(), std::cos(angle), 1e-12) << i;
+    EXPECT_NEAR(b.dir_W.y(), std::sin(angle), 1e-12) << i;
+  }
+  // The beam straight to the left ends on the box 3.8 m away; nothing sees the box ahead.
+  EXPECT_TRUE(scan.beams[30].hit);
+  EXPECT_EQ(scan.beams[30].geom_id, left);
+  EXPECT_NEAR(scan.beams[30].range_true, 3.8, 1e-9);
+  const int ahead = mj_name2id(m_.get(), mjOBJ_GEOM, "ahead");
+  for (const LidarBeam& b : scan.beams) EXPECT_NE(b.geom_id, ahead);
+  // The same geoms seen through the pruned and the reference scan, at any heading and offset.
+  for (const auto& [offset, fov, beams] :
+       {std::tuple{90.0, 60.0, 61}, std::tuple{-150.0, 120.0, 241}, std::tuple{180.0, 90.0, 91},
+        std::tuple{45.0, 10.0, 1}}) {
+    config.yaw_offset_deg = offset;
+    config.fov_deg = fov;
+    config.beams = beams;
+    Build(RandomWorldXml(3, 200), config);
+    int hits = 0;
+    for (int deg = -180; deg < 180; deg += 15) {
+      Pose(Eigen::Vector3d(0.5, -0.5, 1.5), Rpy(0.1, -0.05, deg * kPi / 180));
+      hits += ExpectScansAgree("offset " + std::to_string(offset) + " yaw " + std::to_string(deg));
+      if (HasFailure()) return;
+    }
+    EXPECT_GT(hits, 0) << offset;
   }
 }
 
