@@ -278,6 +278,8 @@ render:                        # off-screen videos (sim/scenario/render_config.h
   show_planned_path: true      # green: the active planned trajectory
   show_flown_path: true        # blue: the path flown so far
   show_lidar_hits: true        # red: the latest lidar hits
+  show_fov: true               # orange fan: the planar lidar's field of view (lidar.fov_deg < 360),
+                               # 2.5 m deep
   show_map: true               # grey: occupied cells of the built map
   show_funnel: true            # yellow tube: the funnel bound around the reference
   show_tunnel: true            # cyan tube: the collision-cost planner's tunnel

@@ -6,6 +6,7 @@
 
 #include "planner/occupancy_grid.h"
 #include "sim/sensors/lidar.h"
+#include "sim/sensors/range_sensor.h"
 
 namespace quadloop::sim {
 
@@ -32,6 +33,22 @@ FlightVideo::FlightVideo(const ClosedLoop& loop, const RenderConfig& config,
 
 FlightVideo::~FlightVideo() = default;
 
+std::vector<Eigen::Vector3d> FovFan(const ClosedLoop& loop, const LidarScan& scan) {
+  const ScenarioConfig& c = loop.config();
+  if (ResolveLidarModel(c.lidar.model, c.loop.planning_dim) != LidarModel::kPlanar) return {};
+  if (c.lidar.fov_deg >= 360.0 || scan.beams.empty()) return {};
+  constexpr double kDepthM = 2.5;
+  constexpr int kArcSegments = 16;
+  const int n = static_cast<int>(scan.beams.size());
+  std::vector<Eigen::Vector3d> fan = {scan.p_WS};
+  for (int k = 0; k <= kArcSegments; ++k) {
+    const int i = n == 1 ? 0 : static_cast<int>(std::lround(double(k) * (n - 1) / kArcSegments));
+    fan.push_back(scan.p_WS + kDepthM * scan.beams[static_cast<size_t>(i)].dir_W);
+  }
+  fan.push_back(scan.p_WS);
+  return fan;
+}
+
 RenderOverlay FlightVideo::Overlay(const ClosedLoop& loop) const {
   RenderOverlay o;
   const double t = loop.simulator().time();
@@ -53,6 +70,7 @@ RenderOverlay FlightVideo::Overlay(const ClosedLoop& loop) const {
     for (const LidarBeam& b : scan->beams) {
       if (b.hit) o.lidar_hits.push_back(b.point_W);
     }
+    o.fov_fan = FovFan(loop, *scan);
   }
   const planner::OccupancyGrid& g = loop.map().grid();
   o.cell_size = g.resolution();

@@ -4,12 +4,20 @@
 // the same with and without it.
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "sim/loop/closed_loop.h"
 #include "sim/render/renderer.h"
 #include "sim/render/video_writer.h"
 
 namespace quadloop::sim {
+
+struct LidarScan;
+
+/// The planar lidar's field of view in `scan` as a closed polyline for RenderOverlay::fov_fan:
+/// the sensor, 17 points 2.5 m out along beams spread over the fan, the sensor again; empty for a
+/// 360 degree or 3-D sensor.
+std::vector<Eigen::Vector3d> FovFan(const ClosedLoop& loop, const LidarScan& scan);
 
 class FlightVideo {
  public:

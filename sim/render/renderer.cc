@@ -35,6 +35,7 @@ struct Rgba {
 constexpr Rgba kPlannedColour{0.10f, 0.90f, 0.25f, 1.0f};
 constexpr Rgba kFlownColour{0.20f, 0.45f, 1.00f, 1.0f};
 constexpr Rgba kLidarColour{1.00f, 0.10f, 0.10f, 1.0f};
+constexpr Rgba kFovColour{1.00f, 0.55f, 0.00f, 1.0f};
 constexpr Rgba kCellColour{0.55f, 0.55f, 0.60f, 1.0f};
 constexpr Rgba kFunnelColour{1.00f, 0.85f, 0.10f, 0.25f};
 constexpr Rgba kTunnelColour{0.10f, 0.90f, 0.95f, 0.15f};
@@ -177,7 +178,7 @@ void CoarsenForSoftware(mjModel* m) {
 // How many overlay geoms each layer asks for, and the common share of them the budget allows.
 struct OverlayPlan {
   int n_planned = 0, n_flown = 0, n_lidar = 0, n_cells = 0, n_funnel = 0, n_tunnel = 0;
-  int n_goal = 0;
+  int n_goal = 0, n_fov = 0;
   std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> cell_boxes;
   std::vector<int> funnel_kept, tunnel_kept;  // tube centres kept (SpacedIndices)
   long requested = 0;
@@ -191,6 +192,7 @@ OverlayPlan PlanOverlay(const RenderOverlay& o, const RenderConfig& c, int budge
   p.n_planned = c.show_planned_path ? segments(o.planned_path.size()) : 0;
   p.n_flown = c.show_flown_path ? segments(o.flown_path.size()) : 0;
   p.n_lidar = c.show_lidar_hits ? static_cast<int>(o.lidar_hits.size()) : 0;
+  p.n_fov = c.show_fov ? segments(o.fov_fan.size()) : 0;
   if (c.show_map && o.cell_size > 0.0) {
     p.cell_boxes = CellRuns(o.occupied_cells, o.cell_size, 0.1 * o.cell_size);
   }
@@ -210,7 +212,7 @@ OverlayPlan PlanOverlay(const RenderOverlay& o, const RenderConfig& c, int budge
   p.n_tunnel = segments(p.tunnel_kept.size());
   p.n_goal = o.goal ? 1 : 0;
   p.requested = static_cast<long>(p.n_planned) + p.n_flown + p.n_lidar + p.n_cells + p.n_funnel +
-                p.n_tunnel + p.n_goal;
+                p.n_tunnel + p.n_goal + p.n_fov;
   p.share = p.requested > budget ? static_cast<double>(budget) / p.requested : 1.0;
   return p;
 }
@@ -489,6 +491,7 @@ void Renderer::AddOverlay(const RenderOverlay& o) {
     r.Polyline(o.planned_path, plan.Allowed(plan.n_planned), 0.025, kPlannedColour);
   }
   if (plan.n_flown > 0) r.Polyline(o.flown_path, plan.Allowed(plan.n_flown), 0.02, kFlownColour);
+  if (plan.n_fov > 0) r.Polyline(o.fov_fan, plan.Allowed(plan.n_fov), 0.012, kFovColour);
   if (plan.n_goal > 0) {
     const mjtNum size[3] = {0.2, 0.2, 0.2};
     const mjtNum pos[3] = {o.goal->x(), o.goal->y(), o.goal->z()};

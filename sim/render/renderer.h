@@ -43,6 +43,8 @@ struct RenderOverlay {
   std::vector<Eigen::Vector3d> planned_path;    // polyline of the planned trajectory, m
   std::vector<Eigen::Vector3d> flown_path;      // polyline of the flown CoM positions, m
   std::vector<Eigen::Vector3d> lidar_hits;      // end points of beams that hit, m
+  std::vector<Eigen::Vector3d> fov_fan;         // closed polyline of the lidar's field of view
+                                                // (origin, arc, origin), m; empty: none
   std::vector<Eigen::Vector3d> occupied_cells;  // centres of occupied map cells, m
   double cell_size = 0.1;                       // m, side of a map cell (> 0)
   std::vector<Eigen::Vector3d> funnel_centres;  // centre line of the tracking funnel, m

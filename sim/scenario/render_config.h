@@ -62,6 +62,7 @@ struct RenderConfig {
   bool show_planned_path = true;
   bool show_flown_path = true;
   bool show_lidar_hits = true;
+  bool show_fov = true;
   bool show_map = true;
   bool show_funnel = true;
   bool show_tunnel = true;
@@ -105,6 +106,9 @@ struct RenderConfig {
              {"", "", "green: the active planned trajectory"});
     a->Visit("show_flown_path", &show_flown_path, {"", "", "blue: the path flown so far"});
     a->Visit("show_lidar_hits", &show_lidar_hits, {"", "", "red: the latest lidar hits"});
+    a->Visit(
+        "show_fov", &show_fov,
+        {"", "", "orange fan: the planar lidar's field of view (lidar.fov_deg < 360), 2.5 m deep"});
     a->Visit("show_map", &show_map, {"", "", "grey: occupied cells of the built map"});
     a->Visit("show_funnel", &show_funnel,
              {"", "", "yellow tube: the funnel bound around the reference"});
