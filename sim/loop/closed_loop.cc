@@ -382,14 +382,14 @@ ClosedLoop::Cycle ClosedLoop::BeginCycle() const {
 // The heading reference a cycle's plan starts from (PlanRecord::start_yaw).
 double ClosedLoop::StartYaw(const Cycle& cycle) const {
   switch (config_.loop.yaw_mode) {
-    case YawMode::kFixed:
+    case LoopYawMode::kFixed:
       return config_.mission.start_yaw;
-    case YawMode::kVelocity:
+    case LoopYawMode::kVelocity:
       return yaw_follower_.yaw();
-    case YawMode::kPlanned:
+    case LoopYawMode::kPlanned:
       return cycle.start_ref.yaw;
   }
-  QUADLOOP_CHECK(false, "a YawMode outside its names");
+  QUADLOOP_CHECK(false, "a LoopYawMode outside its names");
   return 0.0;
 }
 
@@ -566,9 +566,10 @@ void ClosedLoop::ScheduleReplacement(const planner::Trajectory& plan, const Cycl
                                      const Eigen::Vector3d& target) {
   Scheduled next;
   next.traj = plan;
-  // The planner plans no heading yet (issue 19's yaw search comes with planner/): a plan keeps
-  // the heading of the trajectory it continues, so loop.yaw_mode planned flies as fixed.
-  next.traj.yaw = cycle.latest->traj.yaw;
+  // A plan without a yaw profile of its own keeps the heading of the trajectory it continues, at
+  // t_s. The planner plans no heading yet (issue 19's yaw search comes with planner/), so
+  // loop.yaw_mode planned flies as fixed.
+  next.traj.yaw = cycle.start.yaw;
   next.t0 = cycle.t_s;
   const planner::TrajectorySample end = next.traj.Sample(next.traj.duration());
   QUADLOOP_CHECK(end.v.norm() < 1e-6 && end.a.norm() < 1e-6,
@@ -615,7 +616,7 @@ void ClosedLoop::ScheduleStop(const Cycle& cycle, PlanRecord* rec, FlightSummary
     }
     if (planned && !planned.trajectory.empty()) {
       stop.traj = std::move(planned.trajectory);
-      stop.traj.yaw = cycle.latest->traj.yaw;
+      stop.traj.yaw = cycle.start.yaw;  // the heading at t_s, as the straight brake's
       summary->stops++;
       summary->stops_in_unknown += in_unknown ? 1 : 0;
       rec->action = in_unknown ? PlanAction::kStopInUnknown : PlanAction::kStop;
@@ -760,19 +761,19 @@ void ClosedLoop::Command(double t, const controller::VehicleState& truth, const 
 // (fixed), or the follower turned toward the reference velocity by one update (velocity).
 void ClosedLoop::ApplyYawMode(const RunState& run, controller::Reference* ref) {
   switch (config_.loop.yaw_mode) {
-    case YawMode::kFixed:
+    case LoopYawMode::kFixed:
       ref->yaw = config_.mission.start_yaw;
       ref->yaw_rate = 0.0;
       return;
-    case YawMode::kVelocity:
+    case LoopYawMode::kVelocity:
       yaw_follower_.Update(ref->v_W, run.steps_per_control * run.dt);
       ref->yaw = yaw_follower_.yaw();
       ref->yaw_rate = yaw_follower_.yaw_rate();
       return;
-    case YawMode::kPlanned:
+    case LoopYawMode::kPlanned:
       return;
   }
-  QUADLOOP_CHECK(false, "a YawMode outside its names");
+  QUADLOOP_CHECK(false, "a LoopYawMode outside its names");
 }
 
 // Tracking error and clearances of this update into the summary; every loop.log_every-th

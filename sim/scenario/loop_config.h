@@ -8,14 +8,15 @@
 namespace quadloop::sim {
 
 /// Where the heading reference of the controller comes from (loop.yaw_mode).
-enum class YawMode {
+enum class LoopYawMode {
   kFixed,     // mission.start_yaw throughout, yaw rate 0
   kVelocity,  // turned toward the reference's horizontal velocity after the fact (YawFollower)
   kPlanned,   // the flown trajectory's own yaw profile (planner::Trajectory::Sample)
 };
-inline const auto& EnumNames(YawMode) {
-  static constexpr config::EnumName<YawMode> kNames[] = {
-      {YawMode::kFixed, "fixed"}, {YawMode::kVelocity, "velocity"}, {YawMode::kPlanned, "planned"}};
+inline const auto& EnumNames(LoopYawMode) {
+  static constexpr config::EnumName<LoopYawMode> kNames[] = {{LoopYawMode::kFixed, "fixed"},
+                                                             {LoopYawMode::kVelocity, "velocity"},
+                                                             {LoopYawMode::kPlanned, "planned"}};
   return kNames;
 }
 
@@ -30,7 +31,7 @@ struct LoopConfig {
   double stuck_progress_m = 0.5;
   double goal_edge_margin_m = 1.0;
   int log_every = 1;
-  YawMode yaw_mode = YawMode::kFixed;
+  LoopYawMode yaw_mode = LoopYawMode::kFixed;
   double yaw_rate_max = 1.5;
   double yaw_acc_max = 3.0;
   double yaw_hold_speed_mps = 0.3;
