@@ -251,13 +251,15 @@ loop:                          # receding-horizon navigation loop (sim/scenario/
   goal_edge_margin_m: 1.0      # m, >= 0; a goal beyond the map is projected to its edge minus this
                                # margin
   log_every: 1                 # >= 1; controller steps per log.csv row
-  yaw_mode: fixed              # fixed | velocity | planned; heading reference: fixed =
+  yaw_mode: auto               # auto | fixed | velocity | planned; heading reference: auto =
+                               # planned with planner.yaw.mode planned, else fixed; fixed =
                                # mission.start_yaw throughout; velocity = the sensor's field of view
                                # (lidar.yaw_offset_deg) turned toward the reference's horizontal
                                # velocity after the fact, within yaw_rate_max and yaw_acc_max, held
                                # below yaw_hold_speed_mps; planned = the trajectory's own yaw
-                               # profile (its Sample), which flies as fixed until the planner plans
-                               # yaw (issue 19: every plan keeps the heading it starts from)
+                               # profile (its Sample), planned by the search with planner.yaw.mode
+                               # planned (without it: the constant heading, as fixed);
+                               # planner.yaw.mode planned refuses fixed and velocity
   yaw_rate_max: 1.5            # rad/s, (0, 20]; yaw_mode velocity: largest yaw rate of the heading
                                # reference
   yaw_acc_max: 3.0             # rad/s^2, (0, 200]; yaw_mode velocity: largest yaw acceleration (the

@@ -14,10 +14,10 @@
 #   velocity  the field of view turned toward the reference velocity after the fact
 #             (sim/loop/field_of_view.h YawFollower: loop.yaw_rate_max 1.5 rad/s, yaw_acc_max
 #             3 rad/s^2, held below 0.3 m/s)
-#   planned   the trajectory's own yaw profile; until the planner plans yaw (issue 19's 4-D
-#             search, planner/) every plan keeps the heading it starts from, so this arm flies
-#             as fixed (same seeds: identical flights) and only becomes the yaw-planned arm once
-#             that search has landed.
+#   planned   the heading planned by the search (planner.yaw.mode planned: yaw a 4th lattice
+#             dimension, the horizontal velocity kept within +-(planner.yaw.fov_deg / 2 -
+#             margin_deg) of the heading above speed_threshold; the levels set
+#             planner.yaw.fov_deg to the lidar's field of view), flown as planned.
 # Outcomes per cell (summary.json / summary.csv): seen_fraction_mean / _min and
 # seen_fast_fraction_mean / _min (the path flown through cells the map knew free when they
 # were entered; fast: above loop.seen_speed_mps = 1 m/s), crash rate, goal rate, outcomes
@@ -41,14 +41,22 @@ path_sample_s: 0.2
 variants:
   - {name: fixed, sets: [loop.yaw_mode=fixed]}
   - {name: velocity, sets: [loop.yaw_mode=velocity]}
-  - {name: planned, sets: [loop.yaw_mode=planned]}
+  - {name: planned, sets: [loop.yaw_mode=planned, planner.yaw.mode=planned]}
 levels:
   # The UTM-30LX's 0.25 degree beam spacing at every field of view (beams = 4 fov + 1).
-  - {name: corridor_fov270, sets: [world=worlds/corridor.xml, lidar.fov_deg=270, lidar.beams=1081]}
-  - {name: corridor_fov120, sets: [world=worlds/corridor.xml, lidar.fov_deg=120, lidar.beams=481]}
-  - {name: corridor_fov90, sets: [world=worlds/corridor.xml, lidar.fov_deg=90, lidar.beams=361]}
-  - {name: corridor_fov60, sets: [world=worlds/corridor.xml, lidar.fov_deg=60, lidar.beams=241]}
-  - {name: gaps_fov270, sets: [world=worlds/gaps.xml, lidar.fov_deg=270, lidar.beams=1081]}
-  - {name: gaps_fov120, sets: [world=worlds/gaps.xml, lidar.fov_deg=120, lidar.beams=481]}
-  - {name: gaps_fov90, sets: [world=worlds/gaps.xml, lidar.fov_deg=90, lidar.beams=361]}
-  - {name: gaps_fov60, sets: [world=worlds/gaps.xml, lidar.fov_deg=60, lidar.beams=241]}
+  - {name: corridor_fov270, sets: [world=worlds/corridor.xml, lidar.fov_deg=270, lidar.beams=1081,
+                                  planner.yaw.fov_deg=270]}
+  - {name: corridor_fov120, sets: [world=worlds/corridor.xml, lidar.fov_deg=120, lidar.beams=481,
+                                  planner.yaw.fov_deg=120]}
+  - {name: corridor_fov90, sets: [world=worlds/corridor.xml, lidar.fov_deg=90, lidar.beams=361,
+                                  planner.yaw.fov_deg=90]}
+  - {name: corridor_fov60, sets: [world=worlds/corridor.xml, lidar.fov_deg=60, lidar.beams=241,
+                                  planner.yaw.fov_deg=60]}
+  - {name: gaps_fov270, sets: [world=worlds/gaps.xml, lidar.fov_deg=270, lidar.beams=1081,
+                                  planner.yaw.fov_deg=270]}
+  - {name: gaps_fov120, sets: [world=worlds/gaps.xml, lidar.fov_deg=120, lidar.beams=481,
+                                  planner.yaw.fov_deg=120]}
+  - {name: gaps_fov90, sets: [world=worlds/gaps.xml, lidar.fov_deg=90, lidar.beams=361,
+                                  planner.yaw.fov_deg=90]}
+  - {name: gaps_fov60, sets: [world=worlds/gaps.xml, lidar.fov_deg=60, lidar.beams=241,
+                                  planner.yaw.fov_deg=60]}

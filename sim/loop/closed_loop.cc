@@ -69,6 +69,11 @@ void RecordResolved(const Simulator& sim, ScenarioConfig* config) {
   config->given.insert(
       {"model", "world", "mission.start", "mission.goal", "mission.start_velocity"});
   ResolveAutoCollisionCost(sim, config);
+  if (config->loop.yaw_mode == LoopYawMode::kAuto) {
+    config->loop.yaw_mode = config->planner.yaw.mode == planner::YawMode::kPlanned
+                                ? LoopYawMode::kPlanned
+                                : LoopYawMode::kFixed;
+  }
 }
 
 // The controller of the `controller` config section (one kind so far: the tracking cascade).
@@ -382,6 +387,8 @@ ClosedLoop::Cycle ClosedLoop::BeginCycle() const {
 // The heading reference a cycle's plan starts from (PlanRecord::start_yaw).
 double ClosedLoop::StartYaw(const Cycle& cycle) const {
   switch (config_.loop.yaw_mode) {
+    case LoopYawMode::kAuto:  // resolved by RecordResolved before any flight
+      break;
     case LoopYawMode::kFixed:
       return config_.mission.start_yaw;
     case LoopYawMode::kVelocity:
@@ -439,6 +446,8 @@ planner::PlanRequest ClosedLoop::Request(const Cycle& cycle, const Eigen::Vector
   req.start_p = cycle.start_ref.p_W;
   req.start_v = cycle.start_ref.v_W;
   req.start_a = cycle.start_ref.a_W;
+  req.start_yaw = cycle.start_ref.yaw;  // planner.yaw.mode planned plans the heading from here
+  req.start_yaw_rate = cycle.start_ref.yaw_rate;
   req.goal_p = target;
   req.goal_at_rest = true;
   req.known_free = known_free;
@@ -567,8 +576,8 @@ void ClosedLoop::ScheduleReplacement(const planner::Trajectory& plan, const Cycl
   Scheduled next;
   next.traj = plan;
   // A plan without a yaw profile of its own keeps the heading of the trajectory it continues, at
-  // t_s. The planner plans no heading yet (issue 19's yaw search comes with planner/), so
-  // loop.yaw_mode planned flies as fixed.
+  // t_s; a plan with one (planner.yaw.mode planned, from PlanRequest::start_yaw) flies that
+  // profile (setting its constant yaw has no effect on it).
   next.traj.yaw = cycle.start.yaw;
   next.t0 = cycle.t_s;
   const planner::TrajectorySample end = next.traj.Sample(next.traj.duration());
@@ -761,6 +770,8 @@ void ClosedLoop::Command(double t, const controller::VehicleState& truth, const 
 // (fixed), or the follower turned toward the reference velocity by one update (velocity).
 void ClosedLoop::ApplyYawMode(const RunState& run, controller::Reference* ref) {
   switch (config_.loop.yaw_mode) {
+    case LoopYawMode::kAuto:  // resolved by RecordResolved before any flight
+      break;
     case LoopYawMode::kFixed:
       ref->yaw = config_.mission.start_yaw;
       ref->yaw_rate = 0.0;

@@ -487,6 +487,20 @@ void ScenarioConfig::Validate() const {
   ValidateSection("map", [&] { map.Validate(); });
   ValidateSection("loop", [&] { loop.Validate(); });
   ValidateSection("render", [&] { render.Validate(); });
+  // Planned heading (issue 19): the planner keeps the motion inside a field of view centred on
+  // the heading, so the loop must fly that heading (loop.yaw_mode auto or planned).
+  const bool planner_planned = planner.yaw.mode == planner::YawMode::kPlanned;
+  if (planner_planned && loop.yaw_mode != LoopYawMode::kPlanned &&
+      loop.yaw_mode != LoopYawMode::kAuto) {
+    config::FailValue("loop.yaw_mode", config::ToString(loop.yaw_mode),
+                      "auto or planned with planner.yaw.mode planned (the loop would fly another "
+                      "heading than the one the plan keeps the motion in view of)");
+  }
+  if (planner_planned && lidar.yaw_offset_deg != 0.0) {
+    config::FailValue("lidar.yaw_offset_deg", config::FormatValue(lidar.yaw_offset_deg),
+                      "0 with planner.yaw.mode planned (its field of view is centred on the "
+                      "heading)");
+  }
 }
 
 ScenarioConfig LoadScenario(const std::string& yaml_path, const std::vector<std::string>& sets) {

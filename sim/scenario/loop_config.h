@@ -9,12 +9,14 @@ namespace quadloop::sim {
 
 /// Where the heading reference of the controller comes from (loop.yaw_mode).
 enum class LoopYawMode {
+  kAuto,      // planned with planner.yaw.mode planned, else fixed (resolved with the scenario)
   kFixed,     // mission.start_yaw throughout, yaw rate 0
   kVelocity,  // turned toward the reference's horizontal velocity after the fact (YawFollower)
   kPlanned,   // the flown trajectory's own yaw profile (planner::Trajectory::Sample)
 };
 inline const auto& EnumNames(LoopYawMode) {
-  static constexpr config::EnumName<LoopYawMode> kNames[] = {{LoopYawMode::kFixed, "fixed"},
+  static constexpr config::EnumName<LoopYawMode> kNames[] = {{LoopYawMode::kAuto, "auto"},
+                                                             {LoopYawMode::kFixed, "fixed"},
                                                              {LoopYawMode::kVelocity, "velocity"},
                                                              {LoopYawMode::kPlanned, "planned"}};
   return kNames;
@@ -31,7 +33,7 @@ struct LoopConfig {
   double stuck_progress_m = 0.5;
   double goal_edge_margin_m = 1.0;
   int log_every = 1;
-  LoopYawMode yaw_mode = LoopYawMode::kFixed;
+  LoopYawMode yaw_mode = LoopYawMode::kAuto;
   double yaw_rate_max = 1.5;
   double yaw_acc_max = 3.0;
   double yaw_hold_speed_mps = 0.3;
@@ -61,14 +63,16 @@ struct LoopConfig {
     a->Visit("goal_edge_margin_m", &goal_edge_margin_m,
              {"m", ">= 0", "a goal beyond the map is projected to its edge minus this margin"});
     a->Visit("log_every", &log_every, {"", ">= 1", "controller steps per log.csv row"});
-    a->Visit("yaw_mode", &yaw_mode,
-             {"", "",
-              "heading reference: fixed = mission.start_yaw throughout; velocity = the sensor's "
-              "field of view (lidar.yaw_offset_deg) turned toward the reference's horizontal "
-              "velocity after the fact, within yaw_rate_max and yaw_acc_max, held below "
-              "yaw_hold_speed_mps; planned = the trajectory's own yaw profile (its Sample), which "
-              "flies as fixed until the planner plans yaw (issue 19: every plan keeps the heading "
-              "it starts from)"});
+    a->Visit(
+        "yaw_mode", &yaw_mode,
+        {"", "",
+         "heading reference: auto = planned with planner.yaw.mode planned, else fixed; "
+         "fixed = mission.start_yaw throughout; velocity = the sensor's "
+         "field of view (lidar.yaw_offset_deg) turned toward the reference's horizontal "
+         "velocity after the fact, within yaw_rate_max and yaw_acc_max, held below "
+         "yaw_hold_speed_mps; planned = the trajectory's own yaw profile (its Sample), planned "
+         "by the search with planner.yaw.mode planned (without it: the constant heading, as "
+         "fixed); planner.yaw.mode planned refuses fixed and velocity"});
     a->Visit("yaw_rate_max", &yaw_rate_max,
              {"rad/s", "(0, 20]", "yaw_mode velocity: largest yaw rate of the heading reference"});
     a->Visit("yaw_acc_max", &yaw_acc_max,
