@@ -265,7 +265,8 @@ loop:                          # receding-horizon navigation loop (sim/scenario/
   yaw_acc_max: 3.0             # rad/s^2, (0, 200]; yaw_mode velocity: largest yaw acceleration (the
                                # yaw-rate feed-forward stays continuous)
   yaw_hold_speed_mps: 0.3      # m/s, >= 0; yaw_mode velocity: below this horizontal reference speed
-                               # the heading is held
+                               # the heading turns toward the trajectory's first faster velocity
+                               # within 3 s, else is held
   seen_speed_mps: 1.0          # m/s, >= 0; the seen-before-entered metric (summary seen_fraction)
                                # is also given over the path flown faster than this
                                # (seen_fast_fraction)

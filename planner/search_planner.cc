@@ -363,11 +363,22 @@ bool SearchPlanner::AppendRestTail(const PlanRequest& request, const PlanningMap
   // share the start height, so the quintic stays there.)
   const Trajectory settle = MakeSettleTrajectory(end, goal, c.v_max, c.a_max);
   constexpr double kSettleStretch[] = {1.0, 1.5, 2.0};
-  for (int attempt = 0; attempt < 4; ++attempt) {
+  // Planned yaw: a tail that holds the last heading may only move faster than the heading
+  // constraint's speed threshold along that heading. One more attempt to the goal slowly enough
+  // that a quintic from rest would peak at 0.8 x the threshold (peak 1.875 D / T), before the
+  // straight brake, which stops short of the goal.
+  const bool planned_yaw = c.yaw.mode == YawMode::kPlanned;
+  const double slow_duration =
+      std::max(kSettleStretch[2] * settle.duration(),
+               1.875 * (goal - end.p).norm() / (0.8 * c.yaw.speed_threshold));
+  const int attempts = planned_yaw ? 5 : 4;
+  for (int attempt = 0; attempt < attempts; ++attempt) {
+    const bool brake = attempt == attempts - 1;
     const Trajectory tail =
         attempt == 0  ? settle
+        : brake       ? MakeBrakingTrajectory(end, c.a_max)
         : attempt < 3 ? MakeQuinticToRest(end, goal, kSettleStretch[attempt] * settle.duration())
-                      : MakeBrakingTrajectory(end, c.a_max);
+                      : MakeQuinticToRest(end, goal, slow_duration);
     if (!CheckTrajectory(tail, map, c.v_max, c.a_max, nullptr)) continue;
     Trajectory full = out->trajectory;
     AppendTrajectory(&full, tail);

@@ -59,6 +59,7 @@ brake_at_twice_a_max @@ sim/loop/closed_loop.cc @@ a_brake_ = config_.planner.a_
 keep_without_collision_check @@ sim/loop/closed_loop.cc @@   if (!CollisionFree(*cycle.latest, cycle.t_c, planning_map_)) return false; @@   if (false) return false; @@ ^ReplanFailureTest\. @@ sim_replan_failure_test @@
 plan_stop_check_skipped @@ sim/loop/closed_loop.cc @@   if (usable && !planner::TrajectoryStopsInKnownFree( @@   if (false && usable && !planner::TrajectoryStopsInKnownFree( @@ ^(ReplanFailureTest|LoopOptionsFlightTest)\. @@ sim_replan_failure_test sim_loop_options_flight_test @@
 lidar_seed_ignored @@ sim/loop/closed_loop.cc @@ DeriveSeed(config_.seed, kSeedLidar) @@ DeriveSeed(0, kSeedLidar) @@ ^SeedStreams\. @@ sim_seed_streams_test @@
+heading_memo_ignores_yaw_rate @@ planner/lattice_search.cc @@ Bits(pr.start.yaw),   Bits(pr.start.yaw_rate)}; @@ Bits(pr.start.yaw),   0}; @@ ^YawPlanningTest\. @@ planner_yaw_planning_test @@
 EOF
 
 fields() { python3 -c 'import re,sys; [print(f) for f in re.split(r" @@(?: |$)", sys.argv[1])]' "$1"; }
@@ -149,7 +150,8 @@ fi
 results=()
 status=0
 declare -A baseline_ok
-while IFS= read -r line; do
+# The mutants come on fd 3: the builds and tests in the loop must not read (eat) its lines.
+while IFS= read -r line <&3; do
   [[ -z "$line" ]] && continue
   mapfile -t f < <(fields "$line")
   name=${f[0]} file=${f[1]} anchor=${f[2]} repl=${f[3]} regex=${f[4]} targets=${f[5]} must=${f[6]:-}
@@ -197,7 +199,7 @@ while IFS= read -r line; do
   [[ "$verdict" == killed ]] || status=1
   results+=("$(printf '%-44s %-11s %s%s' "$name" "$verdict" "$killers" "$must_report")")
   echo "[mutation] ${results[-1]}"
-done <<<"$MUTANTS"
+done 3<<<"$MUTANTS"
 
 echo
 echo "mutation check of $(git -C "$repo" rev-parse --short HEAD)$(git -C "$repo" diff --quiet || echo '+changes'), $(date -u +%Y-%m-%d):"

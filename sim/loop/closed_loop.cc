@@ -22,6 +22,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// A plan to the goal counts as ending there (the loop holds it) if it comes to rest within this
+// share of mission.goal_radius of the goal.
+constexpr double kAtGoalEndFraction = 0.5;
+
 double Ms(Clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); }
 
 planner::Trajectory Hold(const Eigen::Vector3d& p, double yaw) {
@@ -33,6 +37,24 @@ planner::Trajectory Hold(const Eigen::Vector3d& p, double yaw) {
   t.Append(seg);
   t.yaw = yaw;
   return t;
+}
+
+// loop.yaw_mode velocity: the velocity the heading turns toward. The reference's own while it
+// moves faster than hold_speed; else (at rest it has no direction), the first velocity above
+// hold_speed that the trajectory flown reaches within kLookAhead_s, sampled every
+// kLookStep_s: a vehicle waiting for its map to grow looks where its plan is about to go. Else
+// the reference's (the follower then holds its heading).
+constexpr double kLookAhead_s = 3.0;
+constexpr double kLookStep_s = 0.05;
+Eigen::Vector3d LookVelocity(const planner::Trajectory& traj, double tau,
+                             const Eigen::Vector3d& v_ref, double hold_speed) {
+  if (v_ref.head<2>().norm() > hold_speed) return v_ref;
+  const double end = std::min(traj.duration(), tau + kLookAhead_s);
+  for (double t = tau + kLookStep_s; t <= end; t += kLookStep_s) {
+    const Eigen::Vector3d v = traj.Sample(t).v;
+    if (v.head<2>().norm() > hold_speed) return v;
+  }
+  return v_ref;
 }
 
 // `collision_cost.d_thr: auto` / `tunnel_radius: auto` as numbers (AutoCollisionCostOf) from the
@@ -194,6 +216,11 @@ ClosedLoop::ClosedLoop(const ScenarioConfig& config, LoopParts parts)
 ClosedLoop::~ClosedLoop() = default;
 
 const LidarScan* ClosedLoop::last_scan() const { return scan_.get(); }
+
+void ClosedLoop::ReplacePlanner(std::unique_ptr<planner::Planner> planner) {
+  QUADLOOP_CHECK(planner != nullptr, "ClosedLoop::ReplacePlanner: a null planner");
+  planner_ = std::move(planner);
+}
 
 controller::Reference ClosedLoop::ReferenceAt(const planner::Trajectory& traj, double t0,
                                               double t) const {
@@ -583,7 +610,10 @@ void ClosedLoop::ScheduleReplacement(const planner::Trajectory& plan, const Cycl
   const planner::TrajectorySample end = next.traj.Sample(next.traj.duration());
   QUADLOOP_CHECK(end.v.norm() < 1e-6 && end.a.norm() < 1e-6,
                  "a planner returned a plan that does not end at rest");
-  next.ends_at_goal = (target - goal_).norm() < 1e-9;
+  // At the goal only if it comes to rest there: a tail that had to brake straight (the settle to
+  // the goal was blocked) ends somewhere in the goal box, from where the loop plans again.
+  next.ends_at_goal = (target - goal_).norm() < 1e-9 &&
+                      (end.p - goal_).norm() < kAtGoalEndFraction * config_.mission.goal_radius;
   queue_.push_back(std::move(next));
 }
 
@@ -777,7 +807,9 @@ void ClosedLoop::ApplyYawMode(const RunState& run, controller::Reference* ref) {
       ref->yaw_rate = 0.0;
       return;
     case LoopYawMode::kVelocity:
-      yaw_follower_.Update(ref->v_W, run.steps_per_control * run.dt);
+      yaw_follower_.Update(LookVelocity(active_.traj, sim_->time() - active_.t0, ref->v_W,
+                                        config_.loop.yaw_hold_speed_mps),
+                           run.steps_per_control * run.dt);
       ref->yaw = yaw_follower_.yaw();
       ref->yaw_rate = yaw_follower_.yaw_rate();
       return;

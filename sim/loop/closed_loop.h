@@ -199,6 +199,10 @@ class ClosedLoop {
   FlightSummary Run(const std::function<void(const LogRow&)>& on_row = {},
                     const std::function<void(const PlanRecord&)>& on_plan = {});
 
+  /// Flies `planner` instead of the one built from config().planner (tests: a planner that breaks
+  /// the rules; the loop's own checks of every plan still apply). Before Run; not null.
+  void ReplacePlanner(std::unique_ptr<planner::Planner> planner);
+
   /// Called (if set) at every physics step after the step, for renderers: read-only access.
   std::function<void(const ClosedLoop&)> on_step;
 

@@ -3,14 +3,17 @@
 // (YawFollower) and the outcome metric, the share of the path flown through space the map had
 // seen before the vehicle entered it (SeenPathMeter).
 //
-// YawFollower: each controller update turns the heading toward the direction of the reference's
-// horizontal velocity minus the sensor's yaw offset (so the field of view's centre looks along
-// the velocity), after the fact: nothing looks ahead along the trajectory. The commanded rate is
+// YawFollower: each controller update turns the heading toward the direction of a horizontal
+// velocity minus the sensor's yaw offset (so the field of view's centre looks along it). The loop
+// (ClosedLoop, LookVelocity) passes the reference's velocity, after the fact; only while the
+// reference is slower than hold_speed (a vehicle waiting at rest for its map to grow) it passes
+// the first faster velocity of the trajectory within 3 s, so that the sensor turns toward where
+// the plan is about to go. The commanded rate is
 //   r_des = sign(e) min(rate_max, sqrt(acc_max |e|), kYawFollowGain |e|),  e = wrap(target - yaw)
 // (sqrt(a |e|): a stop at half the acceleration limit, so the heading does not overshoot; the
 // linear zone near e = 0 keeps the rate free of chatter), approached at no more than acc_max, so
-// the yaw rate (the controller's feed-forward) is continuous and bounded. Below hold_speed the
-// target is the current heading (the velocity has no direction at rest).
+// the yaw rate (the controller's feed-forward) is continuous and bounded. Given a velocity below
+// hold_speed the target is the current heading (the velocity has no direction at rest).
 //
 // SeenPathMeter: at every physics step, the vehicle's cell of the local map (the map's lattice,
 // which the sliding window keeps) is compared with the cell of the step before; on entering a new

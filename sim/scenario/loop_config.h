@@ -11,7 +11,8 @@ namespace quadloop::sim {
 enum class LoopYawMode {
   kAuto,      // planned with planner.yaw.mode planned, else fixed (resolved with the scenario)
   kFixed,     // mission.start_yaw throughout, yaw rate 0
-  kVelocity,  // turned toward the reference's horizontal velocity after the fact (YawFollower)
+  kVelocity,  // turned toward the reference's horizontal velocity after the fact (YawFollower;
+              // at rest toward the trajectory's next faster velocity)
   kPlanned,   // the flown trajectory's own yaw profile (planner::Trajectory::Sample)
 };
 inline const auto& EnumNames(LoopYawMode) {
@@ -81,7 +82,8 @@ struct LoopConfig {
               "continuous)"});
     a->Visit("yaw_hold_speed_mps", &yaw_hold_speed_mps,
              {"m/s", ">= 0",
-              "yaw_mode velocity: below this horizontal reference speed the heading is held"});
+              "yaw_mode velocity: below this horizontal reference speed the heading turns toward "
+              "the trajectory's first faster velocity within 3 s, else is held"});
     a->Visit("seen_speed_mps", &seen_speed_mps,
              {"m/s", ">= 0",
               "the seen-before-entered metric (summary seen_fraction) is also given over the path "

@@ -194,6 +194,44 @@ TEST(YawPlanningTest, RecedingHorizonFromThePlannedYawReachesTheGoal) {
   EXPECT_LE((x.p - goal).cwiseAbs().maxCoeff(), c.goal_tolerance);
 }
 
+// From rest inside the goal box but away from the goal, heading across the way to it: the rest
+// tail holds the last heading, so it may move faster than the threshold only along it. The settle
+// to the goal and its 1.5x and 2x stretches all move sideways faster than that; the tail then goes
+// to the goal slowly instead of braking in place short of it (a plan the loop would have held as
+// "at the goal" half a metre away, issue 19's study pilot: stuck 0.67 m from the goal).
+TEST(YawPlanningTest, RestTailReachesTheGoalSlowlyWhenTheHeadingLooksAcross) {
+  const PlanningMap map = BuildPlanningMap(RandomMap(1, 2), 0.1, false);
+  PlannerConfig c = YawConfigured(ControlOrder::kAcc);
+  c.goal_tolerance = 0.5;
+  c.yaw.speed_threshold = 0.3;
+  std::unique_ptr<Planner> planner = MakePlanner(c);
+  const Eigen::Vector3d goal(5.6, 5.5, 0.0);
+  TrajectorySample from;
+  from.p = goal + Eigen::Vector3d(-0.4, -0.38, 0.0);
+  // Not vacuous: the 2x stretched settle moves faster than the threshold.
+  const Trajectory settle = MakeSettleTrajectory(from, goal, c.v_max, c.a_max);
+  const Trajectory stretched = MakeQuinticToRest(from, goal, 2.0 * settle.duration());
+  double peak = 0.0;
+  for (double t = 0.0; t <= stretched.duration(); t += 1e-3) {
+    const Eigen::Vector3d v = stretched.Sample(t).v;
+    peak = std::max(peak, std::hypot(v.x(), v.y()));
+  }
+  ASSERT_GT(peak, c.yaw.speed_threshold);
+  PlanRequest rq;
+  rq.start_p = from.p;
+  rq.start_yaw = std::atan2(goal.y() - from.p.y(), goal.x() - from.p.x()) + M_PI / 2;
+  rq.goal_p = goal;
+  rq.goal_at_rest = true;
+  const PlanResult r = planner->Plan(rq, map);
+  ASSERT_EQ(r.status, PlanStatus::kSuccess);
+  const TrajectorySample end = r.trajectory.Sample(r.trajectory.duration());
+  EXPECT_LT((end.p - goal).norm(), 1e-6);
+  EXPECT_LT(end.v.norm(), 1e-9);
+  const YawCheck yc = CheckYaw(r.trajectory, c.yaw);
+  EXPECT_EQ(yc.fast_samples, 0);  // it never moves faster than the threshold
+  EXPECT_LE(yc.worst_excess, 0.0);
+}
+
 TEST(YawPlanningTest, HeadingInViewIn3D) {
   const PlanningMap map = BuildPlanningMap(RandomMap(1, 3), 0.1, false);
   PlannerConfig c = YawConfigured(ControlOrder::kAcc);

@@ -92,6 +92,31 @@ TEST(FovFlightTest, AMovingStartLookingSidewaysEntersUnseenSpaceAtSpeed) {
   EXPECT_GT(along.summary.seen.fast_path_m, 2.0);
 }
 
+// The must-show, as far as this loop allows it. With the heading planned by the 4-D search
+// (90 degree view constraint), the sideways start turns and flies to the goal without entering,
+// at speed, any cell it had not seen free, over more than 2 m flown above 1 m/s. A fixed heading
+// does enter unseen space at speed where the stop check cannot act: launched at 2 m/s along +x
+// while looking sideways. The planner refuses that launched start (its velocity is outside the
+// view at speed: YawPlanningTest.StartOutOfViewAtSpeedOrTooFastATurnIsInvalid), so the planned
+// flight starts at rest.
+TEST(FovFlightTest, PlannedYawNeverEntersUnseenSpaceAtSpeed) {
+  const Recorded planned =
+      Fly(Sideways("planned"), {"planner.yaw.mode=planned", "planner.yaw.fov_deg=90"});
+  EXPECT_EQ(planned.summary.outcome, Outcome::kGoal) << planned.summary.outcome_detail;
+  EXPECT_EQ(planned.summary.seen.unseen_fast_entries, 0);
+  EXPECT_GE(planned.summary.seen.fraction(), 0.99);  // (slowly, it may enter one: as velocity)
+  EXPECT_DOUBLE_EQ(planned.summary.seen.fast_fraction(), 1.0);
+  EXPECT_GT(planned.summary.seen.fast_path_m, 2.0);  // not vacuous: it flew fast
+  // It turned: the heading the last plan starts from is far from the sideways start.
+  ASSERT_FALSE(planned.plans.empty());
+  EXPECT_GT(std::abs(Wrap(planned.plans.back().start_yaw - kSideways)), 1.0);
+
+  const Recorded fixed =
+      Fly(Sideways("fixed"), {"mission.start_velocity=[2,0,0]", "mission.max_time=3"});
+  EXPECT_GT(fixed.summary.seen.unseen_fast_entries, 0);
+  EXPECT_LT(fixed.summary.seen.fast_fraction(), 1.0);
+}
+
 // The yaw reference of each mode, in the rows the loop logs (log.csv's ref_yaw, ref_yaw_rate) and
 // the plans' start_yaw, and the vehicle tracking it.
 TEST(FovFlightTest, TheYawReferenceIsThatOfTheMode) {

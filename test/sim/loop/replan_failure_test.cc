@@ -7,9 +7,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "planner/planner.h"
+#include "planner/trajectory.h"
 #include "sim/loop/closed_loop.h"
 #include "sim/scenario/config.h"
 #include "test/sim/test_util.h"
@@ -145,6 +148,43 @@ TEST(ReplanFailureTest, StraightBrakeOutOfTheKnownFreeSpaceBecomesAPlannedStop) 
   EXPECT_GT(r.summary.min_clearance_m, 0.35);
   EXPECT_LT(r.rows.back().ref.v_W.norm(), 1e-6);
   ExpectReferenceWithinLimitsAndContinuous(r, DefaultScenario().planner.a_max);
+}
+
+// A planner that ignores the map: from the request's start, one quintic straight to the goal at
+// 3 m/s, ending at rest there (on the corridor: through gate 1's lower post and the pillar at
+// x = 15.2 m on the centre line, and into space the lidar has not seen).
+class StraightToGoalPlanner : public planner::Planner {
+ public:
+  planner::PlanResult Plan(const planner::PlanRequest& rq, const planner::PlanningMap&) override {
+    planner::TrajectorySample s;
+    s.p = rq.start_p;
+    s.v = rq.start_v;
+    s.a = rq.start_a;
+    planner::PlanResult r;
+    r.status = planner::PlanStatus::kSuccess;
+    r.trajectory = planner::MakeSettleTrajectory(s, rq.goal_p, 3.0, 3.0);
+    return r;
+  }
+};
+
+// The loop checks every plan itself (ClosedLoop::Decide), whatever the planner says: a plan
+// whose first period cannot stop inside the known free space is refused (outruns_known_free), and
+// the loop keeps, brakes or stops instead. Flown with the straight-line planner above: plans are
+// refused, and the vehicle neither crashes nor enters, at speed, a cell it had not seen free.
+TEST(ReplanFailureTest, TheLoopRefusesPlansThatOutrunTheKnownFreeSpace) {
+  ClosedLoop loop(LoadScenario(DefaultConfigPath(), {"mission.max_time=20"}));
+  loop.ReplacePlanner(std::make_unique<StraightToGoalPlanner>());
+  Recorded r;
+  r.summary = loop.Run([&](const LogRow& row) { r.rows.push_back(row); },
+                       [&](const PlanRecord& p) { r.plans.push_back(p); });
+  EXPECT_NE(r.summary.outcome, Outcome::kCrash) << r.summary.outcome_detail;
+  int refused = 0;
+  for (const PlanRecord& p : r.plans) refused += p.verdict == PlanVerdict::kOutrunsKnownFree;
+  EXPECT_GT(refused, 0);
+  EXPECT_EQ(refused, r.summary.outruns);
+  EXPECT_EQ(r.summary.seen.unseen_fast_entries, 0);
+  // Not vacuous: some straight plans were flown (the vehicle got under way toward gate 1).
+  EXPECT_GT(r.summary.path_length_m, 2.0);
 }
 
 }  // namespace
