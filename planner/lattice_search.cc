@@ -4,11 +4,11 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <cstring>
+#include <cstdint>
 #include <limits>
-#include <unordered_map>
 
 #include "config/check.h"
+#include "planner/heading_memo.h"
 #include "planner/safe_stop.h"
 
 // The search's stages run once per expansion or per candidate: inlined into Search, so that cutting
@@ -21,41 +21,8 @@ namespace {
 
 constexpr std::size_t kInitialTableSize = std::size_t{1} << 15;
 
-// Planned yaw: PrimitiveKeepsHeading is a pure function of the primitive's horizontal velocity
-// and acceleration, heading, yaw rate, inputs, duration and order (not of its position) and of the
-// constraint, and the lattice meets the same such primitive at many positions. Its verdicts are
-// memoised per thread: one row per start state (the exact bit patterns of its horizontal velocity,
-// acceleration under jrk, heading and yaw rate: a different rounding of one value is only a miss),
-// one entry per (control combination, yaw input) of the search. The memo is emptied when a search
-// starts, when the search's constants (duration, order, constraint, input sets) differ from those
-// it was filled with, and when it outgrows kHeadingMemoRows rows.
-using HeadingState = std::array<std::uint64_t, 6>;
-using HeadingContext = std::array<std::uint64_t, 10>;
-struct HeadingStateHash {
-  std::size_t operator()(const HeadingState& k) const {
-    std::uint64_t h = 0x9e3779b97f4a7c15ULL;
-    for (std::uint64_t w : k) h = (h ^ w) * 0x100000001b3ULL + (h >> 29);
-    return static_cast<std::size_t>(h);
-  }
-};
-constexpr std::size_t kHeadingMemoRows = std::size_t{1} << 16;
-struct HeadingMemo {
-  HeadingContext context{};
-  std::unordered_map<HeadingState, std::vector<std::int8_t>, HeadingStateHash> rows;
-  HeadingState last_state{};
-  std::vector<std::int8_t>* last_row = nullptr;  // rows' nodes are stable: kept across inserts
-  void Clear() {
-    rows.clear();
-    last_row = nullptr;
-  }
-};
+// Planned yaw: the heading check's verdicts, per thread (planner/heading_memo.h).
 thread_local HeadingMemo heading_memo;
-
-inline std::uint64_t Bits(double x) {
-  std::uint64_t b;
-  std::memcpy(&b, &x, sizeof b);
-  return b;
-}
 
 // Max-heap order: an item is "less" if it has a larger f; among equal f the larger g first.
 struct HeapLess {
@@ -1004,37 +971,12 @@ bool LatticeSearch::HeadingCheckPasses(const SearchSetup& s, const Expansion& e,
   pr.start.yaw = e.psi;
   pr.start.yaw_rate = e.r;
   pr.yaw_u = s.yctrl[cd.yc];
-  const HeadingConstraint& hc = s.opt->heading;
-  const bool jrk = pr.order == ControlOrder::kJrk;  // only jrk reads the start acceleration
   const int n_combo = s.dim == 3 ? s.nc * s.nc * s.nc : s.nc * s.nc;
-  HeadingMemo& memo = heading_memo;
-  const HeadingContext context = {Bits(pr.dt),
-                                  static_cast<std::uint64_t>(pr.order),
-                                  Bits(hc.half_angle),
-                                  Bits(hc.speed_threshold),
-                                  static_cast<std::uint64_t>(hc.pieces),
-                                  static_cast<std::uint64_t>(s.dim),
-                                  static_cast<std::uint64_t>(s.nc),
-                                  static_cast<std::uint64_t>(s.ny),
-                                  reinterpret_cast<std::uintptr_t>(s.ctrl),
-                                  reinterpret_cast<std::uintptr_t>(s.yctrl)};
-  if (context != memo.context) {
-    memo.Clear();
-    memo.context = context;
-  }
-  const HeadingState state = {
-      Bits(pr.start.v.x()),           Bits(pr.start.v.y()), jrk ? Bits(pr.start.a.x()) : 0,
-      jrk ? Bits(pr.start.a.y()) : 0, Bits(pr.start.yaw),   Bits(pr.start.yaw_rate)};
-  if (memo.last_row == nullptr || state != memo.last_state) {
-    if (memo.rows.size() >= kHeadingMemoRows) memo.Clear();
-    std::vector<std::int8_t>& row = memo.rows[state];
-    if (row.empty()) row.assign(static_cast<std::size_t>(n_combo * s.ny), -1);
-    memo.last_state = state;
-    memo.last_row = &row;
-  }
-  std::int8_t& verdict = (*memo.last_row)[static_cast<std::size_t>(cd.combo * s.ny + cd.yc)];
-  if (verdict < 0) verdict = PrimitiveKeepsHeading(pr, hc) ? 1 : 0;
-  return verdict != 0;
+  const std::array<std::uint64_t, 3> inputs = {
+      static_cast<std::uint64_t>(s.dim) | static_cast<std::uint64_t>(s.nc) << 8 |
+          static_cast<std::uint64_t>(s.ny) << 32,
+      reinterpret_cast<std::uintptr_t>(s.ctrl), reinterpret_cast<std::uintptr_t>(s.yctrl)};
+  return heading_memo.Keeps(pr, s.opt->heading, cd.combo * s.ny + cd.yc, n_combo * s.ny, inputs);
 }
 
 QUADLOOP_STAGE bool LatticeSearch::IsGoal(const SearchSetup& s, const Node& n) const {

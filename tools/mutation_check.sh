@@ -59,7 +59,7 @@ brake_at_twice_a_max @@ sim/loop/closed_loop.cc @@ a_brake_ = config_.planner.a_
 keep_without_collision_check @@ sim/loop/closed_loop.cc @@   if (!CollisionFree(*cycle.latest, cycle.t_c, planning_map_)) return false; @@   if (false) return false; @@ ^ReplanFailureTest\. @@ sim_replan_failure_test @@
 plan_stop_check_skipped @@ sim/loop/closed_loop.cc @@   if (usable && !planner::TrajectoryStopsInKnownFree( @@   if (false && usable && !planner::TrajectoryStopsInKnownFree( @@ ^(ReplanFailureTest|LoopOptionsFlightTest)\. @@ sim_replan_failure_test sim_loop_options_flight_test @@
 lidar_seed_ignored @@ sim/loop/closed_loop.cc @@ DeriveSeed(config_.seed, kSeedLidar) @@ DeriveSeed(0, kSeedLidar) @@ ^SeedStreams\. @@ sim_seed_streams_test @@
-heading_memo_ignores_yaw_rate @@ planner/lattice_search.cc @@ Bits(pr.start.yaw),   Bits(pr.start.yaw_rate)}; @@ Bits(pr.start.yaw),   0}; @@ ^YawPlanningTest\. @@ planner_yaw_planning_test @@
+heading_memo_ignores_yaw_rate @@ planner/heading_memo.h @@ Bits(pr.start.yaw),   Bits(pr.start.yaw_rate)}; @@ Bits(pr.start.yaw),   0}; @@ ^(HeadingMemo|YawPlanningTest)\. @@ planner_heading_memo_test planner_yaw_planning_test @@
 EOF
 
 fields() { python3 -c 'import re,sys; [print(f) for f in re.split(r" @@(?: |$)", sys.argv[1])]' "$1"; }
