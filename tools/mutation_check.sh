@@ -145,6 +145,8 @@ if [[ ! -f "$scratch/build/CMakeCache.txt" ]]; then
   export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$(dirname "$scratch")}"
   cmake -S "$scratch" -B "$scratch/build" -DCMAKE_BUILD_TYPE=Release \
     -DCMAKE_CXX_COMPILER_LAUNCHER=ccache >"$log_dir/cmake.log" 2>&1
+else
+  cmake "$scratch/build" >"$log_dir/cmake.log" 2>&1  # new files (tests) since the last run
 fi
 
 results=()
