@@ -117,6 +117,24 @@ TEST(FovFlightTest, PlannedYawNeverEntersUnseenSpaceAtSpeed) {
   EXPECT_LT(fixed.summary.seen.fast_fraction(), 1.0);
 }
 
+// yaw_mode velocity at rest: the heading turns toward the velocity the trajectory is about to
+// have (LookVelocity, sim/loop/closed_loop.cc), before the reference moves faster than
+// loop.yaw_hold_speed_mps; the goal lies along +x (heading 0), the start heading is +y.
+TEST(FovFlightTest, VelocityHeadingTurnsAtRestTowardThePlansNextVelocity) {
+  const Recorded velocity = Fly(Sideways("velocity"), {"mission.max_time=3"});
+  int slow_rows_turned = 0;
+  double lowest_slow_yaw = kSideways;
+  for (const LogRow& row : velocity.rows) {
+    if (std::hypot(row.ref.v_W.x(), row.ref.v_W.y()) >= 0.3) break;  // still slow from the start
+    if (std::abs(Wrap(row.ref.yaw - kSideways)) > 1e-3) ++slow_rows_turned;
+    lowest_slow_yaw = std::min(lowest_slow_yaw, row.ref.yaw);
+  }
+  // Held below the hold speed (the rule before), the heading would stay exactly kSideways until
+  // the reference is faster than 0.3 m/s; here it is already turning (at up to 3 rad/s^2).
+  EXPECT_GT(slow_rows_turned, 5);
+  EXPECT_LT(lowest_slow_yaw, kSideways - 1e-3);  // toward +x, the way to the goal
+}
+
 // The yaw reference of each mode, in the rows the loop logs (log.csv's ref_yaw, ref_yaw_rate) and
 // the plans' start_yaw, and the vehicle tracking it.
 TEST(FovFlightTest, TheYawReferenceIsThatOfTheMode) {
