@@ -25,7 +25,9 @@
 # were entered; fast: above loop.seen_speed_mps = 1 m/s), crash rate, goal rate, outcomes
 # (stuck, timeout), time to goal.
 #
-# Pre-registered before any flight of seed 19 (docs/fov/fov_table.py prints it first):
+# Pre-registered before the study's flights (docs/fov/fov_table.py prints it first). Only a first
+# look had flown seed 19 before: trial 0 of each cell under the earlier input grid (samples 1),
+# which found the bugs fixed before the study (README, "Limited field of view").
 #   primary: planned vs velocity at 90 degrees, both worlds pooled (40 pairs: trial k of both
 #     variants flies the same seed, world and wind), outcome the restricted time to goal (a flight
 #     that does not reach the goal counts as mission.max_time, 60 s), paired difference with its
