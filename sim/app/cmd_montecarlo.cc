@@ -93,6 +93,27 @@ sim::SweepConfig LoadSweepWithTrials(const std::string& path, int trials) {
   return sim::LoadSweep(path, sweep_sets);
 }
 
+// Planning time per cell over every re-plan (thesis Table 4.2 layout: average, standard deviation,
+// maximum, in ms), from timing.json: measured on this machine, not a result of the flights.
+void PrintTiming(const std::string& dir) {
+  std::ifstream in(dir + "/timing.json");
+  if (!in) return;
+  const nlohmann::json t = nlohmann::json::parse(in);
+  const auto num = [](const nlohmann::json& j) {
+    return j.is_number() ? j.get<double>() : std::nan("");
+  };
+  std::printf("\nplanning time per re-plan (wall ms on this machine, timing.csv):\n");
+  std::printf("%-24s %-10s %8s %9s %9s %9s %9s %7s\n", "variant", "level", "replans", "avg_ms",
+              "std_ms", "max_ms", "overruns", "rtf");
+  for (const auto& c : t["cells"]) {
+    std::printf("%-24s %-10s %8lld %9.2f %9.2f %9.2f %9lld %7.1f\n",
+                c["variant"].get<std::string>().c_str(), c["level"].get<std::string>().c_str(),
+                c["replans"].get<long long>(), num(c["planning_ms_mean"]),
+                num(c["planning_ms_std"]), num(c["planning_ms_max"]),
+                c["deadline_overruns"].get<long long>(), num(c["real_time_factor_mean"]));
+  }
+}
+
 // A table of the aggregates on stdout.
 void PrintSummary(const std::string& dir) {
   std::ifstream in(dir + "/summary.json");
@@ -115,6 +136,7 @@ void PrintSummary(const std::string& dir) {
                 c.value("crash_reference_unsafe", 0LL), c.value("crash_overpowered", 0LL),
                 c.value("crash_tracking", 0LL));
   }
+  PrintTiming(dir);
   // Paired crashes (trial k against trial k), the primary comparison first.
   if (!s.contains("pairs") || s["pairs"].empty()) return;
   std::printf("\npaired crashes (same seed k; exact McNemar p; pairs needed for 80 %% power):\n");

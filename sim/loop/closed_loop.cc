@@ -532,7 +532,8 @@ void ClosedLoop::RecordPlan(const planner::PlanResult& result, double wall_ms, c
                             PlanRecord* rec, FlightSummary* summary) {
   (void)cycle;
   summary->replans++;
-  summary->timing.planning_ms_mean += wall_ms;  // divided at the end
+  summary->timing.planning_ms_mean += wall_ms;            // divided at the end
+  summary->timing.planning_ms_std += wall_ms * wall_ms;  // sum of squares until the end
   summary->timing.planning_ms_max = std::max(summary->timing.planning_ms_max, wall_ms);
   rec->planning_ms = wall_ms;
   rec->planner_status = result.status;
@@ -945,7 +946,13 @@ FlightSummary ClosedLoop::Finish(RunState* run) const {
   summary.funnel_predicted_sigma_m = funnel_.predicted.sigma_m;
   summary.funnel_predicted_bias_m = funnel_.predicted.bias_m;
   summary.funnel_predicted_3sigma_m = funnel_.predicted.radius_3sigma_m;
-  if (summary.replans > 0) summary.timing.planning_ms_mean /= summary.replans;
+  if (summary.replans > 0) {
+    FlightTiming& timing = summary.timing;
+    timing.planning_ms_mean /= summary.replans;
+    const double mean_sq = timing.planning_ms_std / summary.replans;
+    timing.planning_ms_std =
+        std::sqrt(std::max(0.0, mean_sq - timing.planning_ms_mean * timing.planning_ms_mean));
+  }
   if (summary.known_free_samples > 0) {
     summary.known_free_ahead_mean_m /= summary.known_free_samples;
   } else {

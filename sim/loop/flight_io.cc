@@ -88,6 +88,7 @@ nlohmann::ordered_json SummaryToJson(const FlightSummary& s) {
   t["wall_time_s"] = s.timing.wall_time_s;
   t["real_time_factor"] = s.timing.real_time_factor;
   t["planning_ms_mean"] = s.timing.planning_ms_mean;
+  t["planning_ms_std"] = s.timing.planning_ms_std;
   t["planning_ms_max"] = s.timing.planning_ms_max;
   t["deadline_overruns"] = s.timing.deadline_overruns;
   return j;

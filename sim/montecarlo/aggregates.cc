@@ -54,6 +54,34 @@ double MinOf(const std::vector<double>& v) {
   return m;
 }
 
+// Planning time of one cell over all its re-plans (thesis Table 4.2: average, standard deviation
+// and maximum), pooled exactly from each flight's count n_i, mean m_i and population standard
+// deviation s_i: mean = sum n_i m_i / N, variance = sum n_i (s_i^2 + m_i^2) / N - mean^2 (population),
+// max = the largest m_i's flight maximum. Machine-dependent: timing.csv / timing.json only.
+struct CellTiming {
+  std::int64_t flights = 0, replans = 0, overruns = 0;
+  double sum_ms = 0.0, sum_sq_ms2 = 0.0, max_ms = kNaN;
+  std::vector<double> real_time_factor;
+  double wall_s = 0.0;
+  void Add(std::int64_t n, double mean, double std, double max, std::int64_t overrun,
+           double rtf, double wall) {
+    ++flights;
+    replans += n;
+    overruns += overrun;
+    sum_ms += n * mean;
+    sum_sq_ms2 += n * (std * std + mean * mean);
+    if (n > 0) max_ms = std::isfinite(max_ms) ? std::max(max_ms, max) : max;
+    real_time_factor.push_back(rtf);
+    wall_s += wall;
+  }
+  double mean_ms() const { return replans > 0 ? sum_ms / replans : kNaN; }
+  double std_ms() const {
+    if (replans <= 0) return kNaN;
+    const double m = mean_ms();
+    return std::sqrt(std::max(0.0, sum_sq_ms2 / replans - m * m));
+  }
+};
+
 // The per-trial values of one cell's trials, gathered from trials.jsonl.
 struct CellTrials {
   std::string variant, level;
@@ -83,6 +111,9 @@ struct CellTrials {
   // Limited field of view (sim/loop/field_of_view.h): each flight's share of its path through
   // cells the map knew free at entry, all of it and the part flown fast (null: no such path).
   std::vector<double> seen, seen_fast;
+  // What the machine measured (each line's `timing` object): re-plans pooled over the trials
+  // whose line has the planning-time fields (older lines lack planning_ms_std).
+  CellTiming timing;
 };
 
 // The smoothness fields of a trial line (sim/loop/smoothness.h, summary.json), aggregated as
@@ -157,6 +188,20 @@ void AddFunnelFields(const nlohmann::json& t, CellTrials* c) {
     c->error_hist[first + k] += counts[k].get<std::int64_t>();
 }
 
+// The planning-time fields of trial line `t` (its `timing` object and `replans`) into `c`; lines
+// without planning_ms_std (older versions) are left out of the pooled figures.
+void AddTimingFields(const nlohmann::json& t, CellTrials* c) {
+  const auto it = t.find(kTimingKey);
+  if (it == t.end() || !it->is_object() || !it->contains("planning_ms_std")) return;
+  const nlohmann::json& tm = *it;
+  const auto n = t.value("replans", std::int64_t{0});
+  c->timing.Add(n, ToDouble(tm["planning_ms_mean"]), ToDouble(tm["planning_ms_std"]),
+                ToDouble(tm.value("planning_ms_max", nlohmann::json())),
+                tm.value("deadline_overruns", std::int64_t{0}),
+                ToDouble(tm.value("real_time_factor", nlohmann::json())),
+                ToDouble(tm.value("wall_time_s", nlohmann::json())));
+}
+
 // One CellTrials per cell of sweep.json, in its order; trials of other cells are ignored.
 std::vector<CellTrials> GroupByCell(const nlohmann::json& sweep,
                                     const std::vector<nlohmann::json>& trials) {
@@ -228,6 +273,7 @@ std::vector<CellTrials> GroupByCell(const nlohmann::json& sweep,
     c.min_clear.push_back(ToDouble(t["min_clearance_m"]));
     c.funnel_bound.push_back(ToDouble(t["funnel_bound_m"]));
     AddFunnelFields(t, &c);
+    AddTimingFields(t, &c);
     const auto& te = t["funnel_tracking_max_m"];
     const auto& rc = t["funnel_ref_clearance_min_m"];
     for (int b = 0; b < kFunnelBins && b < static_cast<int>(te.size()); ++b) {
@@ -590,6 +636,53 @@ std::string FunnelsCsv(const std::vector<CellTrials>& cells, const std::vector<C
   return csv;
 }
 
+// timing.csv: per cell what the machine measured, apart from the flights' results (thesis Table
+// 4.2's planning time per cell: average, standard deviation and maximum over every re-plan).
+std::string TimingCsv(const std::vector<CellTrials>& cells) {
+  std::string csv =
+      "variant,level,flights,replans,planning_ms_mean,planning_ms_std,planning_ms_max,"
+      "deadline_overruns,real_time_factor_mean,real_time_factor_min,wall_time_s\n";
+  for (const CellTrials& c : cells) {
+    const CellTiming& t = c.timing;
+    csv += c.variant + "," + c.level + "," + std::to_string(t.flights) + "," +
+           std::to_string(t.replans) + "," + Fmt(t.mean_ms()) + "," + Fmt(t.std_ms()) + "," +
+           Fmt(t.max_ms) + "," + std::to_string(t.overruns) + "," + Fmt(Mean(t.real_time_factor)) +
+           "," + Fmt(MinOf(t.real_time_factor)) + "," + Fmt(t.wall_s) + "\n";
+  }
+  return csv;
+}
+
+ojson TimingJson(const std::vector<CellTrials>& cells) {
+  ojson j;
+  j["note"] =
+      "measured on the machine that flew the trials (wall time): not a result of the flights, "
+      "which do not depend on it (latency is charged in sim time, loop.planning_budget_s)";
+  j["keys"] = {
+      {"replans", "re-plans of the cell's flights (those whose line has planning_ms_std)"},
+      {"planning_ms_mean", "wall time of Planner::Plan, mean over every re-plan of the cell"},
+      {"planning_ms_std", "its population standard deviation over the same re-plans"},
+      {"planning_ms_max", "the longest re-plan of the cell"},
+      {"deadline_overruns", "re-plans longer than the charged latency loop.planning_budget_s"},
+      {"real_time_factor_mean", "sim time / wall time of a flight, mean over flights"}};
+  ojson jc = ojson::array();
+  for (const CellTrials& c : cells) {
+    const CellTiming& t = c.timing;
+    jc.push_back({{"variant", c.variant},
+                  {"level", c.level},
+                  {"flights", t.flights},
+                  {"replans", t.replans},
+                  {"planning_ms_mean", NumberOrNull(t.mean_ms())},
+                  {"planning_ms_std", NumberOrNull(t.std_ms())},
+                  {"planning_ms_max", NumberOrNull(t.max_ms)},
+                  {"deadline_overruns", t.overruns},
+                  {"real_time_factor_mean", NumberOrNull(Mean(t.real_time_factor))},
+                  {"real_time_factor_min", NumberOrNull(MinOf(t.real_time_factor))},
+                  {"wall_time_s", t.wall_s}});
+  }
+  j["cells"] = std::move(jc);
+  return j;
+}
+
 }  // namespace
 
 void WriteAggregates(const std::string& dir) {
@@ -604,6 +697,8 @@ void WriteAggregates(const std::string& dir) {
   WriteFileAtomic(dir + "/pairs.csv", PairsCsv(pairs));
   WriteFileAtomic(dir + "/summary.csv", SummaryCsv(cells, rates));
   WriteFileAtomic(dir + "/funnels.csv", FunnelsCsv(cells, rates));
+  WriteFileAtomic(dir + "/timing.csv", TimingCsv(cells));
+  WriteFileAtomic(dir + "/timing.json", TimingJson(cells).dump(2) + "\n");
 }
 
 std::pair<double, double> WilsonInterval(std::int64_t successes, std::int64_t n, double z) {

@@ -5,6 +5,9 @@
 // (funnels.csv), the paired crash comparisons of every two variants per level, the sweep's
 // primary one first (exact McNemar test and pairs needed, sim/montecarlo/paired_stats.h;
 // summary.json `primary` and `pairs`, pairs.csv), and the plots (tools/plot_montecarlo.py).
+// Apart from these, what the machine measured: timing.csv / timing.json, per cell the planning
+// time over every re-plan (mean, standard deviation, maximum: thesis Table 4.2), deadline
+// overruns and real-time factors.
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -12,8 +15,8 @@
 
 namespace quadloop::sim {
 
-/// Recomputes summary.json, summary.csv, funnels.csv and pairs.csv of DIR from its sweep.json
-/// and trials.jsonl.
+/// Recomputes summary.json, summary.csv, funnels.csv, pairs.csv, timing.csv and timing.json of
+/// DIR from its sweep.json and trials.jsonl.
 void WriteAggregates(const std::string& dir);
 
 /// Wilson score interval of `successes` out of `n` at normal quantile z (95 %: 1.959964).

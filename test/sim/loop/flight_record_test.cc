@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "sim/core/simulator.h"
 #include "sim/loop/closed_loop.h"
@@ -154,10 +155,35 @@ TEST(FlightRecord, ScenarioYamlReFliesByteIdentical) {
   EXPECT_EQ(std::count(timing.begin(), timing.end(), '\n'),
             std::count(plans.begin(), plans.end(), '\n'));
   ASSERT_TRUE(summary.contains(kTimingKey));
-  for (const char* k : {"wall_time_s", "real_time_factor", "planning_ms_mean", "planning_ms_max",
-                        "deadline_overruns"}) {
+  for (const char* k : {"wall_time_s", "real_time_factor", "planning_ms_mean", "planning_ms_std",
+                        "planning_ms_max", "deadline_overruns"}) {
     EXPECT_TRUE(summary[kTimingKey].contains(k)) << k;
     EXPECT_FALSE(summary.contains(k)) << k;
+  }
+  // The timing object's planning figures are those of timing.csv's re-plans (printed to 1e-4 ms):
+  // mean, population standard deviation, maximum.
+  {
+    std::istringstream rows(timing);
+    std::string row;
+    std::getline(rows, row);  // header
+    std::vector<double> ms;
+    while (std::getline(rows, row)) {
+      const double v = std::stod(row.substr(row.rfind(',') + 1));
+      if (v > 0.0) ms.push_back(v);
+    }
+    ASSERT_EQ(static_cast<std::int64_t>(ms.size()), summary["replans"].get<std::int64_t>());
+    ASSERT_GE(ms.size(), 3u);
+    double sum = 0.0, sq = 0.0, max = 0.0;
+    for (double v : ms) {
+      sum += v;
+      max = std::max(max, v);
+    }
+    const double mean = sum / ms.size();
+    for (double v : ms) sq += (v - mean) * (v - mean);
+    const nlohmann::ordered_json& t = summary[kTimingKey];
+    EXPECT_NEAR(t["planning_ms_mean"].get<double>(), mean, 1e-4);
+    EXPECT_NEAR(t["planning_ms_std"].get<double>(), std::sqrt(sq / ms.size()), 1e-3);
+    EXPECT_NEAR(t["planning_ms_max"].get<double>(), max, 1e-4);
   }
 
   // Flown again from the run directory and from the repository root.
