@@ -532,7 +532,7 @@ void ClosedLoop::RecordPlan(const planner::PlanResult& result, double wall_ms, c
                             PlanRecord* rec, FlightSummary* summary) {
   (void)cycle;
   summary->replans++;
-  summary->timing.planning_ms_mean += wall_ms;            // divided at the end
+  summary->timing.planning_ms_mean += wall_ms;           // divided at the end
   summary->timing.planning_ms_std += wall_ms * wall_ms;  // sum of squares until the end
   summary->timing.planning_ms_max = std::max(summary->timing.planning_ms_max, wall_ms);
   rec->planning_ms = wall_ms;

@@ -124,7 +124,7 @@ struct FlightTiming {
   double wall_time_s = 0.0;
   double real_time_factor = 0.0;  // sim time / wall time
   double planning_ms_mean = 0.0;  // wall time of Planner::Plan, mean over re-plans
-  double planning_ms_std = 0.0;  // its population standard deviation over the same re-plans
+  double planning_ms_std = 0.0;   // its population standard deviation over the same re-plans
   double planning_ms_max = 0.0;
   int deadline_overruns = 0;  // re-plans whose wall time exceeded the charged latency
 };

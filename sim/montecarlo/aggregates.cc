@@ -56,15 +56,16 @@ double MinOf(const std::vector<double>& v) {
 
 // Planning time of one cell over all its re-plans (thesis Table 4.2: average, standard deviation
 // and maximum), pooled exactly from each flight's count n_i, mean m_i and population standard
-// deviation s_i: mean = sum n_i m_i / N, variance = sum n_i (s_i^2 + m_i^2) / N - mean^2 (population),
-// max = the largest m_i's flight maximum. Machine-dependent: timing.csv / timing.json only.
+// deviation s_i: mean = sum n_i m_i / N, variance = sum n_i (s_i^2 + m_i^2) / N - mean^2
+// (population), max = the largest m_i's flight maximum. Machine-dependent: timing.csv / timing.json
+// only.
 struct CellTiming {
   std::int64_t flights = 0, replans = 0, overruns = 0;
   double sum_ms = 0.0, sum_sq_ms2 = 0.0, max_ms = kNaN;
   std::vector<double> real_time_factor;
   double wall_s = 0.0;
-  void Add(std::int64_t n, double mean, double std, double max, std::int64_t overrun,
-           double rtf, double wall) {
+  void Add(std::int64_t n, double mean, double std, double max, std::int64_t overrun, double rtf,
+           double wall) {
     ++flights;
     replans += n;
     overruns += overrun;
