@@ -129,6 +129,33 @@ TEST(Sweep, ShippedSweepsLoadAndResolve) {
   EXPECT_EQ(cells[0].config.wind.model, WindModelKind::kNone);
   const SweepConfig ci = LoadSweep(root + "/config/montecarlo_ci.yaml", {"trials=3"});
   EXPECT_EQ(ci.trials, 3);
+  // Table 4.2 in the loop: 2-D and 3-D x acc and jrk, on the corridor and the windows world.
+  const SweepConfig t42 = LoadSweep(root + "/config/montecarlo_table42.yaml");
+  const std::vector<SweepCell> t42_cells = ResolveCells(t42, {});
+  ASSERT_EQ(t42_cells.size(), 8u);
+  for (int v = 0; v < 4; ++v) {
+    for (int l = 0; l < 2; ++l) {
+      const ScenarioConfig& c = t42_cells[v * 2 + l].config;
+      SCOPED_TRACE(t42_cells[v * 2 + l].variant_name + "/" + t42_cells[v * 2 + l].level_name);
+      EXPECT_EQ(c.loop.planning_dim, v < 2 ? 2 : 3);
+      EXPECT_EQ(c.planner.control,
+                v % 2 == 0 ? planner::ControlOrder::kAcc : planner::ControlOrder::kJrk);
+      EXPECT_NE(c.world.find(l == 0 ? "corridor.xml" : "windows.xml"), std::string::npos)
+          << c.world;
+      EXPECT_EQ(c.wind.model, WindModelKind::kNone);
+      EXPECT_EQ(t42_cells[v * 2 + l].resolve_error, "");
+    }
+  }
+  // Every shipped sweep parses (resolving them all would fly the speed matches of some).
+  int shipped = 0;
+  for (const auto& entry : fs::directory_iterator(root + "/config")) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind("montecarlo_", 0) != 0 || entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(name);
+    EXPECT_NO_THROW(LoadSweep(entry.path().string()));
+    ++shipped;
+  }
+  EXPECT_GE(shipped, 7);
 }
 
 TEST(Sweep, StrictParsingNamesFileKeyValue) {
