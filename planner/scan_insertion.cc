@@ -169,22 +169,27 @@ void InsertRay(OccupancyGrid* grid, const Eigen::Vector3d& from_W, const Eigen::
     if (hit && end_inside) data[last] = kOccupied;
     return;
   }
-  for (int s = 0; s < max_steps; ++s) {
-    int axis = -1;
-    double best = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < nd; ++i) {
-      if (step[i] != 0 && c[i] != end[i] && t_max[i] < best) {
-        best = t_max[i];
-        axis = i;
-      }
-    }
-    if (axis < 0) break;
-    c[axis] += step[axis];
-    t_max[axis] += t_delta[axis];
-    idx += step[axis] * stride[axis];
-    last = idx;
-    free_cell(idx);
+  // 3-D: the same rule with the axes that have reached their end cell at t_max = +inf, so that
+  // the axis is the first of the smallest t_max (ties to the lower axis, as RayCells' strict `<`
+  // over axes in order), and the loop runs exactly |end - c|_1 steps.
+  (void)max_steps;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double tm[3];
+  int left[3];
+  long delta[3];
+  for (int i = 0; i < 3; ++i) {
+    left[i] = i < nd ? std::abs(end[i] - c[i]) : 0;
+    tm[i] = left[i] > 0 ? t_max[i] : kInf;
+    delta[i] = step[i] * stride[i];
   }
+  std::int8_t* cells = data.data();
+  for (int n = left[0] + left[1] + left[2]; n > 0; --n) {
+    const int axis = (tm[0] <= tm[1] && tm[0] <= tm[2]) ? 0 : (tm[1] <= tm[2] ? 1 : 2);
+    idx += delta[axis];
+    tm[axis] = --left[axis] == 0 ? kInf : tm[axis] + t_delta[axis];
+    if (cells[idx] != kOccupied) cells[idx] = kFree;
+  }
+  last = idx;
   const bool end_inside = grid->InBounds(grid->CellOf(to_W));
   if (hit && end_inside) data[last] = kOccupied;
 }

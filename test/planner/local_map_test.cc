@@ -42,6 +42,35 @@ TEST(LocalMapTest, FastInsertRayEqualsTheCellListOnRandomRays) {
   }
 }
 
+// Rays between points of a lattice of half cells (resolution 0.25 m, origin 0, so grid
+// coordinates are exact): the traversal meets exact ties between axes (edges and corners, diagonals
+// along two and three axes) at almost every step, where only the tie rule decides the cells.
+TEST(LocalMapTest, FastInsertRayEqualsTheCellListAtExactTies) {
+  std::mt19937_64 rng(12);
+  std::uniform_int_distribution<int> h(-4, 36);  // half cells: -1 to 9 m, beyond the grid too
+  for (int dim : {2, 3}) {
+    OccupancyGrid fast(dim, Eigen::Vector3d::Zero(), Eigen::Vector3i(32, 24, dim == 3 ? 16 : 1),
+                       0.25, kUnknown);
+    for (std::int8_t& v : fast.mutable_data()) v = (rng() % 10 == 0) ? kOccupied : kUnknown;
+    OccupancyGrid slow = fast;
+    for (int i = 0; i < 4000; ++i) {
+      Eigen::Vector3d a(0.125 * h(rng), 0.125 * h(rng), dim == 3 ? 0.125 * h(rng) : 0.0);
+      Eigen::Vector3d b = a;
+      // Half the rays along exact diagonals (equal steps on two or three axes).
+      if (i % 2 == 0) {
+        const double k = 0.125 * h(rng);
+        for (int ax = 0; ax < dim; ++ax) b[ax] += (rng() % 3 == 0 ? 0.0 : 1.0) * k;
+      } else {
+        b = Eigen::Vector3d(0.125 * h(rng), 0.125 * h(rng), dim == 3 ? 0.125 * h(rng) : 0.0);
+      }
+      const bool hit = rng() % 2;
+      InsertRay(&fast, a, b, hit);
+      InsertRayByList(&slow, a, b, hit);
+    }
+    EXPECT_EQ(fast.data(), slow.data()) << "dim " << dim;
+  }
+}
+
 TEST(LocalMapTest, RecenterKeepsTheOverlapAndShiftsByWholeCells) {
   LocalMap map(2, 0.1, 4.0, 2.0, 1.5, Eigen::Vector3d(0, 0, 1.5));
   const Eigen::Vector3d obstacle(0.55, 0.35, 1.5);
