@@ -2,6 +2,8 @@
 """Side-by-side benchmark of two quadloop builds in one run.
 
 Usage: tools/bench_compare.py OLD_BINARY NEW_BINARY [--rounds N] [--only sim,lidar,planner]
+                              [--sim-seconds S] [--sim-set KEY=VALUE ...]
+(--sim-set passes `--set KEY=VALUE` to both builds' `bench sim`, e.g. loop.planning_dim=3.)
 
 Runs `bench sim`, `bench lidar` and `bench planner` of both binaries alternately (old, new, old,
 new, ...) so that both meet the same machine load, takes the median of each figure over the
@@ -37,6 +39,8 @@ def figures(kind, j):
         for part in ("physics", "physics_control", "physics_control_lidar", "full_loop"):
             speed[part + " real-time factor"] = j[part]["real_time_factor"]
             result[part + " outcome"] = j[part]["outcome"]
+        for stage, sec in j.get("full_loop_stages", {}).get("seconds", {}).items():
+            speed["stage " + stage + " wall s"] = sec  # lower is better
     elif kind == "lidar":
         speed["fast us/scan"] = j["fast_us_per_scan"]
         speed["mj_ray us/scan"] = j["mj_ray_us_per_scan"]
@@ -57,7 +61,12 @@ def main():
     ap.add_argument("new")
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--only", default="sim,lidar,planner")
+    ap.add_argument("--sim-seconds", type=float, default=20.0)
+    ap.add_argument("--sim-set", action="append", default=[])
     a = ap.parse_args()
+    BENCHES["sim"] = ["bench", "sim", "--seconds", repr(a.sim_seconds)]
+    for kv in a.sim_set:
+        BENCHES["sim"] += ["--set", kv]
     kinds = [k for k in a.only.split(",") if k]
     for k in kinds:
         if k not in BENCHES:
@@ -68,6 +77,7 @@ def main():
             print("bench_compare: %s: not an executable" % b, file=sys.stderr)
             return 2
     print("load average at start: %.2f %.2f %.2f" % os.getloadavg())
+    print("bench sim: %s" % " ".join(BENCHES["sim"]))
     mismatch = False
     for kind in kinds:
         samples = {"old": [], "new": []}
