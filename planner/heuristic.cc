@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <vector>
 
 #include "planner/polynomial_roots.h"
 
@@ -106,16 +109,241 @@ double LqmtCostAt(const HeuristicParams& hp, const double* p, const double* v, c
   return (jrk ? 20.0 * e2 / (t3 * T * T) : 3.0 * e2 / t3) + hp.rho * T;
 }
 
+namespace {
+
+// min y' M y over the box lo <= y <= hi (n = 2 or 3, M symmetric positive definite), exact: the
+// minimum of a strictly convex quadratic is its unique KKT point, which is the solution of some
+// active set (each coordinate free, at lo or at hi) that lies in the box with gradient signs
+// g_i = (2 M y)_i >= 0 at lo and <= 0 at hi. Active sets are tried starting from the clamp of
+// the unconstrained minimum 0 into the box (usually the answer), then all the others; the first
+// KKT point is the minimum. Should round-off reject every set, 0 is returned (a lower bound).
+double BoxQuadraticMin(int n, const double M[3][3], const double* lo, const double* hi) {
+  int guess[3] = {0, 0, 0};  // 0 free, 1 lo, 2 hi
+  bool zero_inside = true;
+  for (int i = 0; i < n; ++i) {
+    guess[i] = lo[i] > 0.0 ? 1 : hi[i] < 0.0 ? 2 : 0;
+    zero_inside = zero_inside && guess[i] == 0;
+  }
+  if (zero_inside) return 0.0;
+  int guess_code = 0;
+  for (int i = n - 1; i >= 0; --i) guess_code = 3 * guess_code + guess[i];
+  int n_sets = 1;
+  for (int i = 0; i < n; ++i) n_sets *= 3;
+  for (int t = -1; t < n_sets; ++t) {
+    const int set = t < 0 ? guess_code : t;
+    if (t >= 0 && (set == guess_code || set == 0)) continue;  // tried / y = 0 is outside
+    int st[3] = {0, 0, 0};
+    int free_idx[3], n_free = 0;
+    double y[3] = {0.0, 0.0, 0.0};
+    for (int i = 0, c = set; i < n; ++i, c /= 3) {
+      st[i] = c % 3;
+      if (st[i] == 0) {
+        free_idx[n_free++] = i;
+      } else {
+        y[i] = st[i] == 1 ? lo[i] : hi[i];
+      }
+    }
+    // M_ff y_f = -M_fF y_F.
+    double rhs[2] = {0.0, 0.0};
+    for (int r = 0; r < n_free; ++r) {
+      for (int j = 0; j < n; ++j) {
+        if (st[j] != 0) rhs[r] -= M[free_idx[r]][j] * y[j];
+      }
+    }
+    if (n_free == 1) {
+      y[free_idx[0]] = rhs[0] / M[free_idx[0]][free_idx[0]];
+    } else if (n_free == 2) {
+      const int f0 = free_idx[0], f1 = free_idx[1];
+      const double det = M[f0][f0] * M[f1][f1] - M[f0][f1] * M[f1][f0];
+      y[f0] = (rhs[0] * M[f1][f1] - M[f0][f1] * rhs[1]) / det;
+      y[f1] = (M[f0][f0] * rhs[1] - M[f1][f0] * rhs[0]) / det;
+    }
+    bool kkt = true;
+    double my[3] = {0.0, 0.0, 0.0};
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) my[i] += M[i][j] * y[j];
+    }
+    double scale = 0.0;
+    for (int i = 0; i < n; ++i) scale = std::max(scale, std::abs(my[i]));
+    for (int i = 0; i < n && kkt; ++i) {
+      // Slack: a point just outside (or a multiplier just of the wrong sign) by round-off
+      // counts; its value is then within round-off of the minimum.
+      const double slack = 1e-9 * (1.0 + std::abs(lo[i]) + std::abs(hi[i]));
+      const double gslack = 1e-9 * scale;
+      if (st[i] == 0) kkt = y[i] >= lo[i] - slack && y[i] <= hi[i] + slack;
+      if (st[i] == 1) kkt = my[i] >= -gslack;
+      if (st[i] == 2) kkt = my[i] <= gslack;
+    }
+    if (!kkt) continue;
+    double val = 0.0;
+    for (int i = 0; i < n; ++i) val += y[i] * my[i];
+    return std::max(0.0, val);
+  }
+  return 0.0;
+}
+
+}  // namespace
+
+namespace {
+
+// One axis of LqmtRestCostAt: the least effort from (pg = p - g, v, a) to the rest box in T.
+double AxisRestEffort(bool jrk, double pg, double v, double a, double T, double tol, double rs,
+                      double ra) {
+  double M[3][3];
+  int n;
+  if (jrk) {
+    // Inverse Gramian of the triple integrator over T (end state p, v, a).
+    const double t2 = T * T, t3 = t2 * T, t4 = t3 * T, t5 = t4 * T;
+    n = 3;
+    M[0][0] = 720.0 / t5;
+    M[0][1] = M[1][0] = -360.0 / t4;
+    M[0][2] = M[2][0] = 60.0 / t3;
+    M[1][1] = 192.0 / t3;
+    M[1][2] = M[2][1] = -36.0 / t2;
+    M[2][2] = 9.0 / T;
+  } else {
+    // Double integrator (end state p, v).
+    const double t2 = T * T, t3 = t2 * T;
+    n = 2;
+    M[0][0] = 12.0 / t3;
+    M[0][1] = M[1][0] = -6.0 / t2;
+    M[1][1] = 4.0 / T;
+  }
+  const double ai = jrk ? a : 0.0;
+  // Free drift (end state with zero input) and the end box, relative to it.
+  const double c[3] = {pg + v * T + 0.5 * ai * T * T, v + ai * T, ai};
+  const double lo[3] = {-tol - c[0], -rs - c[1], -ra - c[2]};
+  const double hi[3] = {tol - c[0], rs - c[1], ra - c[2]};
+  return BoxQuadraticMin(n, M, lo, hi);
+}
+
+// Direct-mapped memo of AxisRestEffort at T = k dt per thread, for lqmt_steps: an entry holds
+// one axis state (pg, v, a) and 8 consecutive k (k / 8 part of its key), so that the few k a
+// node needs cost one or two cache lines per axis. Keyed on all inputs bit for bit (a pure
+// function: a hit returns exactly what the call would): (pg, v, a, k / 8) per entry, (jrk, dt,
+// tol, rs, ra) per epoch (a change of them starts a new epoch, which empties the table). Axis
+// states recur across the nodes of a 3-D search (they differ in the other axes), so most calls
+// hit. 128 bytes x 2^18 entries per thread, allocated on first use.
+struct AxisEffortMemo {
+  static constexpr int kSteps = 8;
+  struct Entry {
+    double in[3];
+    std::int64_t block;
+    std::uint32_t epoch = 0;
+    std::uint32_t have = 0;  // bit j: val[j] computed
+    double val[kSteps];
+  };
+  static constexpr std::size_t kSize = std::size_t{1} << 18;
+  std::vector<Entry> table;
+  std::uint32_t epoch = 0;
+  std::uint64_t params[5] = {0, 0, 0, 0, 0};
+};
+thread_local AxisEffortMemo axis_effort_memo;
+
+// The splitmix64 finalizer (every input bit reaches every output bit).
+inline std::uint64_t Mix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x ^= x >> 30;
+  x *= 0xbf58476d1ce4e5b9ULL;
+  x ^= x >> 27;
+  x *= 0x94d049bb133111ebULL;
+  x ^= x >> 31;
+  return x;
+}
+
+inline std::uint64_t Bits(double x) {
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+// Selects the memo's epoch for these parameters.
+void MemoUse(bool jrk, double dt, double tol, double rs, double ra) {
+  AxisEffortMemo& m = axis_effort_memo;
+  const std::uint64_t params[5] = {jrk ? 1u : 0u, Bits(dt), Bits(tol), Bits(rs), Bits(ra)};
+  if (!m.table.empty() && m.epoch != 0 && std::memcmp(params, m.params, sizeof params) == 0) {
+    return;
+  }
+  if (m.table.empty()) m.table.resize(AxisEffortMemo::kSize);
+  if (++m.epoch == 0) {  // wrapped: clear
+    for (AxisEffortMemo::Entry& e : m.table) e.epoch = 0;
+    m.epoch = 1;
+  }
+  std::memcpy(m.params, params, sizeof params);
+}
+
+// AxisRestEffort at T = k dt through the memo (MemoUse called with the same parameters).
+double MemoAxisRestEffortSteps(bool jrk, double pg, double v, double a, int k, double dt,
+                               double tol, double rs, double ra) {
+  AxisEffortMemo& m = axis_effort_memo;
+  const double in[3] = {pg, v, jrk ? a : 0.0};
+  const std::int64_t block = k / AxisEffortMemo::kSteps;
+  const int j = k % AxisEffortMemo::kSteps;
+  std::uint64_t h = Mix64(static_cast<std::uint64_t>(block));
+  for (double x : in) h = Mix64(h ^ Bits(x));  // lattice values have many zero low bits
+  AxisEffortMemo::Entry& e = m.table[h & (AxisEffortMemo::kSize - 1)];
+  if (e.epoch != m.epoch || e.block != block || std::memcmp(e.in, in, sizeof in) != 0) {
+    std::memcpy(e.in, in, sizeof in);
+    e.block = block;
+    e.epoch = m.epoch;
+    e.have = 0;
+  }
+  if ((e.have >> j & 1u) == 0) {
+    e.val[j] = AxisRestEffort(jrk, pg, v, a, k * dt, tol, rs, ra);
+    e.have |= 1u << j;
+  }
+  return e.val[j];
+}
+
+}  // namespace
+
+double LqmtRestCostAt(const HeuristicParams& hp, const double* p, const double* v, const double* a,
+                      double T) {
+  const bool jrk = hp.order == ControlOrder::kJrk;
+  const double tol = hp.goal_tolerance + kGoalSlack;
+  const double ra = jrk ? hp.rest_acc : 0.0;
+  double effort = 0.0;
+  for (int i = 0; i < hp.dim; ++i) {
+    effort += AxisRestEffort(jrk, p[i] - hp.goal[i], v[i], a[i], T, tol, hp.rest_speed, ra);
+  }
+  return effort + hp.rho * T;
+}
+
 double LqmtStepsHeuristic(const HeuristicParams& hp, const double* p, const double* v,
                           const double* a) {
-  const int k_min = MinStepsToGoal(hp, p);
+  const bool rest = hp.rest_speed >= 0.0;
+  const bool jrk = hp.order == ControlOrder::kJrk;
+  const double tol = hp.goal_tolerance + kGoalSlack;
+  const double ra = jrk ? hp.rest_acc : 0.0;
+  int k_min = MinStepsToGoal(hp, p);
+  if (rest && k_min == 0) {
+    // In the box: 0 at a goal state, else at least one more step.
+    bool at_rest = true;
+    for (int i = 0; i < hp.dim; ++i) {
+      if (std::abs(v[i]) > hp.rest_speed) at_rest = false;
+      if (hp.order == ControlOrder::kJrk && std::abs(a[i]) > hp.rest_acc) at_rest = false;
+    }
+    if (at_rest) return 0.0;
+    k_min = 1;
+  }
   if (k_min == 0) return 0.0;
+  if (rest) MemoUse(jrk, hp.dt, tol, hp.rest_speed, ra);
   double best = std::numeric_limits<double>::infinity();
   int k = k_min;
   for (; k < k_min + kLqmtMaxSteps; ++k) {
     const double t = k * hp.dt;
     if (hp.rho * t >= best) return best;
-    best = std::min(best, LqmtCostAt(hp, p, v, a, t));
+    if (rest) {
+      // LqmtRestCostAt(hp, p, v, a, t), each axis through the memo.
+      double effort = 0.0;
+      for (int i = 0; i < hp.dim; ++i) {
+        effort += MemoAxisRestEffortSteps(jrk, p[i] - hp.goal[i], v[i], a[i], k, hp.dt, tol,
+                                          hp.rest_speed, ra);
+      }
+      best = std::min(best, effort + hp.rho * t);
+    } else {
+      best = std::min(best, LqmtCostAt(hp, p, v, a, t));
+    }
   }
   // Any longer plan costs at least rho * k * dt.
   return std::min(best, hp.rho * k * hp.dt);

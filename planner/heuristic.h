@@ -79,6 +79,12 @@ struct HeuristicParams {
   double rho = 10.0;     // time weight
   double goal_tolerance = 0.5;                    // m, half side of the goal box
   Eigen::Vector3d goal{Eigen::Vector3d::Zero()};  // m
+  // Goal at rest (lqmt_steps only; off if rest_speed < 0): a plan must end in the box with
+  // |v_i| <= rest_speed (and |a_i| <= rest_acc under jrk), the search's goal test with
+  // LatticeSearchOptions::goal_at_rest. The LQMT effort is then the least effort to that end
+  // box (LqmtRestCostAt), not to a free end velocity; see LqmtStepsHeuristic.
+  double rest_speed = -1.0;  // m/s
+  double rest_acc = 0.0;     // m/s^2
 };
 
 /// True iff p is inside the goal box (first dim axes).
@@ -96,7 +102,20 @@ double LqmtCostAt(const HeuristicParams& hp, const double* p, const double* v, c
                   double T);
 /// The lqmt bound (continuous T); a is ignored for acc control.
 double LqmtHeuristic(const HeuristicParams& hp, const double* p, const double* v, const double* a);
-/// The lqmt_steps bound (whole steps); a is ignored for acc control.
+/// J(T) with the end at rest: per axis the least effort int u^2 dt of the unconstrained
+/// double (acc) / triple (jrk) integrator from (p, v, a) to an end state in the box p_f in
+/// [g - tol, g + tol], |v_f| <= rest_speed, |a_f| <= rest_acc (jrk), i.e. the minimum of
+/// y' G(T)^-1 y over that box (y = end state minus free drift, G the controllability Gramian;
+/// exact: every active set of the box is tried), plus rho T. Needs hp.rest_speed >= 0.
+double LqmtRestCostAt(const HeuristicParams& hp, const double* p, const double* v, const double* a,
+                      double T);
+/// The lqmt_steps bound (whole steps); a is ignored for acc control. With hp.rest_speed >= 0
+/// (goal at rest): 0 at a goal state (in the box and at rest), else the minimum of
+/// LqmtRestCostAt over T = k dt, k >= max(1, k_min). Admissible (the end box contains every
+/// goal state; dropping the limits only lowers the effort) and consistent (a primitive followed
+/// by the relaxed optimum of its end state is a relaxed plan of one more step, and k_min drops
+/// by at most one per step; a successor that is a goal has h = 0 and the primitive alone is a
+/// relaxed plan of one step).
 double LqmtStepsHeuristic(const HeuristicParams& hp, const double* p, const double* v,
                           const double* a);
 /// Dispatches on hp.kind.

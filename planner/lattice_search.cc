@@ -411,6 +411,13 @@ LatticeSearch::SearchSetup LatticeSearch::MakeSetup(const PrimitiveState& start,
   for (const double u : opt.axis_controls) u_abs = std::max(u_abs, std::abs(u));
   s.hp.a_bound = s.jrk ? opt.a_max : std::min(u_abs, opt.a_max);
   s.hp.j_bound = s.jrk ? u_abs : 0.0;
+  // Goal at rest on 3-D maps: lqmt_steps bounds the effort to the rest box (heuristic.h). (2-D
+  // keeps the free-end bound, so that 2-D searches stay as they were.)
+  if (opt.goal_at_rest && !opt.goal_anywhere && s.dim == 3 &&
+      opt.heuristic == HeuristicKind::kLqmtSteps) {
+    s.hp.rest_speed = opt.rest_speed;
+    s.hp.rest_acc = s.jrk ? opt.rest_acc : 0.0;
+  }
   const double pz[3] = {0.0, 0.0, start.p.z()}, zero[3] = {0.0, 0.0, 0.0};
   s.fixed_key = MakeKey(pz, zero, zero, 0.0, 0.0);
   s.fixed_axis_hash = AxisHash(&s.fixed_key.q[6], 2);

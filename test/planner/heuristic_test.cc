@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "planner/lattice_search.h"
@@ -122,6 +123,110 @@ TEST(HeuristicTest, ConsistentAlongLatticeEdges) {
     }
   }
   EXPECT_GT(edges, 1000);
+}
+
+// Goal at rest (3-D searches, HeuristicParams::rest_speed): consistent along 3-D lattice edges,
+// never above the box minimum of the effort (checked on a grid of end states), at least the
+// free-end bound, and a search with it finds the optimum of the cheap search.
+TEST(HeuristicTest, RestBoundConsistentAndAdmissibleIn3D) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> pos(-3.0, 3.0), unit(-1.0, 1.0);
+  const Eigen::Vector3d goal(0.5, -0.5, 0.25);
+  int edges = 0, compared = 0;
+  for (const DynamicsCase& s : {DynamicsCase{ControlOrder::kAcc, 1.0, 2.0, 1.0},
+                                DynamicsCase{ControlOrder::kJrk, 1.0, 2.0, 1.0}}) {
+    const bool jrk = s.order == ControlOrder::kJrk;
+    HeuristicParams hp = Params(s, HeuristicKind::kLqmtSteps, goal);
+    hp.dim = 3;
+    const std::vector<double> axis = AxisControlValues(s.u_max, 1, 1e9);
+    LatticeRestTolerances(axis, hp.dt, s.order, &hp.rest_speed, &hp.rest_acc);
+    HeuristicParams free_end = hp;
+    free_end.rest_speed = -1.0;
+    const std::vector<Eigen::Vector3d> controls = ControlSet(3, s.u_max, 1, 1e9);
+    for (int k = 0; k < 200; ++k) {
+      Primitive pr;
+      pr.order = s.order;
+      pr.dt = hp.dt;
+      pr.start.p = Eigen::Vector3d(pos(rng), pos(rng), pos(rng));
+      pr.start.v = s.v_max * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      if (jrk) pr.start.a = s.a_max * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      const double* p0 = pr.start.p.data();
+      const double* v0 = pr.start.v.data();
+      const double* a0 = pr.start.a.data();
+      const double h0 = LqmtStepsHeuristic(hp, p0, v0, a0);
+      EXPECT_GE(h0, LqmtStepsHeuristic(free_end, p0, v0, a0) - 1e-9);
+      for (const Eigen::Vector3d& u : controls) {
+        pr.u = u;
+        if (!pr.WithinLimits(3, s.v_max, s.a_max)) continue;
+        const PrimitiveState e = pr.Evaluate(pr.dt);
+        const double c = pr.ControlCost() + hp.rho * pr.dt;
+        EXPECT_LE(h0, c + LqmtStepsHeuristic(hp, e.p.data(), e.v.data(), e.a.data()) + 1e-9);
+        ++edges;
+      }
+      // The exact box minimum is never above the effort to any end state of the box.
+      const double T = hp.dt * (1 + k % 6);
+      const double tol = hp.goal_tolerance + kGoalSlack;
+      double brute = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        double best = std::numeric_limits<double>::infinity();
+        constexpr int kN = 12;
+        for (int ip = 0; ip <= kN; ++ip) {
+          for (int iv = 0; iv <= kN; ++iv) {
+            for (int ia = 0; ia <= (jrk ? kN : 0); ++ia) {
+              // Min-effort to a fixed end state: the effort of the Gramian's solution.
+              const double pf = goal[i] - tol + 2.0 * tol * ip / kN;
+              const double vf = -hp.rest_speed + 2.0 * hp.rest_speed * iv / kN;
+              const double af = jrk ? -hp.rest_acc + 2.0 * hp.rest_acc * ia / kN : 0.0;
+              const double ai = jrk ? a0[i] : 0.0;
+              const double dp = pf - (p0[i] + v0[i] * T + 0.5 * ai * T * T);
+              const double dv = vf - (v0[i] + ai * T), da = af - ai;
+              const double val =
+                  jrk ? 720 * dp * dp / std::pow(T, 5) - 720 * dp * dv / std::pow(T, 4) +
+                            120 * dp * da / std::pow(T, 3) + 192 * dv * dv / std::pow(T, 3) -
+                            72 * dv * da / (T * T) + 9 * da * da / T
+                      : 12 * dp * dp / std::pow(T, 3) - 12 * dp * dv / (T * T) + 4 * dv * dv / T;
+              best = std::min(best, val);
+            }
+          }
+        }
+        brute += best;
+      }
+      EXPECT_LE(LqmtRestCostAt(hp, p0, v0, a0, T), brute + hp.rho * T + 1e-9 * (1.0 + brute));
+    }
+    // A search with the rest bound (3-D, goal at rest) finds the cheap search's optimum.
+    const OccupancyGrid grid(3, Eigen::Vector3d(-8, -8, -8), Eigen::Vector3i(160, 160, 160), 0.1);
+    LatticeSearch search;
+    LatticeSearchOptions opt;
+    opt.dim = 3;
+    opt.order = s.order;
+    opt.axis_controls = axis;
+    opt.dt = hp.dt;
+    opt.v_max = s.v_max;
+    opt.a_max = s.a_max;
+    opt.rho = hp.rho;
+    opt.goal_tolerance = hp.goal_tolerance;
+    opt.goal_at_rest = true;
+    LatticeRestTolerances(axis, opt.dt, opt.order, &opt.rest_speed, &opt.rest_acc);
+    opt.heuristic = HeuristicKind::kCheap;
+    opt.max_expansions = 300000;
+    opt.max_time_ms = 60000;
+    std::uniform_real_distribution<double> near(-1.0, 1.0);
+    for (int k = 0; k < 6; ++k) {
+      PrimitiveState st;
+      st.p = goal + Eigen::Vector3d(near(rng), near(rng), near(rng));
+      st.v = 0.5 * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      const LatticeSearchResult r = search.Search(st, goal, grid, opt);
+      if (r.status != PlanStatus::kSuccess) continue;
+      LatticeSearchOptions opt_rest = opt;
+      opt_rest.heuristic = HeuristicKind::kLqmtSteps;  // the rest bound on a 3-D map
+      const LatticeSearchResult r_rest = search.Search(st, goal, grid, opt_rest);
+      EXPECT_NEAR(r_rest.cost, r.cost, 1e-9);
+      EXPECT_LE(r_rest.expanded, r.expanded);
+      ++compared;
+    }
+  }
+  EXPECT_GT(edges, 3000);
+  EXPECT_GE(compared, 4);
 }
 
 TEST(HeuristicTest, ZeroInsideTheGoalBoxOnly) {
