@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "planner/hash_mix.h"
 #include "planner/polynomial_roots.h"
 
 namespace quadloop::planner {
@@ -240,15 +241,9 @@ struct AxisEffortMemo {
 };
 thread_local AxisEffortMemo axis_effort_memo;
 
-// The splitmix64 finalizer (every input bit reaches every output bit).
+// splitmix64: the golden-ratio increment, then the finalizer (planner/hash_mix.h).
 inline std::uint64_t Mix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x ^= x >> 30;
-  x *= 0xbf58476d1ce4e5b9ULL;
-  x ^= x >> 27;
-  x *= 0x94d049bb133111ebULL;
-  x ^= x >> 31;
-  return x;
+  return SplitMix64Finalize(x + 0x9e3779b97f4a7c15ULL);
 }
 
 inline std::uint64_t Bits(double x) {

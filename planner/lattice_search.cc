@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "config/check.h"
+#include "planner/hash_mix.h"
 #include "planner/heading_memo.h"
 #include "planner/safe_stop.h"
 
@@ -32,14 +33,7 @@ struct HeapLess {
   }
 };
 
-inline std::uint64_t Mix(std::uint64_t x) {
-  x ^= x >> 30;
-  x *= 0xbf58476d1ce4e5b9ULL;
-  x ^= x >> 27;
-  x *= 0x94d049bb133111ebULL;
-  x ^= x >> 31;
-  return x;
-}
+inline std::uint64_t Mix(std::uint64_t x) { return SplitMix64Finalize(x); }
 
 // Round half away from zero (as llround), inlined.
 inline std::int64_t Round(double x) {
