@@ -232,6 +232,11 @@ map:                           # occupancy grid built from the lidar (planner/ma
   window_size_m: 24.0          # m, [1, 1000]; side of the square sliding window around the vehicle
                                # that the closed loop plans in; >= 4 * resolution
   height_m: 4.0                # m, (0, 100]; vertical extent of 3-D maps; >= resolution
+  body_free: auto              # auto | on | off; cells the vehicle's collision geoms (upright)
+                               # intersect count as observed free at every scan (the vehicle is
+                               # there): auto = on for 3-D planning (a +-15 deg multi-beam lidar
+                               # never sees the cells just below and above the vehicle), off for 2-D
+                               # (the flights of the 2-D studies, unchanged)
 
 loop:                          # receding-horizon navigation loop (sim/scenario/loop_config.h)
   replan_hz: 3.0               # Hz, (0, 50]; re-planning rate

@@ -1,5 +1,6 @@
 #include "planner/local_map.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -72,6 +73,51 @@ void LocalMap::Recenter(const Eigen::Vector3d& p_W) {
 
 void LocalMap::Insert(const Eigen::Vector3d& from_W, const std::vector<ScanRay>& rays) {
   InsertScan(&grid_, from_W, rays);
+}
+
+long LocalMap::MarkBodyFree(const Eigen::Vector3d& p_W, const std::vector<BodyPart>& parts) {
+  const OccupancyGrid& g = grid_;
+  const double r = g.resolution();
+  const int dim = g.dim();
+  long changed = 0;
+  for (const BodyPart& part : parts) {
+    const Eigen::Vector3d c = p_W + part.offset_m;
+    const Eigen::Vector3d h = part.half_extents_m.cwiseMax(0.0);
+    // 2-D: the slice's cells intersect the part iff the slice height is within its z range.
+    if (dim == 2 && std::abs(g.origin().z() - c.z()) > h.z()) continue;
+    Eigen::Vector3i lo = Eigen::Vector3i::Zero(), hi = Eigen::Vector3i::Zero();
+    bool inside = true;
+    for (int a = 0; a < dim; ++a) {
+      const double half = a < 2 && part.round ? h.x() : h[a];
+      lo[a] = std::max(0, static_cast<int>(std::floor((c[a] - half - g.origin()[a]) / r)));
+      hi[a] = std::min(g.size()[a] - 1,
+                       static_cast<int>(std::floor((c[a] + half - g.origin()[a]) / r)));
+      inside = inside && lo[a] <= hi[a];
+    }
+    if (!inside) continue;
+    for (int z = lo.z(); z <= hi.z(); ++z) {
+      for (int y = lo.y(); y <= hi.y(); ++y) {
+        for (int x = lo.x(); x <= hi.x(); ++x) {
+          const Eigen::Vector3i cell(x, y, z);
+          if (part.round) {
+            // Nearest point of the cell's x-y square to the axis.
+            double d2 = 0.0;
+            for (int a = 0; a < 2; ++a) {
+              const double cmin = g.origin()[a] + cell[a] * r;
+              const double q = std::clamp(c[a], cmin, cmin + r);
+              d2 += (q - c[a]) * (q - c[a]);
+            }
+            if (d2 > h.x() * h.x()) continue;
+          }
+          if (grid_.At(cell) == kUnknown) {
+            grid_.Set(cell, kFree);
+            ++changed;
+          }
+        }
+      }
+    }
+  }
+  return changed;
 }
 
 long LocalMap::KnownCells() const {

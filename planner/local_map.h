@@ -13,6 +13,16 @@
 
 namespace quadloop::planner {
 
+/// One collision geom of the vehicle as MarkBodyFree uses it, upright (the vehicle's attitude is
+/// ignored): a vertical cylinder (round) of radius half_extents.x() and half height
+/// half_extents.z(), or an axis-aligned box of half_extents, centred offset_m from the body
+/// origin.
+struct BodyPart {
+  Eigen::Vector3d offset_m{Eigen::Vector3d::Zero()};
+  Eigen::Vector3d half_extents_m{Eigen::Vector3d::Zero()};
+  bool round = false;
+};
+
 class LocalMap {
  public:
   /// dim 2: a slice at altitude z_center_m; dim 3: height_m tall, centred at z_center_m.
@@ -28,6 +38,12 @@ class LocalMap {
 
   /// Inserts one scan taken from from_W (rays: end points and hit flags).
   void Insert(const Eigen::Vector3d& from_W, const std::vector<ScanRay>& rays);
+  /// The cells the vehicle's body occupies hold no obstacle: every kUnknown cell whose box
+  /// intersects (closed sets) one of `parts` placed at body origin p_W becomes kFree; kFree and
+  /// kOccupied cells are left as they are (a later hit still marks a cell occupied). The same
+  /// grade of approximation as a ray freeing every cell it crosses: the body may touch only part
+  /// of a cell. Returns the number of cells changed.
+  long MarkBodyFree(const Eigen::Vector3d& p_W, const std::vector<BodyPart>& parts);
 
   const OccupancyGrid& grid() const { return grid_; }
   Eigen::Vector3d center() const;

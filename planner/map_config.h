@@ -10,10 +10,29 @@
 
 namespace quadloop::planner {
 
+/// `map.body_free`: whether the cells the vehicle's body occupies count as observed free
+/// (LocalMap::MarkBodyFree at every scan).
+enum class BodyFree {
+  kAuto,  // on for 3-D planning, off for 2-D
+  kOn,
+  kOff,
+};
+inline const auto& EnumNames(BodyFree) {
+  static constexpr config::EnumName<BodyFree> kNames[] = {
+      {BodyFree::kAuto, "auto"}, {BodyFree::kOn, "on"}, {BodyFree::kOff, "off"}};
+  return kNames;
+}
+
 struct MapConfig {
   double resolution = 0.1;
   double window_size_m = 24.0;
   double height_m = 4.0;
+  BodyFree body_free = BodyFree::kAuto;
+
+  /// body_free resolved for a planning dimension (2 or 3).
+  bool BodyFreeOn(int planning_dim) const {
+    return body_free == BodyFree::kOn || (body_free == BodyFree::kAuto && planning_dim == 3);
+  }
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -24,6 +43,12 @@ struct MapConfig {
               "in; >= 4 * resolution"});
     a->Visit("height_m", &height_m,
              {"m", "(0, 100]", "vertical extent of 3-D maps; >= resolution"});
+    a->Visit("body_free", &body_free,
+             {"", "",
+              "cells the vehicle's collision geoms (upright) intersect count as observed free "
+              "at every scan (the vehicle is there): auto = on for 3-D planning (a +-15 deg "
+              "multi-beam lidar never sees the cells just below and above the vehicle), off "
+              "for 2-D (the flights of the 2-D studies, unchanged)"});
   }
 
   void Validate() const {

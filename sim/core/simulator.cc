@@ -436,7 +436,9 @@ void Simulator::ReadRotors(const Eigen::Vector3d& com_W, const std::string& mode
 // bound for a tilted one.
 void Simulator::ReadHullRadius(const std::string& model_path) {
   const Eigen::Vector2d origin(data_->xpos[3 * vehicle_body_], data_->xpos[3 * vehicle_body_ + 1]);
+  const Eigen::Vector3d origin3(data_->xpos + 3 * vehicle_body_);
   hull_radius_m_ = 0.0;
+  body_parts_.clear();
   bool any = false;
   for (int g = 0; g < model_->ngeom; ++g) {
     if (!IsVehicleGeom(g) || (model_->geom_contype[g] == 0 && model_->geom_conaffinity[g] == 0)) {
@@ -448,17 +450,27 @@ void Simulator::ReadHullRadius(const std::string& model_path) {
     const mjtNum* size = model_->geom_size + 3 * g;
     const auto horizontal = [&](const Eigen::Vector3d& p) { return (p.head<2>() - origin).norm(); };
     double extent = 0.0;
+    planner::BodyPart part;
+    part.offset_m = c - origin3;
     switch (model_->geom_type[g]) {
       case mjGEOM_SPHERE:
         extent = horizontal(c) + size[0];
+        part.round = true;
+        part.half_extents_m = Eigen::Vector3d::Constant(size[0]);
         break;
       case mjGEOM_CAPSULE:
       case mjGEOM_CYLINDER: {
         const Eigen::Vector3d half = size[1] * R.col(2);
         extent = std::max(horizontal(c + half), horizontal(c - half)) + size[0];
+        // Upright (as at rest for models/pelican.xml): a vertical cylinder.
+        part.round = true;
+        part.half_extents_m = Eigen::Vector3d(
+            size[0], size[0],
+            std::abs(half.z()) + (model_->geom_type[g] == mjGEOM_CAPSULE ? size[0] : 0.0));
         break;
       }
       case mjGEOM_BOX:
+        part.half_extents_m = R.cwiseAbs() * Eigen::Vector3d(size[0], size[1], size[2]);
         for (int corner = 0; corner < 8; ++corner) {
           const Eigen::Vector3d local((corner & 1 ? 1 : -1) * size[0],
                                       (corner & 2 ? 1 : -1) * size[1],
@@ -476,6 +488,7 @@ void Simulator::ReadHullRadius(const std::string& model_path) {
       }
     }
     hull_radius_m_ = std::max(hull_radius_m_, extent);
+    body_parts_.push_back(part);
     any = true;
   }
   if (!any) {

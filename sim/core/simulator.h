@@ -15,8 +15,10 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "controller/types.h"
+#include "planner/local_map.h"
 #include "sim/core/mujoco_ptr.h"
 #include "sim/core/wind.h"
 #include "sim/scenario/scenario.h"
@@ -112,6 +114,9 @@ class Simulator {
   /// geometry (geoms with contype or conaffinity != 0), at the model's attitude, m: the radius of
   /// the vehicle's hull (0.35 m for models/pelican.xml).
   double hull_radius_m() const { return hull_radius_m_; }
+  /// The collision geoms (as for hull_radius_m) relative to the body origin at the model's
+  /// attitude, upright, for planner::LocalMap::MarkBodyFree.
+  const std::vector<planner::BodyPart>& body_parts() const { return body_parts_; }
 
  private:
   // Which of quadloop_start / quadloop_goal the world gave (for whose fault a bad one is).
@@ -147,6 +152,7 @@ class Simulator {
   int vehicle_body_ = -1;
   int lidar_site_ = -1;
   double hull_radius_m_ = 0.0;
+  std::vector<planner::BodyPart> body_parts_;
   int qpos_adr_ = 0;
   int qvel_adr_ = 0;
   std::array<int, 4> rotor_actuator_{};

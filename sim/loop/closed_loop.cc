@@ -263,6 +263,9 @@ void ClosedLoop::Scan() {
   }
   map_->Follow(sim_->TrueState().p_W);
   map_->Insert(from, rays);
+  if (config_.map.BodyFreeOn(config_.loop.planning_dim)) {
+    map_->MarkBodyFree(sim_->TrueState().p_W, sim_->body_parts());
+  }
 }
 
 namespace {

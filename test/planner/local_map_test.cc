@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "planner/scan_insertion.h"
@@ -91,6 +92,76 @@ TEST(LocalMapTest, RecenterKeepsTheOverlapAndShiftsByWholeCells) {
   // Origins stay on the lattice of the resolution.
   const double r = map.grid().resolution();
   EXPECT_NEAR(std::remainder(map.grid().origin().x(), r), 0.0, 1e-9);
+}
+
+// MarkBodyFree against a reference over every cell of the window (the implementation visits only
+// the parts' bounding ranges): a cell is freed iff it was unknown and its closed box meets a part
+// (cylinder: the nearest point of the cell's square to the axis within the radius and the z
+// ranges overlapping; box: the ranges overlap on every axis); occupied and free cells never
+// change.
+TEST(LocalMapTest, MarkBodyFreeFreesExactlyTheUnknownCellsTheBodyMeets) {
+  const std::vector<BodyPart> parts = {
+      {Eigen::Vector3d::Zero(), Eigen::Vector3d(0.35, 0.35, 0.04), true},  // the Pelican's hull
+      {Eigen::Vector3d(0, 0, 0.08), Eigen::Vector3d(0.03, 0.03, 0.04), false}};  // lidar case
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.2, 0.2);
+  for (int trial = 0; trial < 20; ++trial) {
+    LocalMap map(3, 0.1, 4.0, 2.0, 1.5, Eigen::Vector3d(0, 0, 1.5));
+    const Eigen::Vector3d p(u(rng), u(rng), 1.5 + u(rng));
+    // Known cells inside the body's reach: a ray frees a few and ends on an occupied one.
+    const Eigen::Vector3d hit = p + Eigen::Vector3d(0.1, 0.0, 0.0);
+    map.Insert(p + Eigen::Vector3d(-0.3, 0.05, 0.0), {ScanRay{hit, true}});
+    const Eigen::Vector3i occupied = map.grid().CellOf(hit);
+    ASSERT_EQ(map.grid().At(occupied), kOccupied);
+    const OccupancyGrid before = map.grid();
+    const long changed = map.MarkBodyFree(p, parts);
+    const OccupancyGrid& g = map.grid();
+    const double r = g.resolution();
+    long expected_changed = 0;
+    for (int z = 0; z < g.size().z(); ++z) {
+      for (int y = 0; y < g.size().y(); ++y) {
+        for (int x = 0; x < g.size().x(); ++x) {
+          const Eigen::Vector3i c(x, y, z);
+          const Eigen::Vector3d lo = g.origin() + r * c.cast<double>();
+          bool meets = false;
+          for (const BodyPart& part : parts) {
+            const Eigen::Vector3d q = p + part.offset_m;
+            const Eigen::Vector3d h = part.half_extents_m;
+            const bool z_overlap = lo.z() <= q.z() + h.z() && lo.z() + r >= q.z() - h.z();
+            if (part.round) {
+              const double dx = std::clamp(q.x(), lo.x(), lo.x() + r) - q.x();
+              const double dy = std::clamp(q.y(), lo.y(), lo.y() + r) - q.y();
+              meets = meets || (z_overlap && dx * dx + dy * dy <= h.x() * h.x());
+            } else {
+              meets =
+                  meets || (z_overlap && lo.x() <= q.x() + h.x() && lo.x() + r >= q.x() - h.x() &&
+                            lo.y() <= q.y() + h.y() && lo.y() + r >= q.y() - h.y());
+            }
+          }
+          const std::int8_t was = before.At(c);
+          const std::int8_t want = was == kUnknown && meets ? kFree : was;
+          ASSERT_EQ(g.At(c), want) << "trial " << trial << " cell " << c.transpose();
+          expected_changed += want != was;
+        }
+      }
+    }
+    EXPECT_EQ(changed, expected_changed);
+    // The hull covers a disk of radius 0.35 m at 0.1 m cells: at least the 7 x 7 cells around
+    // the centre, on one or two layers.
+    EXPECT_GE(changed, 37);
+    EXPECT_EQ(g.At(occupied), kOccupied);
+  }
+}
+
+// 2-D: the slice is marked only where a part reaches the slice's height.
+TEST(LocalMapTest, MarkBodyFreeIn2DNeedsThePartAtTheSliceHeight) {
+  const std::vector<BodyPart> hull = {
+      {Eigen::Vector3d::Zero(), Eigen::Vector3d(0.35, 0.35, 0.04), true}};
+  LocalMap map(2, 0.1, 4.0, 2.0, 1.5, Eigen::Vector3d(0, 0, 1.5));
+  EXPECT_EQ(map.MarkBodyFree(Eigen::Vector3d(0, 0, 1.6), hull), 0);
+  EXPECT_GT(map.MarkBodyFree(Eigen::Vector3d(0, 0, 1.52), hull), 0);
+  EXPECT_EQ(map.grid().At(map.grid().CellOf(Eigen::Vector3d(0.3, 0, 1.5))), kFree);
+  EXPECT_EQ(map.grid().At(map.grid().CellOf(Eigen::Vector3d(0.45, 0, 1.5))), kUnknown);
 }
 
 }  // namespace

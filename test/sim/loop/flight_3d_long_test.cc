@@ -1,6 +1,7 @@
 // 3-D flight in the loop: with loop.planning_dim 3 the loop flies the VLP-16-class spinning lidar
-// (lidar.model auto), maps in 3-D and reaches the goal in still air on the corridor, for
-// acceleration and jerk control.
+// (lidar.model auto), maps in 3-D and reaches the goal in still air on the corridor: the search
+// under acceleration and jerk control, the collision-cost search and the path-based baseline under
+// acceleration control.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -16,8 +17,12 @@ namespace {
 class Flight3dTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Flight3dTest, ReachesTheCorridorGoalInStillAir) {
-  const ScenarioConfig config =
-      LoadScenario(DefaultConfigPath(), {"loop.planning_dim=3", "planner.control=" + GetParam()});
+  const std::string param = GetParam();  // variant:control
+  const std::string variant = param.substr(0, param.find(':'));
+  const std::string control = param.substr(param.find(':') + 1);
+  const ScenarioConfig config = LoadScenario(
+      DefaultConfigPath(),
+      {"loop.planning_dim=3", "planner.variant=" + variant, "planner.control=" + control});
   ClosedLoop loop(config);
   const FlightSummary s = loop.Run();
   EXPECT_EQ(s.outcome, Outcome::kGoal) << ToString(s.outcome) << ": " << s.outcome_detail;
@@ -31,8 +36,14 @@ TEST_P(Flight3dTest, ReachesTheCorridorGoalInStillAir) {
   EXPECT_EQ(loop.last_scan()->beams.size(), 16u * 1800u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Control, Flight3dTest, ::testing::Values("acc", "jrk"),
-                         [](const auto& info) { return info.param; });
+INSTANTIATE_TEST_SUITE_P(VariantControl, Flight3dTest,
+                         ::testing::Values("search:acc", "search:jrk", "search_collision_cost:acc",
+                                           "path_based:acc"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           for (char& ch : name) ch = ch == ':' ? '_' : ch;
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace quadloop::sim

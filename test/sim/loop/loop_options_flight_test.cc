@@ -78,16 +78,18 @@ TEST(LoopOptionsFlightTest, UnknownIsOccupiedWithAFullCircleLidarFliesToTheGoal)
 }
 
 // 3-D planning from a planar lidar: the 3-D map above and below the scan plane stays unknown, so
-// no cell around the start is known free, every plan outruns the known free space, and the
-// vehicle never leaves the start; even in the empty world. The flight ends stuck, not a crash.
-// (`lidar.model: auto` flies the VLP-16 in 3-D, which observes the volume; this forces planar.)
+// no cell around the start is known free but the hull's own (map.body_free, on in 3-D), every plan
+// outruns the known free space, and the vehicle never leaves the start; even in the empty world.
+// The flight ends stuck, not a crash. (`lidar.model: auto` flies the VLP-16 in 3-D, which
+// observes the volume; this forces planar.)
 TEST(LoopOptionsFlightTest, PlanningDim3NeverLeavesTheStartWithAPlanarLidar) {
   const Recorded r = Fly({"world=worlds/empty.xml", "loop.planning_dim=3", "lidar.model=planar"});
   EXPECT_EQ(r.summary.outcome, Outcome::kStuck) << r.summary.outcome_detail;
   ASSERT_FALSE(r.plans.empty());
   for (const PlanRecord& p : r.plans) {
     EXPECT_EQ(StatusText(p), std::string("outruns_known_free")) << p.time;
-    EXPECT_EQ(p.known_free_ahead_m, 0.0) << p.time;
+    // The hull's cells: radius 0.35 m, so at most 0.35 m plus one 0.1 m cell ahead.
+    EXPECT_LE(p.known_free_ahead_m, 0.35 + 0.1) << p.time;
   }
   EXPECT_LT(r.summary.path_length_m, 0.05);
 }
