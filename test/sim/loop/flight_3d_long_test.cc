@@ -45,5 +45,21 @@ INSTANTIATE_TEST_SUITE_P(VariantControl, Flight3dTest,
                            return name;
                          });
 
+// The windows world (worlds/windows.xml: through the low window of the first wall, under the
+// ceiling slab and over the sill, ...) in 3-D under acceleration control with the finer input grid
+// planner.samples 2 (inputs -2, -1, 0, 1, 2 m/s^2 per axis). With the default samples 1 the
+// vehicle stops for good under the slab in front of the sill (README, "Where 3-D stands").
+TEST(Flight3dWindowsTest, ReachesTheGoalWithTheFinerInputGrid) {
+  const ScenarioConfig config =
+      LoadScenario(DefaultConfigPath(), {"world=worlds/windows.xml", "loop.planning_dim=3",
+                                         "planner.control=acc", "planner.samples=2"});
+  ClosedLoop loop(config);
+  const FlightSummary s = loop.Run();
+  EXPECT_EQ(s.outcome, Outcome::kGoal) << ToString(s.outcome) << ": " << s.outcome_detail;
+  EXPECT_GT(s.min_clearance_m, 0.35) << "closer than the hull radius";
+  const Eigen::Vector3d p = loop.simulator().TrueState().p_W;
+  EXPECT_LT((p - loop.simulator().mission_goal()).norm(), config.mission.goal_radius + 1e-9);
+}
+
 }  // namespace
 }  // namespace quadloop::sim
