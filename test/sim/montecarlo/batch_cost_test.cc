@@ -42,8 +42,8 @@ SweepConfig TinySweep(int trials) {
   s.sets = {"mission.max_time=0.5", "planner.max_time_ms=60000"};
   s.trials = trials;
   s.seed = 3;
-  s.variants = {{"search", {"planner.variant=search"}}};
-  s.levels = {{"calm", {"wind.model=none"}}};
+  s.variants = {{"search", {"planner.variant=search"}, 0, {}}};
+  s.levels = {{"calm", {"wind.model=none"}, 0, {}}};
   return s;
 }
 

@@ -206,7 +206,9 @@ inline double DeriveGate(bool fast, std::vector<GatedBand>* bands) {
     bands->push_back({d.variant, d.level, b});
     // A band must be able to fail both ways (a level where crashes must occur: from below).
     EXPECT_GE(b.lo, 1) << d.variant << "/" << d.level << ": no lower bound";
-    if (l->two_sided) EXPECT_LT(b.hi, n) << d.variant << "/" << d.level << ": no upper bound";
+    if (l->two_sided) {
+      EXPECT_LT(b.hi, n) << d.variant << "/" << d.level << ": no upper bound";
+    }
     const double p = static_cast<double>(d.crashes) / d.n;
     const double f = BandFailProbability(b, n, p);
     const auto [p_lo, p_hi] = WilsonInterval(d.crashes, d.n, kBandZ);

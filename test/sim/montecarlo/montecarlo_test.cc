@@ -93,16 +93,18 @@ SweepConfig SmallSweep(int trials) {
   s.sets = {"mission.goal=[12,0,1.5]", "mission.max_time=20", "planner.max_time_ms=60000"};
   s.trials = trials;
   s.seed = 7;
-  s.variants = {{"search", {"planner.variant=search"}},
-                {"cc", {"planner.variant=search_collision_cost"}}};
-  s.levels = {
-      {"gusty", {"wind.model=dryden", "wind.preset=mil_moderate_30kt", "wind.mean=[0,1,0]"}}};
+  s.variants = {{"search", {"planner.variant=search"}, 0, {}},
+                {"cc", {"planner.variant=search_collision_cost"}, 0, {}}};
+  s.levels = {{"gusty",
+               {"wind.model=dryden", "wind.preset=mil_moderate_30kt", "wind.mean=[0,1,0]"},
+               0,
+               {}}};
   return s;
 }
 
 TEST(Sweep, EnumerationUsesCommonRandomNumbers) {
   SweepConfig s = SmallSweep(5);
-  s.levels.push_back({"calm", {"wind.model=none"}});
+  s.levels.push_back({"calm", {"wind.model=none"}, 0, {}});
   EXPECT_EQ(TotalTrials(s), 2 * 2 * 5);
   std::set<std::uint64_t> seeds;
   for (std::int64_t i = 0; i < TotalTrials(s); ++i) {
@@ -496,7 +498,7 @@ TEST(MonteCarlo, AFailingTrialIsRecordedAndTheBatchGoesOn) {
   const fs::path dir = test::TempDir("mc_error");
   SweepConfig s = SmallSweep(1);
   // The world file is only opened when the flight is built: those trials throw.
-  s.levels.push_back({"broken", {"world=/nonexistent/world.xml"}});
+  s.levels.push_back({"broken", {"world=/nonexistent/world.xml"}, 0, {}});
   const MonteCarloStats st = RunMonteCarlo(s, "test", Options(dir, 2));
   EXPECT_EQ(st.ran, 4);
   EXPECT_EQ(st.errors, 2);

@@ -206,8 +206,8 @@ TEST(PairedAggregates, EveryPairPerLevelThePrimaryFirst) {
 
 TEST(SweepPrimary, NamesMustExist) {
   SweepConfig s;
-  s.variants = {{"search", {}}, {"cc", {}}};
-  s.levels = {{"calm", {}}};
+  s.variants = {{"search", {}, 0, {}}, {"cc", {}, 0, {}}};
+  s.levels = {{"calm", {}, 0, {}}};
   s.Validate();  // no primary: fine
   s.primary = {"cc", "search", "calm"};
   s.Validate();
