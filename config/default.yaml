@@ -176,6 +176,15 @@ planner:                       # search-based motion planner (planner/planner_co
                                # depend on machine load, so the default lets max_expansions bind;
                                # the loop counts slow plans as overruns
   unknown_is_occupied: false   # unknown map cells are occupied (true) or free (false)
+  stop_check_until: auto       # auto | horizon | primitive_end; auto | horizon | primitive_end; the
+                               # search's stop check of its first-period primitives: horizon tests
+                               # their states up to the re-plan period (the loop's own check);
+                               # primitive_end also the end state of a primitive that outlasts the
+                               # period (dt 0.5 s > 1/3 s: stricter than the loop, a plan cannot
+                               # start a motion whose braking room it needs only later, so under a
+                               # low ceiling it rests through its first primitive at every re-plan);
+                               # auto = horizon on 3-D maps, primitive_end on 2-D maps (the 2-D
+                               # studies were flown with it)
   collision_check: sweep       # sweep | samples; sweep: every cell of the box swept by each piece
                                # of a primitive (exact, no corner clipping); samples: only the
                                # sample points, one cell apart per axis (as MPL)
@@ -237,6 +246,15 @@ map:                           # occupancy grid built from the lidar (planner/ma
                                # there): auto = on for 3-D planning (a +-15 deg multi-beam lidar
                                # never sees the cells just below and above the vehicle), off for 2-D
                                # (the flights of the 2-D studies, unchanged)
+  fence: auto                  # auto | on | off; cells outside the world's bounds (its
+                               # quadloop_bounds box, the fly-away box) are occupied at every scan
+                               # (LocalMap::MarkOutsideOccupied), and a 3-D window stays inside the
+                               # bounds' z range where it fits (LocalMap::KeepZWithin): the flight
+                               # volume is known beforehand, so no plan leaves it and the floor or
+                               # the top stays in view (windows.xml: its walls end at the bounds'
+                               # top, 4 m, open sky above); auto = on for 3-D planning, off for 2-D
+                               # (it stands in for wall cells not yet seen, which changes 2-D
+                               # flights: the 2-D studies were flown without it)
 
 loop:                          # receding-horizon navigation loop (sim/scenario/loop_config.h)
   replan_hz: 3.0               # Hz, (0, 50]; re-planning rate

@@ -935,14 +935,20 @@ bool LatticeSearch::StopCheckPasses(const SearchSetup& s, const Expansion& e,
   constexpr double kTimeSlack = 1e-9;
   const double t_node = (e.layer - 1) * opt.dt;
   const int m = s.stop_samples;
-  // A primitive that starts before stop_check_s is checked at its end state as well.
-  const bool check_end = t_node < opt.stop_check_s - kTimeSlack;
+  // A primitive that starts before stop_check_s and ends after it is checked at exactly
+  // stop_check_s as well (the last state the check covers), or at its end state
+  // (stop_check_primitive_end).
+  const double t_horizon = opt.stop_check_s - t_node;
+  const bool last_check = opt.stop_check_primitive_end
+                              ? t_horizon > kTimeSlack
+                              : t_horizon > kTimeSlack && t_horizon < opt.dt - kTimeSlack;
+  const double t_last = opt.stop_check_primitive_end ? opt.dt : t_horizon;
   for (int j = 0; j <= m; ++j) {
     double t = SampleTime(j, m, opt.dt);
     if (t_node + t > opt.stop_check_s + kTimeSlack) {
-      if (!check_end) break;  // later samples are later still
+      if (!last_check) break;  // later samples are later still
       j = m;
-      t = opt.dt;
+      t = t_last;
     }
     TrajectorySample ts;
     ts.p.z() = e.p[2];

@@ -23,9 +23,14 @@
 // Stop check (stop_check_s > 0): a successor of a node reached at time t_n <= stop_check_s is
 // rejected unless StopInKnownFree (planner/safe_stop.h) holds at the primitive's states at
 // local times t_j = j dt / M (M = max(2 N, ceil(dt / kStopCheckMaxStep_s)); the state on the
-// primitive, so under acc control a = u) with t_n + t_j <= stop_check_s, and at its end state
-// when t_n < stop_check_s. (t_n = stop_check_s is included so that the plan's state at exactly
-// stop_check_s, whose acceleration is the next primitive's, is checked too.) The first layers
+// primitive, so under acc control a = u) with t_n + t_j <= stop_check_s, and, for a primitive
+// that starts before stop_check_s and ends after it, at exactly t_j = stop_check_s - t_n: the
+// states over [0, stop_check_s], what the loop checks (PlanRequest::stop_check_s), none after.
+// With stop_check_primitive_end such a primitive is checked at its end state instead (stricter:
+// a plan cannot start a motion whose braking room it needs only after the horizon, and rests
+// through its first primitive instead; the rule of the 2-D studies). (t_n = stop_check_s is
+// included so that the plan's state at exactly stop_check_s, whose acceleration is the next
+// primitive's, is checked too.) The first layers
 // are thereby time-dependent: which successors a state has depends on when it is reached. A*
 // stays exact because those layers are made time-invariant: for depth k <= D = floor(
 // stop_check_s / dt) the key includes k (the same (p, v, a) reached at two depths are two
@@ -131,6 +136,9 @@ struct LatticeSearchOptions {
   double latency_s = 0.0;                // s
   double a_brake = 0.0;                  // m/s^2
   bool brake_keeps_acceleration = true;  // PlanRequest::brake_keeps_acceleration
+  // Also the end state of a primitive that starts before stop_check_s and ends after it, instead
+  // of its state at stop_check_s (planner.stop_check_until primitive_end).
+  bool stop_check_primitive_end = false;
   // Planned yaw (see above), off if yaw_controls is empty (the start's yaw and yaw rate are
   // then ignored and every node's are 0).
   std::vector<double> yaw_controls;  // yaw accelerations w, rad/s^2 (YawControlValues)

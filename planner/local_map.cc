@@ -27,12 +27,32 @@ Eigen::Vector3d LocalMap::center() const {
   return c;
 }
 
+void LocalMap::KeepZWithin(double lo_m, double hi_m) {
+  if (!std::isfinite(lo_m) || !std::isfinite(hi_m) || lo_m > hi_m) {
+    throw std::invalid_argument("LocalMap::KeepZWithin: need finite lo <= hi");
+  }
+  z_lo_m_ = lo_m;
+  z_hi_m_ = hi_m;
+}
+
+double LocalMap::CenterZFor(double z) const {
+  const double half = 0.5 * grid_.size().z() * grid_.resolution();
+  if (z_hi_m_ - z_lo_m_ < 2.0 * half) return 0.5 * (z_lo_m_ + z_hi_m_);
+  return std::clamp(z, z_lo_m_ + half, z_hi_m_ - half);
+}
+
 bool LocalMap::Follow(const Eigen::Vector3d& p_W) {
-  const Eigen::Vector3d d = p_W - center();
-  const double quarter = 0.25 * grid_.size().x() * grid_.resolution();
-  const bool far =
-      std::abs(d.x()) > quarter || std::abs(d.y()) > quarter ||
-      (grid_.dim() == 3 && std::abs(d.z()) > 0.25 * grid_.size().z() * grid_.resolution());
+  Eigen::Vector3d d = p_W - center();
+  if (grid_.dim() == 3) d.z() = CenterZFor(p_W.z()) - center().z();
+  const double r = grid_.resolution();
+  const double quarter = 0.25 * grid_.size().x() * r;
+  // In z a quarter of the height, or less where KeepZWithin leaves the window less room to move
+  // (then it still moves in steps of at least a cell).
+  const double height = grid_.size().z() * r;
+  const double room = 0.5 * (z_hi_m_ - z_lo_m_ - height);
+  const double quarter_z = std::min(0.25 * height, std::max(r, room));
+  const bool far = std::abs(d.x()) > quarter || std::abs(d.y()) > quarter ||
+                   (grid_.dim() == 3 && std::abs(d.z()) > quarter_z);
   if (far) Recenter(p_W);
   return far;
 }
@@ -42,8 +62,10 @@ void LocalMap::Recenter(const Eigen::Vector3d& p_W) {
   const Eigen::Vector3i size = grid_.size();
   // New origin on the lattice of cell corners: origin = k r, so old and new cells coincide.
   Eigen::Vector3d origin = grid_.origin();
+  Eigen::Vector3d c = p_W;
+  if (grid_.dim() == 3) c.z() = CenterZFor(p_W.z());
   for (int a = 0; a < grid_.dim(); ++a) {
-    origin[a] = std::round((p_W[a] - 0.5 * size[a] * r) / r) * r;
+    origin[a] = std::round((c[a] - 0.5 * size[a] * r) / r) * r;
   }
   if (grid_.dim() == 2) origin.z() = grid_.origin().z();
   const Eigen::Vector3i shift = ((origin - grid_.origin()) / r).array().round().cast<int>();
@@ -73,6 +95,42 @@ void LocalMap::Recenter(const Eigen::Vector3d& p_W) {
 
 void LocalMap::Insert(const Eigen::Vector3d& from_W, const std::vector<ScanRay>& rays) {
   InsertScan(&grid_, from_W, rays);
+}
+
+long LocalMap::MarkOutsideOccupied(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) {
+  const OccupancyGrid& g = grid_;
+  const double r = g.resolution();
+  constexpr double kSlack = 1e-9;
+  // Per axis, the index range [first, last] of cells whose [min, min + r] lies in [lo, hi].
+  Eigen::Vector3i first = Eigen::Vector3i::Zero(), last = Eigen::Vector3i::Zero();
+  for (int a = 0; a < 3; ++a) {
+    if (a >= g.dim()) break;
+    const double f = std::ceil((lo_W[a] - g.origin()[a]) / r - kSlack);
+    const double l = std::floor((hi_W[a] - g.origin()[a]) / r + kSlack) - 1.0;
+    // Clamped in double first: the box may lie far outside the window.
+    first[a] = static_cast<int>(std::clamp(f, 0.0, static_cast<double>(g.size()[a])));
+    last[a] = static_cast<int>(std::clamp(l, -1.0, static_cast<double>(g.size()[a] - 1)));
+  }
+  long changed = 0;
+  auto occupy = [&](int x, int y, int z) {
+    const Eigen::Vector3i cell(x, y, z);
+    if (grid_.At(cell) != kOccupied) {
+      grid_.Set(cell, kOccupied);
+      ++changed;
+    }
+  };
+  for (int z = 0; z < g.size().z(); ++z) {
+    const bool z_out = g.dim() == 3 && (z < first.z() || z > last.z());
+    for (int y = 0; y < g.size().y(); ++y) {
+      if (z_out || y < first.y() || y > last.y()) {
+        for (int x = 0; x < g.size().x(); ++x) occupy(x, y, z);
+        continue;
+      }
+      for (int x = 0; x < std::min(first.x(), g.size().x()); ++x) occupy(x, y, z);
+      for (int x = std::max(last.x() + 1, 0); x < g.size().x(); ++x) occupy(x, y, z);
+    }
+  }
+  return changed;
 }
 
 long LocalMap::MarkBodyFree(const Eigen::Vector3d& p_W, const std::vector<BodyPart>& parts) {

@@ -6,6 +6,7 @@
 // by whole cells (its origin stays on the resolution lattice), keeping every cell the two windows
 // share; cells that enter are kUnknown. Scans are inserted with planner/scan_insertion.h.
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 #include "planner/occupancy_grid.h"
@@ -30,11 +31,18 @@ class LocalMap {
   LocalMap(int dim, double resolution_m, double window_size_m, double height_m, double z_center_m,
            const Eigen::Vector3d& center_W);
 
-  /// Shifts the window if p_W is more than a quarter side from its centre. Returns true if it
-  /// moved.
+  /// Shifts the window if p_W is more than a quarter side from its centre (3-D: in z, from the
+  /// centre KeepZWithin allows). Returns true if it moved.
   bool Follow(const Eigen::Vector3d& p_W);
-  /// Recentres the window on p_W (whole cells), keeping the overlap.
+  /// Recentres the window on p_W (whole cells), keeping the overlap; in z on the nearest centre
+  /// KeepZWithin allows.
   void Recenter(const Eigen::Vector3d& p_W);
+  /// 3-D: from now on the window's z extent stays inside [lo_m, hi_m] where it fits (a range
+  /// shorter than the window: the window is centred on it), the vehicle anywhere in it (a
+  /// window 4 m tall in a world 4.5 m tall keeps the floor or the top in view, instead of
+  /// following the vehicle out of the world). Not applied until the next Follow/Recenter.
+  /// No effect in 2-D. Throws std::invalid_argument unless lo_m <= hi_m (finite).
+  void KeepZWithin(double lo_m, double hi_m);
 
   /// Inserts one scan taken from from_W (rays: end points and hit flags).
   void Insert(const Eigen::Vector3d& from_W, const std::vector<ScanRay>& rays);
@@ -45,14 +53,25 @@ class LocalMap {
   /// of a cell. Returns the number of cells changed.
   long MarkBodyFree(const Eigen::Vector3d& p_W, const std::vector<BodyPart>& parts);
 
+  /// The flight volume is known: every cell whose box is not inside the closed box [lo_W, hi_W]
+  /// (2-D: x and y only; 1e-9 m of slack) becomes kOccupied, whatever it held (a ray through
+  /// such a cell may have freed it since the last call). Touches only the cells outside the box
+  /// (plus one test per row of the window). Returns the number of cells changed.
+  long MarkOutsideOccupied(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W);
+
   const OccupancyGrid& grid() const { return grid_; }
   Eigen::Vector3d center() const;
   /// Number of cells that are not kUnknown.
   long KnownCells() const;
 
  private:
+  // The centre height the window takes for a vehicle at z (KeepZWithin's range applied).
+  double CenterZFor(double z) const;
+
   OccupancyGrid grid_;
   double z_center_m_;
+  double z_lo_m_ = -std::numeric_limits<double>::infinity();
+  double z_hi_m_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace quadloop::planner

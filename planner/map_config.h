@@ -10,17 +10,24 @@
 
 namespace quadloop::planner {
 
-/// `map.body_free`: whether the cells the vehicle's body occupies count as observed free
-/// (LocalMap::MarkBodyFree at every scan).
-enum class BodyFree {
+/// A switch whose auto setting depends on the planning dimension (map.body_free, map.fence).
+enum class AutoOnOff {
   kAuto,  // on for 3-D planning, off for 2-D
   kOn,
   kOff,
 };
-inline const auto& EnumNames(BodyFree) {
-  static constexpr config::EnumName<BodyFree> kNames[] = {
-      {BodyFree::kAuto, "auto"}, {BodyFree::kOn, "on"}, {BodyFree::kOff, "off"}};
+inline const auto& EnumNames(AutoOnOff) {
+  static constexpr config::EnumName<AutoOnOff> kNames[] = {
+      {AutoOnOff::kAuto, "auto"}, {AutoOnOff::kOn, "on"}, {AutoOnOff::kOff, "off"}};
   return kNames;
+}
+/// `map.body_free`: whether the cells the vehicle's body occupies count as observed free
+/// (LocalMap::MarkBodyFree at every scan).
+using BodyFree = AutoOnOff;
+
+/// The switch resolved for a planning dimension (2 or 3).
+inline bool SwitchOn(AutoOnOff s, int planning_dim) {
+  return s == AutoOnOff::kOn || (s == AutoOnOff::kAuto && planning_dim == 3);
 }
 
 struct MapConfig {
@@ -28,11 +35,11 @@ struct MapConfig {
   double window_size_m = 24.0;
   double height_m = 4.0;
   BodyFree body_free = BodyFree::kAuto;
+  AutoOnOff fence = AutoOnOff::kAuto;
 
-  /// body_free resolved for a planning dimension (2 or 3).
-  bool BodyFreeOn(int planning_dim) const {
-    return body_free == BodyFree::kOn || (body_free == BodyFree::kAuto && planning_dim == 3);
-  }
+  /// body_free and fence resolved for a planning dimension (2 or 3).
+  bool BodyFreeOn(int planning_dim) const { return SwitchOn(body_free, planning_dim); }
+  bool FenceOn(int planning_dim) const { return SwitchOn(fence, planning_dim); }
 
   template <typename Archive>
   void Serialize(Archive* a) {
@@ -49,6 +56,15 @@ struct MapConfig {
               "at every scan (the vehicle is there): auto = on for 3-D planning (a +-15 deg "
               "multi-beam lidar never sees the cells just below and above the vehicle), off "
               "for 2-D (the flights of the 2-D studies, unchanged)"});
+    a->Visit("fence", &fence,
+             {"", "",
+              "cells outside the world's bounds (its quadloop_bounds box, the fly-away box) are "
+              "occupied at every scan (LocalMap::MarkOutsideOccupied), and a 3-D window stays "
+              "inside the bounds' z range where it fits (LocalMap::KeepZWithin): the flight "
+              "volume is known beforehand, so no plan leaves it and the floor or the top stays "
+              "in view (windows.xml: its walls end at the bounds' top, 4 m, open sky above); "
+              "auto = on for 3-D planning, off for 2-D (it stands in for wall cells not yet "
+              "seen, which changes 2-D flights: the 2-D studies were flown without it)"});
   }
 
   void Validate() const {

@@ -26,6 +26,21 @@ inline const auto& EnumNames(PlannerVariant) {
   return kNames;
 }
 
+/// `planner.stop_check_until`: which states of a first-period primitive the lattice search's
+/// stop check tests (planner/lattice_search.h).
+enum class StopCheckUntil {
+  kAuto,          // horizon on 3-D maps, primitive_end on 2-D maps
+  kHorizon,       // its states up to stop_check_s (the loop's own rule)
+  kPrimitiveEnd,  // and the end state of a primitive that starts before stop_check_s
+};
+inline const auto& EnumNames(StopCheckUntil) {
+  static constexpr config::EnumName<StopCheckUntil> kNames[] = {
+      {StopCheckUntil::kAuto, "auto"},
+      {StopCheckUntil::kHorizon, "horizon"},
+      {StopCheckUntil::kPrimitiveEnd, "primitive_end"}};
+  return kNames;
+}
+
 /// `planner.collision_check`: how a primitive is tested against the map.
 enum class CollisionCheck {
   kSweep,    // every cell of the box swept by each piece (exact, no corner clipping)
@@ -203,6 +218,7 @@ struct PlannerConfig {
   std::int64_t stop_max_expansions = 20000;
   double max_time_ms = 60000.0;
   bool unknown_is_occupied = false;
+  StopCheckUntil stop_check_until = StopCheckUntil::kAuto;
   CollisionCheck collision_check = CollisionCheck::kSweep;
   SearchSmoothing smoothing = SearchSmoothing::kNone;
   CollisionCostConfig collision_cost;
@@ -253,6 +269,15 @@ struct PlannerConfig {
               "so the default lets max_expansions bind; the loop counts slow plans as overruns"});
     a->Visit("unknown_is_occupied", &unknown_is_occupied,
              {"", "", "unknown map cells are occupied (true) or free (false)"});
+    a->Visit("stop_check_until", &stop_check_until,
+             {"", "",
+              "auto | horizon | primitive_end; the search's stop check of its first-period "
+              "primitives: horizon tests their states up to the re-plan period (the loop's own "
+              "check); primitive_end also the end state of a primitive that outlasts the period "
+              "(dt 0.5 s > 1/3 s: stricter than the loop, a plan cannot start a motion whose "
+              "braking room it needs only later, so under a low ceiling it rests through its "
+              "first primitive at every re-plan); auto = horizon on 3-D maps, primitive_end on "
+              "2-D maps (the 2-D studies were flown with it)"});
     a->Visit("collision_check", &collision_check,
              {"", "",
               "sweep: every cell of the box swept by each piece of a primitive (exact, no corner "

@@ -257,6 +257,8 @@ LatticeSearchOptions NominalOptions(const PlannerConfig& c, const PlanningMap& m
     opt.latency_s = request.latency_s;
     opt.a_brake = request.a_brake;
     opt.brake_keeps_acceleration = request.brake_keeps_acceleration;
+    opt.stop_check_primitive_end = c.stop_check_until == StopCheckUntil::kPrimitiveEnd ||
+                                   (c.stop_check_until == StopCheckUntil::kAuto && map.dim() == 2);
   }
   return opt;
 }

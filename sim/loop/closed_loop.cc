@@ -195,6 +195,11 @@ ClosedLoop::ClosedLoop(const ScenarioConfig& config, LoopParts parts)
   map_ = std::make_unique<planner::LocalMap>(config_.loop.planning_dim, config_.map.resolution,
                                              config_.map.window_size_m, config_.map.height_m, z,
                                              start);
+  if (config_.map.FenceOn(config_.loop.planning_dim)) {
+    // The window stays inside the flight volume where it fits (3-D; no effect in 2-D).
+    map_->KeepZWithin(sim_->world().bounds_min.z(), sim_->world().bounds_max.z());
+    map_->Recenter(start);
+  }
   geometry_ = std::make_unique<WorldGeometry>(*sim_);
   a_brake_ = config_.planner.a_max;
 
@@ -265,6 +270,9 @@ void ClosedLoop::Scan() {
   map_->Insert(from, rays);
   if (config_.map.BodyFreeOn(config_.loop.planning_dim)) {
     map_->MarkBodyFree(sim_->TrueState().p_W, sim_->body_parts());
+  }
+  if (config_.map.FenceOn(config_.loop.planning_dim)) {
+    map_->MarkOutsideOccupied(sim_->world().bounds_min, sim_->world().bounds_max);
   }
 }
 

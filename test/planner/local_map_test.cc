@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <random>
+#include <stdexcept>
 
 #include "planner/scan_insertion.h"
 
@@ -94,6 +95,45 @@ TEST(LocalMapTest, RecenterKeepsTheOverlapAndShiftsByWholeCells) {
   EXPECT_NEAR(std::remainder(map.grid().origin().x(), r), 0.0, 1e-9);
 }
 
+// KeepZWithin: a 4 m window in a flight volume 4.5 m tall (z -0.5 to 4, windows.xml) covers
+// [-0.5, 3.5] to [0, 4] wherever the vehicle is, so the floor (or the top) stays in view; it still
+// moves toward the vehicle in whole cells; in a volume shorter than the window it is centred on
+// the volume; without limits it follows the vehicle by a quarter of its height as before.
+TEST(LocalMapTest, KeepZWithinHoldsTheWindowInsideTheFlightVolume) {
+  auto z_range = [](const LocalMap& m) {
+    const double lo = m.grid().origin().z();
+    return Eigen::Vector2d(lo, lo + m.grid().size().z() * m.grid().resolution());
+  };
+  {
+    LocalMap free_map(3, 0.1, 8.0, 4.0, 1.5, Eigen::Vector3d(0, 0, 1.5));
+    EXPECT_TRUE(free_map.Follow(Eigen::Vector3d(0, 0, 2.81)));
+    EXPECT_NEAR(z_range(free_map)(0), 0.8, 1e-9);  // the floor gap at z < 0.8 out of view
+  }
+  LocalMap map(3, 0.1, 8.0, 4.0, 1.5, Eigen::Vector3d(0, 0, 1.5));
+  map.KeepZWithin(-0.5, 4.0);
+  map.Recenter(Eigen::Vector3d(0, 0, 1.5));
+  EXPECT_NEAR(z_range(map)(0), -0.5, 1e-9);
+  EXPECT_FALSE(map.Follow(Eigen::Vector3d(0, 0, 1.7)));  // 0.2 m: within the room of 0.25 m
+  for (double z : {2.81, 3.9, 4.0}) {
+    map.Follow(Eigen::Vector3d(0, 0, z));
+    EXPECT_NEAR(z_range(map)(0), 0.0, 1e-9) << z;
+    EXPECT_NEAR(z_range(map)(1), 4.0, 1e-9) << z;
+  }
+  EXPECT_TRUE(map.Follow(Eigen::Vector3d(0, 0, 0.2)));
+  EXPECT_NEAR(z_range(map)(0), -0.5, 1e-9);
+  // A volume shorter than the window: centred on it.
+  LocalMap low(3, 0.1, 8.0, 4.0, 1.5, Eigen::Vector3d(0, 0, 1.5));
+  low.KeepZWithin(0.0, 3.0);
+  low.Recenter(Eigen::Vector3d(0, 0, 2.9));
+  EXPECT_NEAR(z_range(low)(0), -0.5, 1e-9);
+  EXPECT_THROW(low.KeepZWithin(1.0, 0.0), std::invalid_argument);
+  // 2-D: the slice stays where it is.
+  LocalMap slice(2, 0.1, 8.0, 4.0, 1.5, Eigen::Vector3d(0, 0, 1.5));
+  slice.KeepZWithin(3.0, 4.0);
+  slice.Recenter(Eigen::Vector3d(0, 0, 1.5));
+  EXPECT_NEAR(slice.grid().origin().z(), 1.5, 1e-12);
+}
+
 // MarkBodyFree against a reference over every cell of the window (the implementation visits only
 // the parts' bounding ranges): a cell is freed iff it was unknown and its closed box meets a part
 // (cylinder: the nearest point of the cell's square to the axis within the radius and the z
@@ -162,6 +202,57 @@ TEST(LocalMapTest, MarkBodyFreeIn2DNeedsThePartAtTheSliceHeight) {
   EXPECT_GT(map.MarkBodyFree(Eigen::Vector3d(0, 0, 1.52), hull), 0);
   EXPECT_EQ(map.grid().At(map.grid().CellOf(Eigen::Vector3d(0.3, 0, 1.5))), kFree);
   EXPECT_EQ(map.grid().At(map.grid().CellOf(Eigen::Vector3d(0.45, 0, 1.5))), kUnknown);
+}
+
+// MarkOutsideOccupied against the cell-by-cell rule (a cell whose box is not inside the closed
+// bounds box becomes occupied, whatever it held; every other cell keeps its value), in 3-D and
+// 2-D, with boxes that cut the window, touch cell faces exactly, contain it, or miss it.
+TEST(LocalMapTest, MarkOutsideOccupiedOccupiesExactlyTheCellsNotInsideTheBounds) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int dim : {2, 3}) {
+    for (int trial = 0; trial < 24; ++trial) {
+      LocalMap map(dim, 0.1, 4.0, 2.0, 1.5, Eigen::Vector3d(0, 0, 1.5));
+      map.Insert(Eigen::Vector3d(-1.0, 0.05, 1.5), {ScanRay{Eigen::Vector3d(1.0, 0.3, 1.5), true}});
+      Eigen::Vector3d lo(u(rng), u(rng), 1.5 + 0.5 * u(rng));
+      Eigen::Vector3d hi =
+          lo + Eigen::Vector3d(std::abs(u(rng)), std::abs(u(rng)), 0.5 * std::abs(u(rng)));
+      if (trial % 3 == 0) {  // on cell faces exactly
+        lo = (10.0 * lo).array().round() / 10.0;
+        hi = (10.0 * hi).array().round() / 10.0;
+      }
+      if (trial == 1) {  // the whole window inside: nothing changes
+        lo = Eigen::Vector3d(-2.0, -2.0, 0.5);
+        hi = Eigen::Vector3d(2.0, 2.0, 2.5);
+      }
+      const OccupancyGrid before = map.grid();
+      const long changed = map.MarkOutsideOccupied(lo, hi);
+      const OccupancyGrid& g = map.grid();
+      const double r = g.resolution();
+      long expected_changed = 0;
+      for (int z = 0; z < g.size().z(); ++z) {
+        for (int y = 0; y < g.size().y(); ++y) {
+          for (int x = 0; x < g.size().x(); ++x) {
+            const Eigen::Vector3i c(x, y, z);
+            const Eigen::Vector3d cmin = g.origin() + r * c.cast<double>();
+            bool inside = true;
+            for (int a = 0; a < dim; ++a) {
+              inside = inside && cmin[a] >= lo[a] - 1e-9 && cmin[a] + r <= hi[a] + 1e-9;
+            }
+            const std::int8_t was = before.At(c);
+            const std::int8_t want = inside ? was : kOccupied;
+            ASSERT_EQ(g.At(c), want)
+                << "dim " << dim << " trial " << trial << " cell " << c.transpose();
+            expected_changed += want != was;
+          }
+        }
+      }
+      EXPECT_EQ(changed, expected_changed);
+      if (trial == 1) {
+        EXPECT_EQ(changed, 0);
+      }
+    }
+  }
 }
 
 }  // namespace

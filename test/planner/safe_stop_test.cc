@@ -427,5 +427,81 @@ TEST(SafeStopTest, PitchedVehicleFailuresAreOutrunsKnownFree) {
   EXPECT_EQ(slow.status, PlanStatus::kSuccess) << ToString(slow.status);
 }
 
+// The stop check covers the plan's states over [0, stop_check_s] exactly, also when the first
+// primitive outlasts it (dt 0.5 s, the loop's period 1/3 s). From rest at x0 = 0.985, known free
+// up to x = K, acc control (inputs -2, 0, 2, v_max 4: the search's check samples every 0.0125 s;
+// brake from zero acceleration, as the loop does under acc). The +2 primitive's state at t is
+// x0 + t^2, v = 2 t; it stops v latency + v T / 2 further, T = max(0.3, 2 v / a_brake): from
+// 0.325 s (the last sample before 1/3 s) at 1.2964, from 1/3 s at 1.3109, from its end state at
+// 0.5 s (x 1.235, v 1, after the horizon) at 1.6683.
+struct AtRest {
+  static constexpr double kLatency = 0.1, kABrake = 3.0, kCheckS = 1.0 / 3.0, kX0 = 0.985;
+  // The +2 primitive's state at time t.
+  static TrajectorySample Accelerating(double t) { return State(kX0 + t * t, 2.0, 2.0 * t, 0.0); }
+  OccupancyGrid raw{2, Eigen::Vector3d::Zero(), Eigen::Vector3i(140, 40, 1), 0.1};
+  PlanningMap map;
+  std::vector<std::uint8_t> known_free;
+  PlanRequest rq;
+  explicit AtRest(int known_cells) {
+    for (int y = 0; y < 40; ++y)
+      for (int x = known_cells; x < 140; ++x) raw.Set({x, y, 0}, kUnknown);
+    map = BuildPlanningMap(raw, 0.25, false);
+    known_free = KnownFreeMask(map);
+    rq.start_p = Eigen::Vector3d(kX0, 2.0, 0.0);
+    rq.goal_p = Eigen::Vector3d(11.0, 2.0, 0.0);
+    rq.known_free = &known_free;
+    rq.latency_s = kLatency;
+    rq.a_brake = kABrake;
+    rq.stop_check_s = kCheckS;
+    rq.brake_keeps_acceleration = false;
+  }
+};
+
+TEST(SafeStopTest, StopCheckEndsAtItsHorizonInsideAPrimitive) {
+  PlannerConfig c = Pitched::Config(PlannerVariant::kSearch, ControlOrder::kAcc, 2.0, 0.5);
+  c.stop_check_until = StopCheckUntil::kHorizon;
+  auto planner = MakePlanner(c);
+  // Known free up to 1.5: every state up to 1/3 s of the +2 primitive stops inside, its end
+  // state (after the horizon) would not. The plan starts to move at once (v 1 after 0.5 s);
+  // a check of the end state as well would defer the motion to the second primitive.
+  {
+    AtRest w(15);
+    ASSERT_TRUE(StopInKnownFree(AtRest::Accelerating(AtRest::kCheckS), AtRest::kLatency,
+                                AtRest::kABrake, w.map.inflated, w.known_free));
+    ASSERT_FALSE(StopInKnownFree(AtRest::Accelerating(0.5), AtRest::kLatency, AtRest::kABrake,
+                                 w.map.inflated, w.known_free));
+    const PlanResult r = planner->Plan(w.rq, w.map);
+    ASSERT_EQ(r.status, PlanStatus::kSuccess) << ToString(r.status);
+    EXPECT_NEAR(r.trajectory.Sample(0.5).v.x(), 1.0, 1e-9);
+    EXPECT_TRUE(TrajectoryStopsInKnownFree(r.trajectory, 0.0, AtRest::kCheckS, AtRest::kLatency,
+                                           AtRest::kABrake, w.map.inflated, w.known_free, nullptr,
+                                           false));
+    // primitive_end (and auto, on this 2-D map) tests the end state too: the plan rests first.
+    for (StopCheckUntil until : {StopCheckUntil::kPrimitiveEnd, StopCheckUntil::kAuto}) {
+      PlannerConfig strict = c;
+      strict.stop_check_until = until;
+      const PlanResult deferred = MakePlanner(strict)->Plan(w.rq, w.map);
+      ASSERT_EQ(deferred.status, PlanStatus::kSuccess) << ToString(deferred.status);
+      EXPECT_NEAR(deferred.trajectory.Sample(0.5).v.x(), 0.0, 1e-9);
+      EXPECT_GT(deferred.cost, r.cost);
+    }
+  }
+  // Known free up to 1.3: the +2 primitive passes at every sample up to 0.325 s but not at 1/3 s
+  // itself, so it is refused; the plan's states up to 1/3 s all stop inside.
+  {
+    AtRest w(13);
+    ASSERT_TRUE(StopInKnownFree(AtRest::Accelerating(0.325), AtRest::kLatency, AtRest::kABrake,
+                                w.map.inflated, w.known_free));
+    ASSERT_FALSE(StopInKnownFree(AtRest::Accelerating(AtRest::kCheckS), AtRest::kLatency,
+                                 AtRest::kABrake, w.map.inflated, w.known_free));
+    const PlanResult r = planner->Plan(w.rq, w.map);
+    ASSERT_EQ(r.status, PlanStatus::kSuccess) << ToString(r.status);
+    EXPECT_LT(r.trajectory.Sample(0.5).v.x(), 1.0 - 1e-6);
+    EXPECT_TRUE(TrajectoryStopsInKnownFree(r.trajectory, 0.0, AtRest::kCheckS, AtRest::kLatency,
+                                           AtRest::kABrake, w.map.inflated, w.known_free, nullptr,
+                                           false));
+  }
+}
+
 }  // namespace
 }  // namespace quadloop::planner

@@ -78,20 +78,32 @@ TEST(LoopOptionsFlightTest, UnknownIsOccupiedWithAFullCircleLidarFliesToTheGoal)
 }
 
 // 3-D planning from a planar lidar: the 3-D map above and below the scan plane stays unknown, so
-// no cell around the start is known free but the hull's own (map.body_free, on in 3-D), every plan
-// outruns the known free space, and the vehicle never leaves the start; even in the empty world.
-// The flight ends stuck, not a crash. (`lidar.model: auto` flies the VLP-16 in 3-D, which
-// observes the volume; this forces planar.)
-TEST(LoopOptionsFlightTest, PlanningDim3NeverLeavesTheStartWithAPlanarLidar) {
-  const Recorded r = Fly({"world=worlds/empty.xml", "loop.planning_dim=3", "lidar.model=planar"});
-  EXPECT_EQ(r.summary.outcome, Outcome::kStuck) << r.summary.outcome_detail;
-  ASSERT_FALSE(r.plans.empty());
-  for (const PlanRecord& p : r.plans) {
+// at the start no cell ahead is known free but the hull's own (map.body_free, on in 3-D). With
+// the search's stop check up to the primitive's end (planner.stop_check_until=primitive_end)
+// every plan outruns the known free space and the vehicle never leaves the start, even in the
+// empty world: the flight ends stuck, not a crash. With the default (auto: horizon in 3-D) the
+// first plan starts all the same: its states up to the first re-plan (1/3 s) can stop inside the
+// hull's 0.35 m; in flight the tilted scan plane then sweeps the layer ahead. (`lidar.model:
+// auto` flies the VLP-16 in 3-D, which observes the volume; this forces planar.)
+TEST(LoopOptionsFlightTest, PlanningDim3WithAPlanarLidarStartsOnlyInsideTheHullsCells) {
+  const Recorded strict = Fly({"world=worlds/empty.xml", "loop.planning_dim=3",
+                               "lidar.model=planar", "planner.stop_check_until=primitive_end"});
+  EXPECT_EQ(strict.summary.outcome, Outcome::kStuck) << strict.summary.outcome_detail;
+  ASSERT_FALSE(strict.plans.empty());
+  for (const PlanRecord& p : strict.plans) {
     EXPECT_EQ(StatusText(p), std::string("outruns_known_free")) << p.time;
     // The hull's cells: radius 0.35 m, so at most 0.35 m plus one 0.1 m cell ahead.
     EXPECT_LE(p.known_free_ahead_m, 0.35 + 0.1) << p.time;
   }
-  EXPECT_LT(r.summary.path_length_m, 0.05);
+  EXPECT_LT(strict.summary.path_length_m, 0.05);
+
+  const Recorded r = Fly({"world=worlds/empty.xml", "loop.planning_dim=3", "lidar.model=planar"});
+  ASSERT_FALSE(r.plans.empty());
+  EXPECT_EQ(StatusText(r.plans.front()), std::string("success"));
+  EXPECT_LE(r.plans.front().known_free_ahead_m, 0.35 + 0.1);
+  EXPECT_TRUE(r.plans.front().stop_known_free);
+  EXPECT_EQ(r.summary.outcome, Outcome::kGoal) << r.summary.outcome_detail;
+  EXPECT_EQ(r.summary.outruns, 0);
 }
 
 }  // namespace
