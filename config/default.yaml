@@ -273,6 +273,16 @@ loop:                          # receding-horizon navigation loop (sim/scenario/
   stuck_progress_m: 0.5        # m, > 0; ... of at least this much
   goal_edge_margin_m: 1.0      # m, >= 0; a goal beyond the map is projected to its edge minus this
                                # margin
+  target: auto                 # auto | goal | grid_path; the planner's target at each re-plan: goal
+                               # = the goal projected into the map window; grid_path = the point
+                               # target_path_m along a shortest 26-connected grid path (inflated
+                               # map, unknown cells free) from the plan's start to that projected
+                               # goal, after string pulling (the local goal of the thesis's
+                               # receding-horizon planning: the search's obstacle-blind heuristic
+                               # then meets a detour only near the vehicle); the projected goal
+                               # itself when the path is shorter or not found; auto = grid_path in
+                               # 3-D, goal in 2-D (the 2-D studies' flights)
+  target_path_m: 6.0           # m, (0, 1000]; loop.target grid_path: how far along the grid path
   log_every: 1                 # >= 1; controller steps per log.csv row
   yaw_mode: auto               # auto | fixed | velocity | planned; heading reference: auto =
                                # planned with planner.yaw.mode planned, else fixed; fixed =

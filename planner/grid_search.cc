@@ -71,8 +71,11 @@ PlanStatus EndpointStatus(const PlanningMap& map, const Eigen::Vector3i& start,
 // One A* query on a grid: the open list and the per-cell cost, parent and closed flag.
 class GridAStarQuery {
  public:
-  GridAStarQuery(const OccupancyGrid& g, int conn, const Eigen::Vector3i& goal)
+  GridAStarQuery(const OccupancyGrid& g, int conn, const Eigen::Vector3i& goal,
+                 const OccupancyGrid* raw = nullptr, double unknown_factor = 1.0)
       : g_(g),
+        raw_(raw),
+        unknown_factor_(unknown_factor),
         conn_(conn),
         goal_(goal),
         goal_idx_(g.Index(goal)),
@@ -111,7 +114,15 @@ class GridAStarQuery {
     }
     std::reverse(out->cells.begin(), out->cells.end());
     for (const Eigen::Vector3i& c : out->cells) out->points_W.push_back(g_.CenterOf(c));
-    out->length_m = cost_[goal_idx_] * g_.resolution();
+    if (raw_ == nullptr) {
+      out->length_m = cost_[goal_idx_] * g_.resolution();
+      return;
+    }
+    double cells = 0.0;
+    for (std::size_t i = 1; i < out->cells.size(); ++i) {
+      cells += (out->cells[i] - out->cells[i - 1]).cast<double>().norm();
+    }
+    out->length_m = cells * g_.resolution();
   }
 
  private:
@@ -139,7 +150,9 @@ class GridAStarQuery {
       bool cuts_corner = false;
       for (std::int64_t off : nb.corners) cuts_corner = cuts_corner || occ[idx + off] != kFree;
       if (cuts_corner) continue;
-      const double cj = cost_[idx] + nb.cost;
+      const double step =
+          raw_ != nullptr && raw_->data()[j] == kUnknown ? unknown_factor_ * nb.cost : nb.cost;
+      const double cj = cost_[idx] + step;
       if (cj < cost_[j]) {
         cost_[j] = cj;
         parent_[j] = idx;
@@ -150,6 +163,8 @@ class GridAStarQuery {
   }
 
   const OccupancyGrid& g_;
+  const OccupancyGrid* raw_;  // for unknown_factor_ (null: off)
+  const double unknown_factor_;
   const int conn_;
   const Eigen::Vector3i goal_;
   const std::int64_t goal_idx_;
@@ -185,7 +200,12 @@ GridPath GridAStarCells(const PlanningMap& map, const Eigen::Vector3i& start,
   const int conn = EffectiveConnectivity(options.connectivity, g.dim());
   out.status = EndpointStatus(map, start, goal);
   if (out.status != PlanStatus::kSuccess) return out;
-  GridAStarQuery query(g, conn, goal);
+  if (!(options.unknown_step_factor >= 1.0) || !std::isfinite(options.unknown_step_factor)) {
+    throw std::invalid_argument(
+        "unknown_step_factor: " + std::to_string(options.unknown_step_factor) + ": allowed >= 1");
+  }
+  const bool weighted = options.unknown_step_factor > 1.0;
+  GridAStarQuery query(g, conn, goal, weighted ? &map.raw : nullptr, options.unknown_step_factor);
   out.status = query.Run(start, options.max_expansions, &out.expanded);
   // Cells, centres and length only for a path found.
   if (out.status == PlanStatus::kSuccess) query.TracePath(&out);

@@ -23,6 +23,9 @@ struct GridSearchOptions {
   int connectivity = 8;              // 4|8 (2-D) or 6|26 (3-D); on a 2-D map 6 -> 4 and
                                      // 26 -> 8, on a 3-D map 4 -> 6 and 8 -> 26
   std::int64_t max_expansions = -1;  // budget, nodes; < 0: unlimited
+  // A step into a cell that is kUnknown on map.raw costs this many times its length (>= 1; the
+  // heuristic stays admissible and consistent): paths through seen space are preferred. 1: off.
+  double unknown_step_factor = 1.0;
 };
 
 // A* over the free cells of map.inflated; a diagonal move is allowed only if every cell of the
@@ -30,7 +33,8 @@ struct GridSearchOptions {
 // in the SegmentIsFree sense), step cost = Euclidean distance between cell centres,
 // heuristic = the exact obstacle-free distance of the neighbourhood (octile in 2-D, its 3-D
 // generalisation with 26 neighbours, Manhattan with 4/6), which is consistent, so the returned
-// path is a shortest one. Start/goal are the cells holding start_W/goal_W; a start or goal
+// path is a shortest one (with unknown_step_factor > 1: a cheapest one, its length_m still the
+// geometric length). Start/goal are the cells holding start_W/goal_W; a start or goal
 // outside the map or on an inflated obstacle gives kInvalidStart / kInvalidGoal.
 GridPath GridAStar(const PlanningMap& map, const Eigen::Vector3d& start_W,
                    const Eigen::Vector3d& goal_W, const GridSearchOptions& options = {});

@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "config/check.h"
+#include "planner/grid_search.h"
 #include "planner/planning_map.h"
 #include "planner/safe_stop.h"
 #include "sim/core/seed.h"
@@ -313,6 +314,31 @@ Eigen::Vector3d NearestFreeCell(const planner::PlanningMap& map, const Eigen::Ve
   return target;
 }
 
+// loop.target grid_path: the point length_m along the shortest 26-connected (2-D: 8-) grid path
+// from `from` to `target` on map (inflated, unknown cells as the planner treats them), after
+// string pulling (ShortcutPath: each leg a free straight segment, so the point is on a free
+// cell), steps into unknown cells weighted by unknown_factor; `target` itself when that path is not
+// longer, or none is found within the budget (a start inside the inflation, an enclosed target).
+Eigen::Vector3d TargetAlongGridPath(const planner::PlanningMap& map, const Eigen::Vector3d& from,
+                                    const Eigen::Vector3d& target, double length_m,
+                                    double unknown_factor) {
+  if ((target - from).norm() <= length_m) return target;  // a path is never shorter
+  planner::GridSearchOptions options;
+  options.connectivity = 26;
+  options.max_expansions = 400000;
+  options.unknown_step_factor = unknown_factor;
+  const planner::GridPath path = planner::GridAStar(map, from, target, options);
+  if (!path || path.length_m <= length_m) return target;
+  const std::vector<Eigen::Vector3d> legs = planner::ShortcutPath(map, path.points_W);
+  double left = length_m;
+  for (std::size_t i = 1; i < legs.size(); ++i) {
+    const double leg = (legs[i] - legs[i - 1]).norm();
+    if (leg >= left) return legs[i - 1] + (left / leg) * (legs[i] - legs[i - 1]);
+    left -= leg;
+  }
+  return target;
+}
+
 }  // namespace
 
 Eigen::Vector3d ClosedLoop::PlannerTarget(const planner::PlanningMap& map,
@@ -500,11 +526,18 @@ planner::PlanRequest ClosedLoop::Request(const Cycle& cycle, const Eigen::Vector
 // planner's wall time, which only loop.charge_measured_latency lets into the flight.
 planner::PlanResult ClosedLoop::PlanFromReference(const Cycle& cycle, PlanRecord* rec,
                                                   double* wall_ms) {
-  const planner::PlanRequest req =
-      Request(cycle, PlannerTarget(planning_map_, cycle.start_ref.p_W), &known_free_);
+  const auto t_begin = Clock::now();  // the grid path of a grid_path target is planning time
+  Eigen::Vector3d target = PlannerTarget(planning_map_, cycle.start_ref.p_W);
+  const bool along_path =
+      config_.loop.target == LoopTarget::kGridPath ||
+      (config_.loop.target == LoopTarget::kAuto && config_.loop.planning_dim == 3);
+  if (along_path) {
+    target = TargetAlongGridPath(planning_map_, cycle.start_ref.p_W, target,
+                                 config_.loop.target_path_m, config_.loop.target_unknown_factor);
+  }
+  const planner::PlanRequest req = Request(cycle, target, &known_free_);
   rec->target = req.goal_p;
 
-  const auto t_begin = Clock::now();
   planner::PlanResult result = planner_->Plan(req, planning_map_);
   *wall_ms = Ms(Clock::now() - t_begin);
   return result;

@@ -23,6 +23,19 @@ inline const auto& EnumNames(LoopYawMode) {
   return kNames;
 }
 
+/// What the planner is asked to reach at each re-plan (loop.target).
+enum class LoopTarget {
+  kAuto,      // grid_path in 3-D, goal in 2-D
+  kGoal,      // the goal, projected into the map window (goal_edge_margin_m)
+  kGridPath,  // the point target_path_m along a shortest grid path toward it
+};
+inline const auto& EnumNames(LoopTarget) {
+  static constexpr config::EnumName<LoopTarget> kNames[] = {{LoopTarget::kAuto, "auto"},
+                                                            {LoopTarget::kGoal, "goal"},
+                                                            {LoopTarget::kGridPath, "grid_path"}};
+  return kNames;
+}
+
 struct LoopConfig {
   double replan_hz = 3.0;
   double planning_budget_s = 0.1;
@@ -33,6 +46,9 @@ struct LoopConfig {
   double stuck_time_s = 10.0;
   double stuck_progress_m = 0.5;
   double goal_edge_margin_m = 1.0;
+  LoopTarget target = LoopTarget::kAuto;
+  double target_path_m = 6.0;
+  double target_unknown_factor = 1.0;
   int log_every = 1;
   LoopYawMode yaw_mode = LoopYawMode::kAuto;
   double yaw_rate_max = 1.5;
@@ -63,6 +79,23 @@ struct LoopConfig {
     a->Visit("stuck_progress_m", &stuck_progress_m, {"m", "> 0", "... of at least this much"});
     a->Visit("goal_edge_margin_m", &goal_edge_margin_m,
              {"m", ">= 0", "a goal beyond the map is projected to its edge minus this margin"});
+    a->Visit("target", &target,
+             {"", "",
+              "the planner's target at each re-plan: goal = the goal projected into the map "
+              "window; grid_path = the point target_path_m along a shortest 26-connected grid "
+              "path (inflated map, unknown cells free) from the plan's start to that projected "
+              "goal, after string pulling (the local goal of the thesis's receding-horizon "
+              "planning: the search's obstacle-blind heuristic then meets a detour only near "
+              "the vehicle); the projected goal itself when the path is shorter or not found; "
+              "auto = grid_path in 3-D, goal in 2-D (the 2-D studies' flights)"});
+    a->Visit("target_path_m", &target_path_m,
+             {"m", "(0, 1000]", "loop.target grid_path: how far along the grid path"});
+    a->Visit("target_unknown_factor", &target_unknown_factor,
+             {"", "[1, 100]",
+              "loop.target grid_path: a step of the grid path into an unknown cell costs this "
+              "many times its length (1: unknown cells as free as seen ones; > 1: the path "
+              "prefers space the lidar has seen, e.g. a seen window over the unseen top of a "
+              "wall)"});
     a->Visit("log_every", &log_every, {"", ">= 1", "controller steps per log.csv row"});
     a->Visit(
         "yaw_mode", &yaw_mode,

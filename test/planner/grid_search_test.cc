@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -135,6 +136,52 @@ TEST(GridSearchTest, InvalidEndsAndBudget) {
   EXPECT_THROW(EffectiveConnectivity(5, 2), std::invalid_argument);
   EXPECT_EQ(EffectiveConnectivity(26, 2), 8);
   EXPECT_EQ(EffectiveConnectivity(4, 3), 6);
+}
+
+// unknown_step_factor: a wall with two gaps, the nearer one behind unknown cells. Unweighted
+// the path takes the near gap; with steps into unknown cells costing 3 times their length it
+// takes the seen, longer way round (its length_m still the geometric length), and its cost
+// is below the near path's (cost: length + 2 * length in unknown cells).
+TEST(GridSearchTest, UnknownStepFactorPrefersSeenCells) {
+  OccupancyGrid g(2, Eigen::Vector3d::Zero(), Eigen::Vector3i(40, 40, 1), 0.1);
+  for (int y = 0; y < 40; ++y) {
+    if ((y >= 18 && y <= 21) || (y >= 34 && y <= 37)) continue;  // gaps at y 1.8-2.2, 3.4-3.8
+    g.Set(Eigen::Vector3i(20, y, 0), kOccupied);
+  }
+  for (int y = 12; y < 28; ++y)
+    for (int x = 16; x < 25; ++x)
+      if (g.At({x, y, 0}) == kFree) g.Set({x, y, 0}, kUnknown);  // around the near gap
+  const PlanningMap map = BuildPlanningMap(g, 0.0, false);
+  const Eigen::Vector3d a(0.55, 2.05, 0.0), b(3.95, 2.05, 0.0);
+  const GridPath plain = GridAStar(map, a, b);
+  ASSERT_TRUE(plain);
+  GridSearchOptions weighted;
+  weighted.unknown_step_factor = 3.0;
+  const GridPath seen = GridAStar(map, a, b, weighted);
+  ASSERT_TRUE(seen);
+  auto max_y = [](const GridPath& p) {
+    int m = 0;
+    for (const Eigen::Vector3i& c : p.cells) m = std::max(m, c.y());
+    return m;
+  };
+  EXPECT_LE(max_y(plain), 21);  // through the near gap
+  EXPECT_GE(max_y(seen), 34);   // round by the far gap
+  EXPECT_GT(seen.length_m, plain.length_m + 1.0);  // 4.56 m against 3.4 m
+  double length = 0.0, cost = 0.0;
+  for (std::size_t i = 1; i < seen.cells.size(); ++i) {
+    const double step = (seen.cells[i] - seen.cells[i - 1]).cast<double>().norm() * 0.1;
+    length += step;
+    cost += map.raw.At(seen.cells[i]) == kUnknown ? 3.0 * step : step;
+  }
+  EXPECT_NEAR(seen.length_m, length, 1e-9);
+  double plain_cost = 0.0;
+  for (std::size_t i = 1; i < plain.cells.size(); ++i) {
+    const double step = (plain.cells[i] - plain.cells[i - 1]).cast<double>().norm() * 0.1;
+    plain_cost += map.raw.At(plain.cells[i]) == kUnknown ? 3.0 * step : step;
+  }
+  EXPECT_LT(cost, plain_cost);
+  weighted.unknown_step_factor = 0.5;
+  EXPECT_THROW(GridAStar(map, a, b, weighted), std::invalid_argument);
 }
 
 TEST(GridSearchTest, ShortcutKeepsEndsAndOnlyFreeSegments) {

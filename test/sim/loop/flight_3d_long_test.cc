@@ -45,14 +45,21 @@ INSTANTIATE_TEST_SUITE_P(VariantControl, Flight3dTest,
                            return name;
                          });
 
-// The windows world (worlds/windows.xml: through the low window of the first wall, under the
-// ceiling slab and over the sill, ...) in 3-D under acceleration control with the finer input grid
-// planner.samples 2 (inputs -2, -1, 0, 1, 2 m/s^2 per axis). With the default samples 1 the
-// vehicle stops for good under the slab in front of the sill (README, "Where 3-D stands").
-TEST(Flight3dWindowsTest, ReachesTheGoalWithTheFinerInputGrid) {
-  const ScenarioConfig config =
-      LoadScenario(DefaultConfigPath(), {"world=worlds/windows.xml", "loop.planning_dim=3",
-                                         "planner.control=acc", "planner.samples=2"});
+// The windows world (worlds/windows.xml: walls with windows at different heights, a ceiling slab
+// over a sill), default settings but the variant and control: the search under jerk control, the
+// collision-cost search and the path-based baseline under acceleration control reach the goal
+// (session 11: the grid-path target, the stop check up to its horizon, the fence at the world's
+// bounds). The search under acc control does not yet: it stops in front of the third wall
+// (README, "Where 3-D stands").
+class Flight3dWindowsTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Flight3dWindowsTest, ReachesTheGoalInStillAir) {
+  const std::string param = GetParam();  // variant:control
+  const std::string variant = param.substr(0, param.find(':'));
+  const std::string control = param.substr(param.find(':') + 1);
+  const ScenarioConfig config = LoadScenario(
+      DefaultConfigPath(), {"world=worlds/windows.xml", "loop.planning_dim=3",
+                            "planner.variant=" + variant, "planner.control=" + control});
   ClosedLoop loop(config);
   const FlightSummary s = loop.Run();
   EXPECT_EQ(s.outcome, Outcome::kGoal) << ToString(s.outcome) << ": " << s.outcome_detail;
@@ -60,6 +67,15 @@ TEST(Flight3dWindowsTest, ReachesTheGoalWithTheFinerInputGrid) {
   const Eigen::Vector3d p = loop.simulator().TrueState().p_W;
   EXPECT_LT((p - loop.simulator().mission_goal()).norm(), config.mission.goal_radius + 1e-9);
 }
+
+INSTANTIATE_TEST_SUITE_P(VariantControl, Flight3dWindowsTest,
+                         ::testing::Values("search:jrk", "search_collision_cost:acc",
+                                           "path_based:acc"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           for (char& ch : name) ch = ch == ':' ? '_' : ch;
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace quadloop::sim

@@ -6,6 +6,7 @@
 // 3-D) the cells the hull occupies count as observed free.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,35 @@ TEST(Flight3dStartTest, WithoutBodyFreeThePathBasedPlansFromTheStartAreRefused) 
   for (const PlanRecord& p : f.plans) {
     EXPECT_EQ(p.planner_status, planner::PlanStatus::kOutrunsKnownFree) << "t " << p.time;
   }
+}
+
+// Jerk control on the windows world (a wall with a low and a high window 7 m ahead): asked for
+// the goal projected into the window (loop.target=goal), 11 m ahead behind the wall, every
+// search from the start spends its budget (the obstacle-blind heuristic does not see the detour
+// through a window); asked for the point 6 m along the grid path (loop.target auto = grid_path
+// in 3-D, the thesis's local goal), the first plans succeed within it and the vehicle leaves.
+TEST(Flight3dStartTest, JerkPlansOnTheWindowsWorldNeedTheGridPathTarget) {
+  const std::vector<std::string> sets = {"loop.planning_dim=3", "world=worlds/windows.xml",
+                                         "planner.control=jrk", "planner.max_expansions=100000",
+                                         "mission.max_time=1.5"};
+  const Flown along = Fly(sets);
+  ASSERT_GE(along.plans.size(), 4u);
+  for (const PlanRecord& p : along.plans) {
+    EXPECT_EQ(p.planner_status, planner::PlanStatus::kSuccess)
+        << "t " << p.time << ": " << StatusText(p);
+    EXPECT_LT(p.target.x(), 9.0) << "t " << p.time;  // not the projected goal at x = 12
+  }
+  EXPECT_GT(along.end_x - along.start_x, 0.5) << "the vehicle left the start";
+
+  std::vector<std::string> to_goal = sets;
+  to_goal.back() = "mission.max_time=0.7";
+  to_goal.push_back("loop.target=goal");
+  const Flown direct = Fly(to_goal);
+  ASSERT_GE(direct.plans.size(), 2u);
+  for (const PlanRecord& p : direct.plans) {
+    EXPECT_EQ(p.planner_status, planner::PlanStatus::kBudgetExhausted) << "t " << p.time;
+  }
+  EXPECT_LT(std::abs(direct.end_x - direct.start_x), 0.05);
 }
 
 }  // namespace
