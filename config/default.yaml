@@ -283,6 +283,10 @@ loop:                          # receding-horizon navigation loop (sim/scenario/
                                # itself when the path is shorter or not found; auto = grid_path in
                                # 3-D, goal in 2-D (the 2-D studies' flights)
   target_path_m: 6.0           # m, (0, 1000]; loop.target grid_path: how far along the grid path
+  target_unknown_factor: 1.0   # [1, 100]; loop.target grid_path: a step of the grid path into an
+                               # unknown cell costs this many times its length (1: unknown cells as
+                               # free as seen ones; > 1: the path prefers space the lidar has seen,
+                               # e.g. a seen window over the unseen top of a wall)
   log_every: 1                 # >= 1; controller steps per log.csv row
   yaw_mode: auto               # auto | fixed | velocity | planned; heading reference: auto =
                                # planned with planner.yaw.mode planned, else fixed; fixed =

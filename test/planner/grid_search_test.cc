@@ -164,8 +164,8 @@ TEST(GridSearchTest, UnknownStepFactorPrefersSeenCells) {
     for (const Eigen::Vector3i& c : p.cells) m = std::max(m, c.y());
     return m;
   };
-  EXPECT_LE(max_y(plain), 21);  // through the near gap
-  EXPECT_GE(max_y(seen), 34);   // round by the far gap
+  EXPECT_LE(max_y(plain), 21);                     // through the near gap
+  EXPECT_GE(max_y(seen), 34);                      // round by the far gap
   EXPECT_GT(seen.length_m, plain.length_m + 1.0);  // 4.56 m against 3.4 m
   double length = 0.0, cost = 0.0;
   for (std::size_t i = 1; i < seen.cells.size(); ++i) {
