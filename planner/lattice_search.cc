@@ -283,6 +283,7 @@ struct LatticeSearch::SearchSetup {
   double res = 0.0;                    // m, grid resolution
   double edge_time_cost = 0.0;         // rho dt
   double cell_diagonal = 0.0;          // m
+  double clearance_offset = 0.0;       // m: cell diagonal + LatticeSearchOptions::distance_offset
   const double* ctrl = nullptr;        // [nc] per-axis control values
   const std::int8_t* cells = nullptr;  // per cell, 0 = usable
   const float* potential = nullptr;    // per cell U(d); nullptr: no collision cost
@@ -374,6 +375,7 @@ LatticeSearch::SearchSetup LatticeSearch::MakeSetup(const PrimitiveState& start,
   s.res = grid.resolution();
   s.edge_time_cost = opt.rho * opt.dt;
   s.cell_diagonal = s.res * std::sqrt(static_cast<double>(s.dim));
+  s.clearance_offset = s.cell_diagonal + opt.distance_offset;
   s.ctrl = opt.axis_controls.data();
   s.cells = UsableCells(grid, opt.allowed);
   const bool velocity_term = opt.potential_gradient != nullptr && opt.rho_v > 0.0;
@@ -389,6 +391,12 @@ LatticeSearch::SearchSetup LatticeSearch::MakeSetup(const PrimitiveState& start,
   s.distance = (opt.distance != nullptr && opt.allowed == nullptr && s.potential == nullptr)
                    ? opt.distance->data()
                    : nullptr;
+  if (s.distance != nullptr) {
+    QUADLOOP_CHECK(opt.distance->size() == grid.data().size(),
+                   "lattice search: the distance field needs one value per cell");
+    QUADLOOP_CHECK(opt.distance_offset >= 0.0 && std::isfinite(opt.distance_offset),
+                   "lattice search: the distance offset must be finite and >= 0");
+  }
   s.stride[0] = 1;
   s.stride[1] = grid.size().x();
   s.stride[2] = static_cast<std::int64_t>(grid.size().x()) * grid.size().y();
@@ -646,7 +654,7 @@ QUADLOOP_STAGE double LatticeSearch::NodeClearance(const SearchSetup& s, const E
     idx +=
         static_cast<std::int64_t>(std::floor((e.p[i] - s.grid->origin()[i]) / s.res)) * s.stride[i];
   }
-  return s.distance[idx] - s.cell_diagonal;
+  return s.distance[idx] - s.clearance_offset;
 }
 
 QUADLOOP_STAGE int LatticeSearch::CollectCandidates(const SearchSetup& s, const Expansion& e) {

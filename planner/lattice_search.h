@@ -116,11 +116,15 @@ struct LatticeSearchOptions {
   double rho_v = 0.0;
   // Allowed cells (tunnel), per cell of the grid, nonzero = allowed; nullptr = everywhere.
   const std::vector<std::uint8_t>* allowed = nullptr;
-  // Optional: per cell, distance from its centre to the nearest occupied cell centre of `grid`
-  // (PlanningMap::inflated_distance_m), m. Only a shortcut: a primitive whose bounding box stays
-  // closer to the start cell than that distance (minus one cell diagonal) skips the per-cell
-  // test, with the same outcome. Unused with a tunnel or a collision cost.
+  // Optional: per cell, a lower bound on the distance from its centre to the nearest occupied
+  // cell centre of `grid`, m, once distance_offset is subtracted: the inflated map's own field
+  // (PlanningMap::inflated_distance_m, offset 0) or the raw field with the inflation's reach as
+  // offset (PlanningMap::raw_distance_m, PlanningMap::InflationReach()). Only a shortcut: a
+  // primitive whose bounding box stays closer to the start cell than that bound (minus one cell
+  // diagonal) skips the per-cell test, with the same outcome. Unused with a tunnel or a
+  // collision cost.
   const std::vector<double>* distance = nullptr;
+  double distance_offset = 0.0;  // m, >= 0
   // Goal at rest (see above): rest tolerances from LatticeRestTolerances.
   bool goal_at_rest = false;
   double rest_speed = 0.0;  // m/s, per axis

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
+#include "config/check.h"
 #include "planner/distance_field.h"
 
 namespace quadloop::planner {
@@ -20,9 +23,57 @@ double PlanningMap::Clearance(const Eigen::Vector3d& p_W) const {
 }
 
 double PlanningMap::InflatedDistance(const Eigen::Vector3d& p_W) const {
+  QUADLOOP_CHECK(has_inflated_distance(),
+                 "planning map: built without the inflated distance field (PlanningMapFields)");
   const Eigen::Vector3i c = inflated.CellOf(p_W);
   if (!inflated.InBounds(c)) return 0.0;
   return inflated_distance_m[static_cast<std::size_t>(inflated.Index(c))];
+}
+
+double PlanningMap::InflatedDistanceBelow(const Eigen::Vector3d& p_W, double limit_m) const {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (!(limit_m > 0.0)) return kInf;
+  const Eigen::Vector3i c = inflated.CellOf(p_W);
+  if (!inflated.InBounds(c)) return 0.0 < limit_m ? 0.0 : kInf;
+  const double res = resolution();
+  const std::size_t ci = static_cast<std::size_t>(inflated.Index(c));
+  if (has_inflated_distance()) {
+    const double d = inflated_distance_m[ci];
+    return d < limit_m ? d : kInf;
+  }
+  if (inflated.data()[ci] != kFree) return 0.0;
+  // Lower bound: no inflated cell centre is nearer than the raw distance minus the reach.
+  if (raw_distance_m[ci] - InflationReach() >= limit_m) return kInf;
+  // Every cell whose centre offset k (cells) may have |k| res < limit: |k|^2 <= (limit/res)^2,
+  // with one cell^2 of slack against rounding; the result is checked against the limit below.
+  const double reach_cells = limit_m / res;
+  const double r2 = reach_cells * reach_cells + 1.0;
+  const int r = static_cast<int>(std::floor(std::sqrt(r2)));
+  const Eigen::Vector3i& size = inflated.size();
+  const std::vector<std::int8_t>& cells = inflated.data();
+  const int nz = dim() == 3 ? r : 0;
+  std::int64_t best = -1;
+  for (int dz = -nz; dz <= nz; ++dz) {
+    const int z = c.z() + dz;
+    if (z < 0 || z >= size.z()) continue;
+    for (int dy = -r; dy <= r; ++dy) {
+      const int y = c.y() + dy;
+      if (y < 0 || y >= size.y()) continue;
+      const std::int64_t yz2 = static_cast<std::int64_t>(dy) * dy + static_cast<std::int64_t>(dz) * dz;
+      if (static_cast<double>(yz2) > r2) continue;
+      const std::int64_t row = (static_cast<std::int64_t>(z) * size.y() + y) * size.x();
+      const int x0 = std::max(0, c.x() - r), x1 = std::min(size.x() - 1, c.x() + r);
+      for (int x = x0; x <= x1; ++x) {
+        if (cells[static_cast<std::size_t>(row + x)] == kFree) continue;
+        const std::int64_t dx = x - c.x();
+        const std::int64_t q = dx * dx + yz2;
+        if (best < 0 || q < best) best = q;
+      }
+    }
+  }
+  if (best < 0) return kInf;
+  const double d = std::sqrt(static_cast<double>(best)) * res;
+  return d < limit_m ? d : kInf;
 }
 
 double PlanningMap::InterpolatedClearance(const Eigen::Vector3d& p_W) const {
@@ -63,15 +114,29 @@ double PlanningMap::InterpolatedClearance(const Eigen::Vector3d& p_W) const {
   return sum;
 }
 
+namespace {
+// Squared cell distances are integers: the slack makes the radius an inclusive bound.
+double InflationSquaredCells(double robot_radius_m, double res) {
+  const double r_cells = robot_radius_m / res;
+  return r_cells * r_cells + 1e-9;
+}
+}  // namespace
+
+double PlanningMap::InflationReach() const {
+  // Inflated cells have a squared raw distance <= r2 cells^2; the margin covers the rounding of
+  // the sqrt and the scaling below (relative 1e-15 of a few metres).
+  return std::sqrt(InflationSquaredCells(robot_radius_m, resolution())) * resolution() + 1e-9;
+}
+
 PlanningMap BuildPlanningMap(const OccupancyGrid& raw, double robot_radius_m,
-                             bool unknown_is_occupied) {
+                             bool unknown_is_occupied, PlanningMapFields fields) {
   PlanningMap map;
-  BuildPlanningMap(raw, robot_radius_m, unknown_is_occupied, &map);
+  BuildPlanningMap(raw, robot_radius_m, unknown_is_occupied, &map, fields);
   return map;
 }
 
 void BuildPlanningMap(const OccupancyGrid& raw, double robot_radius_m, bool unknown_is_occupied,
-                      PlanningMap* map_ptr) {
+                      PlanningMap* map_ptr, PlanningMapFields fields) {
   if (raw.dim() != 2 && raw.dim() != 3) {
     throw std::invalid_argument("BuildPlanningMap: empty grid");
   }
@@ -92,14 +157,16 @@ void BuildPlanningMap(const OccupancyGrid& raw, double robot_radius_m, bool unkn
     map.inflated = OccupancyGrid(raw.dim(), raw.origin(), raw.size(), res, kFree);
   }
   std::vector<std::int8_t>& infl = map.inflated.mutable_data();
-  const double r_cells = robot_radius_m / res;
-  // Squared cell distances are integers: the slack makes the radius an inclusive bound.
-  const double r2 = r_cells * r_cells + 1e-9;
+  const double r2 = InflationSquaredCells(robot_radius_m, res);
   for (std::size_t i = 0; i < d.size(); ++i) {
     infl[i] = d[i] <= r2 ? kOccupied : kFree;
     d[i] = std::sqrt(d[i]) * res;
   }
   std::vector<double>& di = map.inflated_distance_m;
+  if (!fields.inflated_distance) {
+    di.clear();  // keeps the capacity for a later build that asks for it
+    return;
+  }
   SquaredDistanceTransformCells(map.inflated, false, &di);
   for (double& v : di) v = std::sqrt(v) * res;
 }

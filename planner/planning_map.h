@@ -15,7 +15,9 @@ struct PlanningMap {
   OccupancyGrid raw;       // as given (kUnknown kept)
   OccupancyGrid inflated;  // kFree / kOccupied after the unknown policy and ball inflation
   std::vector<double> raw_distance_m;       // per cell: distance to nearest raw obstacle, m
-  std::vector<double> inflated_distance_m;  // per cell: distance to nearest inflated obstacle, m
+  // Per cell: distance to the nearest inflated obstacle, m. Empty unless built with
+  // PlanningMapFields::inflated_distance (only the collision cost reads it).
+  std::vector<double> inflated_distance_m;
   double robot_radius_m = 0.0;              // inflation radius used, m
   bool unknown_is_occupied = false;         // unknown policy used
 
@@ -27,19 +29,36 @@ struct PlanningMap {
   // Same on the inflated map (surface clearance of the robot, the d of the collision
   // potential), m; 0 inside inflated obstacles and out of bounds.
   double InflatedDistance(const Eigen::Vector3d& p_W) const;
+  // InflatedDistance(p) where it is below limit_m, else +infinity: from the field if it was
+  // built, else by a search of the inflated cells within limit_m of p's cell (the same cell-centre
+  // distances, so the same values). For the collision cost along one trajectory, whose U is zero
+  // from d_thr on: no whole-window EDT needed.
+  double InflatedDistanceBelow(const Eigen::Vector3d& p_W, double limit_m) const;
   // Raw clearance trilinearly (2-D: bilinearly) interpolated between cell centres, m; smoother
   // than Clearance for gradients. Out of bounds -> 0.
   double InterpolatedClearance(const Eigen::Vector3d& p_W) const;
+  // The farthest an inflated obstacle cell centre lies from its raw obstacle, m: every cell
+  // centre is at least raw distance - this from the nearest inflated obstacle cell centre
+  // (triangle inequality), a lower bound for the search's clearance shortcut.
+  double InflationReach() const;
+  bool has_inflated_distance() const { return !inflated_distance_m.empty(); }
   int dim() const { return raw.dim(); }
   double resolution() const { return raw.resolution(); }
 };
 
+// Which fields BuildPlanningMap computes beyond the raw field and the inflated grid.
+struct PlanningMapFields {
+  // The inflated map's own distance field (a second EDT of the whole window): the collision
+  // cost's d. The plain search and the path-based planner do without it.
+  bool inflated_distance = true;
+};
+
 // Throws std::invalid_argument if raw is empty (dim 0) or robot_radius_m is negative/not finite.
 PlanningMap BuildPlanningMap(const OccupancyGrid& raw, double robot_radius_m,
-                             bool unknown_is_occupied);
+                             bool unknown_is_occupied, PlanningMapFields fields = {});
 // Same, into *map, reusing its buffers (a rebuild of a same-sized map allocates nothing new:
 // use it in loops, first-touch page faults dominate a fresh build).
 void BuildPlanningMap(const OccupancyGrid& raw, double robot_radius_m, bool unknown_is_occupied,
-                      PlanningMap* map);
+                      PlanningMap* map, PlanningMapFields fields = {});
 
 }  // namespace quadloop::planner

@@ -71,6 +71,9 @@ double HeadingErrorExcess(const Trajectory& traj, const HeadingConstraint& hc, d
 }
 
 std::vector<float> CollisionPotentialGrid(const PlanningMap& map, const CollisionCostConfig& cc) {
+  QUADLOOP_CHECK(map.has_inflated_distance(),
+                 "collision cost: the planning map needs its inflated distance field "
+                 "(PlanningMapFields::inflated_distance)");
   const std::size_t n = map.inflated_distance_m.size();
   std::vector<float> pot(n, 0.0f);
   for (std::size_t i = 0; i < n; ++i) {
@@ -160,7 +163,8 @@ double TrajectoryCollisionCost(const Trajectory& trajectory, const PlanningMap& 
     for (int j = 1; j <= n; ++j) {
       const double t = j == n ? seg.duration : j * h;
       const Eigen::Vector3d p = EvaluateSegment(seg, t, 0);
-      const double u = CollisionPotential(map.InflatedDistance(p), cc.f_max, cc.d_thr, cc.k);
+      const double u =
+          CollisionPotential(map.InflatedDistanceBelow(p, cc.d_thr), cc.f_max, cc.d_thr, cc.k);
       if (u > 0.0) {
         Eigen::Vector3d v = EvaluateSegment(seg, t, 1);
         if (map.dim() == 2) v.z() = 0.0;
@@ -235,7 +239,10 @@ LatticeSearchOptions LatticeOptionsFromConfig(const PlannerConfig& c, const Plan
   opt.max_expansions = c.max_expansions;
   opt.max_time_ms = c.max_time_ms;
   opt.sweep = c.collision_check == CollisionCheck::kSweep;
-  opt.distance = &map.inflated_distance_m;
+  // The clearance shortcut's bound from the raw field (the inflated field is built only for the
+  // collision cost); the shortcut changes no outcome, only how many cells are tested.
+  opt.distance = &map.raw_distance_m;
+  opt.distance_offset = map.InflationReach();
   return opt;
 }
 

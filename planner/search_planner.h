@@ -102,7 +102,8 @@ std::vector<float> CollisionPotentialGradientGrid(const PlanningMap& map,
 std::vector<std::uint8_t> TunnelMask(const PlanningMap& map, const Trajectory& trajectory,
                                      double radius);
 
-/// Jc = int U(d(p(t))) |v(t)| dt along a trajectory, U from `cc`, d = InflatedDistance,
+/// Jc = int U(d(p(t))) |v(t)| dt along a trajectory, U from `cc`, d = InflatedDistance (by
+/// InflatedDistanceBelow(p, d_thr): the map needs no inflated field),
 /// right Riemann sum with `samples_per_segment` samples per segment (0: one per half cell).
 double TrajectoryCollisionCost(const Trajectory& trajectory, const PlanningMap& map,
                                const CollisionCostConfig& cc, int samples_per_segment);

@@ -464,13 +464,23 @@ double ClosedLoop::StartYaw(const Cycle& cycle) const {
   return 0.0;
 }
 
+// Only the collision cost reads the inflated map's own distance field (a second EDT of the
+// window); the other variants' maps go without it.
+planner::PlanningMapFields ClosedLoop::PlanningFields() const {
+  planner::PlanningMapFields fields;
+  fields.inflated_distance =
+      config_.planner.variant == planner::PlannerVariant::kSearchCollisionCost;
+  return fields;
+}
+
 // The planner and the keep/brake check see the local map as of now, inflated (in place: no
 // allocation once the window has its size), and which of its cells are known to be free.
 void ClosedLoop::RebuildPlanningMap() {
   const ScopedStage stage(parts_.timer, LoopStage::kDistanceField);
   try {
     planner::BuildPlanningMap(map_->grid(), config_.planner.robot_radius,
-                              config_.planner.unknown_is_occupied, &planning_map_);
+                              config_.planner.unknown_is_occupied, &planning_map_,
+                              PlanningFields());
   } catch (const std::invalid_argument& e) {
     throw ConfigError(config_.source + ": map: " + e.what());
   }
@@ -553,7 +563,7 @@ void ClosedLoop::EscapeInflation(const Cycle& cycle, planner::PlanResult* result
   if (planning_map_.IsFree(p) || planning_map_.Clearance(p) < hull) return;
   try {
     planner::BuildPlanningMap(map_->grid(), hull, config_.planner.unknown_is_occupied,
-                              &escape_map_);
+                              &escape_map_, PlanningFields());
   } catch (const std::invalid_argument& e) {
     throw ConfigError(config_.source + ": map: " + e.what());
   }

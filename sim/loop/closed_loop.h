@@ -251,6 +251,7 @@ class ClosedLoop {
   void Replan(FlightSummary* summary, const PlanFn& on_plan);
   Cycle BeginCycle() const;
   double StartYaw(const Cycle& cycle) const;
+  planner::PlanningMapFields PlanningFields() const;
   void RebuildPlanningMap();
   planner::PlanResult PlanFromReference(const Cycle& cycle, PlanRecord* rec, double* wall_ms);
   void RecordPlan(const planner::PlanResult& result, double wall_ms, const Cycle& cycle,

@@ -151,6 +151,63 @@ TEST(PlanningMapTest, QueriesMatchComponents) {
   EXPECT_THROW(BuildPlanningMap(g, -0.1, false), std::invalid_argument);
 }
 
+// Without the inflated field (PlanningMapFields), the collision cost's bounded query gives the
+// field's values below its limit and +infinity from it on; the raw field less InflationReach()
+// never exceeds the inflated distance (the search's shortcut bound).
+TEST(PlanningMapTest, InflatedDistanceBelowEqualsTheFieldBelowItsLimit) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  int k = 0, below = 0, above = 0, by_bound = 0;
+  for (const Eigen::Vector3i& size : {Eigen::Vector3i(40, 30, 1), Eigen::Vector3i(24, 20, 12)}) {
+    const int dim = size.z() == 1 ? 2 : 3;
+    for (double p_occ : {0.002, 0.02}) {
+      const OccupancyGrid g = RandomGrid(dim, size, p_occ, 0.1, 700 + k++);
+      for (bool unknown_occ : {false, true}) {
+        for (double r : {0.0, 0.25}) {
+          SCOPED_TRACE("dim " + std::to_string(dim) + " p_occ " + std::to_string(p_occ) +
+                       " unknown_occ " + std::to_string(unknown_occ) + " r " + std::to_string(r));
+          const PlanningMap full = BuildPlanningMap(g, r, unknown_occ);
+          PlanningMapFields lean_fields;
+          lean_fields.inflated_distance = false;
+          const PlanningMap lean = BuildPlanningMap(g, r, unknown_occ, lean_fields);
+          ASSERT_TRUE(full.has_inflated_distance());
+          ASSERT_FALSE(lean.has_inflated_distance());
+          EXPECT_EQ(lean.inflated.data(), full.inflated.data());
+          EXPECT_EQ(lean.raw_distance_m, full.raw_distance_m);
+          const double reach = lean.InflationReach();
+          for (int z = 0; z < size.z(); ++z) {
+            for (int y = 0; y < size.y(); ++y) {
+              for (int x = 0; x < size.x(); ++x) {
+                const Eigen::Vector3i c(x, y, z);
+                const std::size_t i = static_cast<std::size_t>(g.Index(c));
+                const double d = full.inflated_distance_m[i];
+                EXPECT_LE(full.raw_distance_m[i] - reach, d) << c.transpose();
+                const Eigen::Vector3d p = g.CenterOf(c) + Eigen::Vector3d(0.02, -0.03, 0.01);
+                for (double limit : {0.0, 0.1, 0.35, 1.0, 2.5}) {
+                  const double want = d < limit ? d : kInf;
+                  EXPECT_EQ(lean.InflatedDistanceBelow(p, limit), want)
+                      << c.transpose() << " limit " << limit;
+                  EXPECT_EQ(full.InflatedDistanceBelow(p, limit), want);
+                  below += d < limit && d > 0.0;
+                  above += std::isfinite(d) && d >= limit;
+                  by_bound += lean.raw_distance_m[i] - reach >= limit;
+                }
+              }
+            }
+          }
+          // Outside the grid: 0, as InflatedDistance.
+          const Eigen::Vector3d out = g.origin() - Eigen::Vector3d::Constant(0.5);
+          EXPECT_EQ(lean.InflatedDistanceBelow(out, 1.0), 0.0);
+          EXPECT_EQ(lean.InflatedDistanceBelow(out, 0.0), kInf);
+        }
+      }
+    }
+  }
+  // Every branch was taken: distances below the limit, above it, and cut by the raw bound.
+  EXPECT_GT(below, 1000);
+  EXPECT_GT(above, 1000);
+  EXPECT_GT(by_bound, 100);
+}
+
 TEST(PlanningMapTest, RebuildIntoExistingMapEqualsFreshBuild) {
   PlanningMap reused;
   int k = 0;

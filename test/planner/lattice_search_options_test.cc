@@ -127,6 +127,9 @@ struct Setting {
   ControlOrder order;
   bool potential, tunnel;
   double epsilon;
+  // The shortcut's bound from the raw field less the inflation's reach (what SearchPlanner
+  // passes) instead of the inflated map's own field.
+  bool raw_bound = false;
 };
 
 TEST(LatticeSearchOptionsTest, AStarEqualsBruteForceWithEveryOptionAtNonDyadicStates) {
@@ -135,7 +138,11 @@ TEST(LatticeSearchOptionsTest, AStarEqualsBruteForceWithEveryOptionAtNonDyadicSt
                                          {"potential", ControlOrder::kAcc, true, false, 1.0},
                                          {"potential tunnel", ControlOrder::kAcc, true, true, 1.0},
                                          {"epsilon 1.5", ControlOrder::kAcc, false, false, 1.5},
-                                         {"jrk potential", ControlOrder::kJrk, true, true, 1.0}};
+                                         {"jrk potential", ControlOrder::kJrk, true, true, 1.0},
+                                         {"raw bound acc", ControlOrder::kAcc, false, false, 1.0,
+                                          true},
+                                         {"raw bound jrk", ControlOrder::kJrk, false, false, 1.0,
+                                          true}};
   const Eigen::Vector3d start_p(2.1, 0.35, 0.0);
   int solved = 0, total = 0, with_cost = 0;
   for (const Setting& st : settings) {
@@ -146,7 +153,8 @@ TEST(LatticeSearchOptionsTest, AStarEqualsBruteForceWithEveryOptionAtNonDyadicSt
     for (std::uint64_t seed = 1; seed <= 3; ++seed) {
       SCOPED_TRACE(std::string(st.name) + " seed " + std::to_string(seed));
       const OccupancyGrid raw = RandomGrid(seed, start_p, goal);
-      const PlanningMap map = BuildPlanningMap(raw, 0.1, false);
+      // The raw-bound settings inflate by 2 cells, where the raw and inflated fields differ.
+      const PlanningMap map = BuildPlanningMap(raw, st.raw_bound ? 0.3 : 0.1, false);
       LatticeSearchOptions opt;
       opt.dim = 2;
       opt.order = st.order;
@@ -159,7 +167,8 @@ TEST(LatticeSearchOptionsTest, AStarEqualsBruteForceWithEveryOptionAtNonDyadicSt
       opt.epsilon = 1.0;
       opt.max_expansions = 10000000;
       opt.max_time_ms = 1e7;
-      opt.distance = &map.inflated_distance_m;
+      opt.distance = st.raw_bound ? &map.raw_distance_m : &map.inflated_distance_m;
+      opt.distance_offset = st.raw_bound ? map.InflationReach() : 0.0;
       std::vector<float> potential;
       if (st.potential) {
         potential.resize(map.inflated_distance_m.size());
