@@ -72,23 +72,56 @@ void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_oc
   const std::vector<std::int8_t>& data = grid.data();
   std::vector<double>& out = *out_ptr;
   out.resize(data.size());
-  for (std::size_t i = 0; i < data.size(); ++i) {
-    out[i] = IsObstacleValue(data[i], unknown_is_occupied) ? 0.0 : kInf;
-  }
   if (data.empty()) return;
-  // x lines: f is 0 on obstacles and +inf elsewhere, so two sweeps give the 1-D distance.
-  for (std::int64_t row = 0; row < static_cast<std::int64_t>(ny) * nz; ++row) {
-    double* line = out.data() + row * nx;
-    double last = -kInf;  // position of the last obstacle seen
-    for (int q = 0; q < nx; ++q) {
-      if (line[q] == 0.0) last = q;
-      line[q] = q - last;  // +inf before the first obstacle
+  // 0 on obstacles, +inf elsewhere, and the bounding box of the non-obstacle cells.
+  int lo[3] = {nx, ny, nz}, hi[3] = {-1, -1, -1};
+  for (int z = 0; z < nz; ++z) {
+    for (int y = 0; y < ny; ++y) {
+      const std::size_t row = (static_cast<std::size_t>(z) * ny + y) * nx;
+      int first = -1, last = -1;
+      for (int x = 0; x < nx; ++x) {
+        const bool obstacle = IsObstacleValue(data[row + x], unknown_is_occupied);
+        out[row + x] = obstacle ? 0.0 : kInf;
+        if (!obstacle) {
+          if (first < 0) first = x;
+          last = x;
+        }
+      }
+      if (first < 0) continue;
+      lo[0] = std::min(lo[0], first);
+      hi[0] = std::max(hi[0], last);
+      lo[1] = std::min(lo[1], y);
+      hi[1] = std::max(hi[1], y);
+      lo[2] = std::min(lo[2], z);
+      hi[2] = std::max(hi[2], z);
     }
-    last = kInf;
-    for (int q = nx - 1; q >= 0; --q) {
-      if (line[q] == 0.0) last = q;
-      const double d = std::min(line[q], last - q);
-      line[q] = d * d;
+  }
+  if (hi[0] < 0) return;  // obstacles only: all 0
+  // Every cell outside the box is an obstacle (distance 0). For a cell inside it, an obstacle
+  // beyond the box is never nearer than the obstacle cell of the one-cell shell that lies between
+  // (per axis that cell's index is between the two, or equal to the other's): so the transform
+  // restricted to the box grown by one cell (clipped to the grid) is exact. With a fence (cells
+  // outside the world's bounds occupied) that box is the flight volume, not the whole window.
+  const int n_axis[3] = {nx, ny, nz};
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(0, lo[a] - 1);
+    hi[a] = std::min(n_axis[a] - 1, hi[a] + 1);
+  }
+  // x lines: f is 0 on obstacles and +inf elsewhere, so two sweeps give the 1-D distance.
+  for (int z = lo[2]; z <= hi[2]; ++z) {
+    for (int y = lo[1]; y <= hi[1]; ++y) {
+      double* line = out.data() + (static_cast<std::int64_t>(z) * ny + y) * nx;
+      double last = -kInf;  // position of the last obstacle seen
+      for (int q = lo[0]; q <= hi[0]; ++q) {
+        if (line[q] == 0.0) last = q;
+        line[q] = q - last;  // +inf before the first obstacle
+      }
+      last = kInf;
+      for (int q = hi[0]; q >= lo[0]; --q) {
+        if (line[q] == 0.0) last = q;
+        const double d = std::min(line[q], last - q);
+        line[q] = d * d;
+      }
     }
   }
   // y and z lines with the parabola envelope. Lines are processed in blocks of consecutive x,
@@ -97,11 +130,14 @@ void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_oc
   constexpr int kBlock = 16;
   const int max_n = std::max(ny, nz);
   std::vector<double> f(static_cast<std::size_t>(max_n) * kBlock), d(max_n);
-  auto pass = [&](int n, std::int64_t stride, int n2, std::int64_t stride2) {
-    for (int b = 0; b < n2; ++b) {
-      for (int a0 = 0; a0 < nx; a0 += kBlock) {
-        const int w = std::min(kBlock, nx - a0);
-        double* base = out.data() + a0 + b * stride2;
+  // Lines along an axis of the given stride over [q0, q1], one per x in [lo0, hi0] and per index
+  // b in [b0, b1] of the remaining axis (stride2).
+  auto pass = [&](int q0, int q1, std::int64_t stride, int b0, int b1, std::int64_t stride2) {
+    const int n = q1 - q0 + 1;
+    for (int b = b0; b <= b1; ++b) {
+      for (int a0 = lo[0]; a0 <= hi[0]; a0 += kBlock) {
+        const int w = std::min(kBlock, hi[0] + 1 - a0);
+        double* base = out.data() + a0 + b * stride2 + q0 * stride;
         for (int q = 0; q < n; ++q) {
           const double* src = base + q * stride;
           for (int a = 0; a < w; ++a) f[static_cast<std::size_t>(a) * n + q] = src[a];
@@ -119,8 +155,8 @@ void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_oc
     }
   };
   const std::int64_t sy = nx, sz = static_cast<std::int64_t>(nx) * ny;
-  pass(ny, sy, nz, sz);
-  if (grid.dim() == 3 && nz > 1) pass(nz, sz, ny, sy);
+  pass(lo[1], hi[1], sy, lo[2], hi[2], sz);
+  if (grid.dim() == 3 && nz > 1) pass(lo[2], hi[2], sz, lo[1], hi[1], sy);
 }
 
 std::vector<double> EuclideanDistanceField(const OccupancyGrid& grid, bool unknown_is_occupied) {

@@ -66,6 +66,45 @@ TEST(DistanceFieldTest, SquaredEdtEqualsBruteForce) {
   }
 }
 
+// Grids whose cells outside an inner box are all obstacles (a fenced flight volume, where the
+// transform runs on the box grown by one cell only): boxes in the middle, touching faces of the
+// grid, one cell, none (all obstacles), the whole grid; against the exhaustive search.
+TEST(DistanceFieldTest, SquaredEdtEqualsBruteForceOnFencedGrids) {
+  std::mt19937_64 rng(31);
+  int trial = 0, fenced = 0;
+  for (int dim : {2, 3}) {
+    const Eigen::Vector3i size = dim == 2 ? Eigen::Vector3i(23, 17, 1) : Eigen::Vector3i(13, 9, 8);
+    for (int rep = 0; rep < 40; ++rep, ++trial) {
+      OccupancyGrid g = RandomGrid(dim, size, rep % 2 == 0 ? 0.01 : 0.1, 0.1, 300 + trial);
+      Eigen::Vector3i lo(0, 0, 0), hi(size.x() - 1, size.y() - 1, size.z() - 1);
+      const int kind = rep % 5;  // 0..2 random box, 3 one cell, 4 no free box at all
+      for (int a = 0; a < dim; ++a) {
+        std::uniform_int_distribution<int> u(0, size[a] - 1);
+        int x = u(rng), y = u(rng);
+        if (kind == 3) y = x;
+        lo[a] = std::min(x, y);
+        hi[a] = std::max(x, y);
+      }
+      for (std::int64_t i = 0; i < g.num_cells(); ++i) {
+        const Eigen::Vector3i c = g.CellOfIndex(i);
+        bool inside = kind != 4;
+        for (int a = 0; a < dim; ++a) inside = inside && c[a] >= lo[a] && c[a] <= hi[a];
+        if (!inside) g.mutable_data()[static_cast<std::size_t>(i)] = kOccupied;
+        fenced += !inside;
+      }
+      for (bool unknown_occ : {false, true}) {
+        const std::vector<double> fast = SquaredDistanceTransformCells(g, unknown_occ);
+        const std::vector<double> slow = BruteForceSquared(g, unknown_occ);
+        ASSERT_EQ(fast.size(), slow.size());
+        for (std::size_t i = 0; i < fast.size(); ++i) {
+          ASSERT_EQ(fast[i], slow[i]) << "dim " << dim << " rep " << rep << " cell " << i;
+        }
+      }
+    }
+  }
+  EXPECT_GT(fenced, 1000);
+}
+
 TEST(DistanceFieldTest, MetricFieldAndEmptyGrid) {
   OccupancyGrid g(3, Eigen::Vector3d::Zero(), Eigen::Vector3i(5, 4, 3), 0.2);
   const std::vector<double> empty = EuclideanDistanceField(g, true);
