@@ -68,7 +68,44 @@ PlanStatus EndpointStatus(const PlanningMap& map, const Eigen::Vector3i& start,
   return PlanStatus::kSuccess;
 }
 
-// One A* query on a grid: the open list and the per-cell cost, parent and closed flag.
+// Per-cell cost, parent and closed flag of A* queries, kept between the queries of one thread:
+// a cell's entries are valid only if its stamp is the query's, so a query initialises only the
+// cells it reaches (a fresh window-sized set per query cost more than the search in 3-D: page
+// faults and zero fills of 40 MB).
+struct GridAStarCellState {
+  std::vector<double> cost;  // cells, from the start
+  std::vector<std::int64_t> parent;
+  std::vector<std::uint32_t> stamp;  // query of the entries; odd: open or reached, +1: closed
+  std::uint32_t query = 0;           // current query's stamp (odd)
+
+  void Begin(std::size_t n) {
+    if (stamp.size() != n || query >= 0xfffffff0u) {
+      cost.assign(n, 0.0);
+      parent.assign(n, -1);
+      stamp.assign(n, 0u);
+      query = 1;
+    } else {
+      query += 2;
+    }
+  }
+  double Cost(std::int64_t i) const {
+    return stamp[i] - query <= 1u ? cost[i] : std::numeric_limits<double>::infinity();
+  }
+  bool Closed(std::int64_t i) const { return stamp[i] == query + 1; }
+  void Reach(std::int64_t i, double c, std::int64_t p) {
+    cost[i] = c;
+    parent[i] = p;
+    stamp[i] = query;
+  }
+  void Close(std::int64_t i) { stamp[i] = query + 1; }
+};
+
+GridAStarCellState& ThreadCellState() {
+  thread_local GridAStarCellState state;
+  return state;
+}
+
+// One A* query on a grid: the open list and the per-cell state.
 class GridAStarQuery {
  public:
   GridAStarQuery(const OccupancyGrid& g, int conn, const Eigen::Vector3i& goal,
@@ -81,22 +118,22 @@ class GridAStarQuery {
         goal_idx_(g.Index(goal)),
         size_(g.size()),
         nbrs_(MakeNeighbours(g, conn)),
-        cost_(static_cast<std::size_t>(g.num_cells()), std::numeric_limits<double>::infinity()),
-        parent_(static_cast<std::size_t>(g.num_cells()), -1),
-        closed_(static_cast<std::size_t>(g.num_cells()), false) {}
+        cells_(ThreadCellState()) {
+    cells_.Begin(static_cast<std::size_t>(g.num_cells()));
+  }
 
   // Expands from `start` until the goal cell is taken off the open list (kSuccess), the budget
   // (< 0: none) is spent (kBudgetExhausted) or the open list is empty (kNoPath).
   PlanStatus Run(const Eigen::Vector3i& start, std::int64_t max_expansions,
                  std::int64_t* expanded) {
     const std::int64_t s = g_.Index(start);
-    cost_[s] = 0.0;
+    cells_.Reach(s, 0.0, -1);
     open_.push({Heuristic(start), Heuristic(start), s});
     while (!open_.empty()) {
       const Entry e = open_.top();
       open_.pop();
-      if (closed_[e.idx]) continue;
-      closed_[e.idx] = true;
+      if (cells_.Closed(e.idx)) continue;
+      cells_.Close(e.idx);
       ++*expanded;
       if (e.idx == goal_idx_) return PlanStatus::kSuccess;
       if (max_expansions >= 0 && *expanded >= max_expansions) {
@@ -109,13 +146,13 @@ class GridAStarQuery {
 
   // The cells from start to goal, their centres and the path length (after Run's kSuccess).
   void TracePath(GridPath* out) const {
-    for (std::int64_t i = goal_idx_; i >= 0; i = parent_[i]) {
+    for (std::int64_t i = goal_idx_; i >= 0; i = cells_.parent[i]) {
       out->cells.push_back(g_.CellOfIndex(i));
     }
     std::reverse(out->cells.begin(), out->cells.end());
     for (const Eigen::Vector3i& c : out->cells) out->points_W.push_back(g_.CenterOf(c));
     if (raw_ == nullptr) {
-      out->length_m = cost_[goal_idx_] * g_.resolution();
+      out->length_m = cells_.Cost(goal_idx_) * g_.resolution();
       return;
     }
     double cells = 0.0;
@@ -146,16 +183,15 @@ class GridAStarQuery {
     for (const Neighbour& nb : nbrs_) {
       if (!interior && !g_.InBounds(c + nb.d)) continue;
       const std::int64_t j = idx + nb.offset;
-      if (closed_[j] || occ[j] != kFree) continue;
+      if (occ[j] != kFree || cells_.Closed(j)) continue;
       bool cuts_corner = false;
       for (std::int64_t off : nb.corners) cuts_corner = cuts_corner || occ[idx + off] != kFree;
       if (cuts_corner) continue;
       const double step =
           raw_ != nullptr && raw_->data()[j] == kUnknown ? unknown_factor_ * nb.cost : nb.cost;
-      const double cj = cost_[idx] + step;
-      if (cj < cost_[j]) {
-        cost_[j] = cj;
-        parent_[j] = idx;
+      const double cj = cells_.cost[idx] + step;  // idx is closed: its entry is this query's
+      if (cj < cells_.Cost(j)) {
+        cells_.Reach(j, cj, idx);
         const double h = Heuristic(c + nb.d);
         open_.push({cj + h, h, j});
       }
@@ -170,9 +206,7 @@ class GridAStarQuery {
   const std::int64_t goal_idx_;
   const Eigen::Vector3i size_;
   const std::vector<Neighbour> nbrs_;
-  std::vector<double> cost_;  // cells, from the start
-  std::vector<std::int64_t> parent_;
-  std::vector<bool> closed_;
+  GridAStarCellState& cells_;  // this thread's; one query at a time per thread
   std::priority_queue<Entry> open_;
 };
 

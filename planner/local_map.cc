@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace quadloop::planner {
@@ -111,23 +112,29 @@ long LocalMap::MarkOutsideOccupied(const Eigen::Vector3d& lo_W, const Eigen::Vec
     first[a] = static_cast<int>(std::clamp(f, 0.0, static_cast<double>(g.size()[a])));
     last[a] = static_cast<int>(std::clamp(l, -1.0, static_cast<double>(g.size()[a] - 1)));
   }
+  // Row spans on the raw cells (a branch-free loop the compiler vectorises): at every scan this
+  // rewrites the cells outside the bounds, most of a 3-D window.
   long changed = 0;
-  auto occupy = [&](int x, int y, int z) {
-    const Eigen::Vector3i cell(x, y, z);
-    if (grid_.At(cell) != kOccupied) {
-      grid_.Set(cell, kOccupied);
-      ++changed;
+  std::int8_t* cells = grid_.mutable_data().data();
+  const int nx = g.size().x(), ny = g.size().y();
+  auto occupy = [&](std::int8_t* row, int x0, int x1) {
+    long n = 0;
+    for (int x = x0; x < x1; ++x) {
+      n += row[x] != kOccupied;
+      row[x] = kOccupied;
     }
+    changed += n;
   };
   for (int z = 0; z < g.size().z(); ++z) {
     const bool z_out = g.dim() == 3 && (z < first.z() || z > last.z());
-    for (int y = 0; y < g.size().y(); ++y) {
+    for (int y = 0; y < ny; ++y) {
+      std::int8_t* row = cells + (static_cast<std::int64_t>(z) * ny + y) * nx;
       if (z_out || y < first.y() || y > last.y()) {
-        for (int x = 0; x < g.size().x(); ++x) occupy(x, y, z);
+        occupy(row, 0, nx);
         continue;
       }
-      for (int x = 0; x < std::min(first.x(), g.size().x()); ++x) occupy(x, y, z);
-      for (int x = std::max(last.x() + 1, 0); x < g.size().x(); ++x) occupy(x, y, z);
+      occupy(row, 0, std::min(first.x(), nx));
+      occupy(row, std::max(last.x() + 1, 0), nx);
     }
   }
   return changed;

@@ -98,14 +98,23 @@ bool PositionsOnKnownFree(const Trajectory& traj, const OccupancyGrid& grid,
 }  // namespace
 
 std::vector<std::uint8_t> KnownFreeMask(const PlanningMap& map) {
+  std::vector<std::uint8_t> mask;
+  KnownFreeMask(map, &mask);
+  return mask;
+}
+
+void KnownFreeMask(const PlanningMap& map, std::vector<std::uint8_t>* mask_ptr) {
   const std::vector<std::int8_t>& raw = map.raw.data();
   const std::vector<std::int8_t>& inflated = map.inflated.data();
   QUADLOOP_CHECK(raw.size() == inflated.size(), "KnownFreeMask: raw and inflated grids differ");
-  std::vector<std::uint8_t> mask(raw.size(), 0);
+  std::vector<std::uint8_t>& mask = *mask_ptr;
+  mask.resize(raw.size());
+  const std::int8_t* r = raw.data();
+  const std::int8_t* f = inflated.data();
+  std::uint8_t* m = mask.data();
   for (std::size_t i = 0; i < raw.size(); ++i) {
-    mask[i] = (raw[i] != kUnknown && inflated[i] == kFree) ? 1 : 0;
+    m[i] = static_cast<std::uint8_t>((r[i] != kUnknown) & (f[i] == kFree));
   }
-  return mask;
 }
 
 Eigen::Vector3d BrakingDisplacement(const TrajectorySample& s, double a_brake) {

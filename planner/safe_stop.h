@@ -39,6 +39,8 @@ constexpr double kStopCheckMaxStep_s = 0.05;
 
 /// Per cell of map.inflated: 1 iff the raw cell is not kUnknown and the inflated cell is kFree.
 std::vector<std::uint8_t> KnownFreeMask(const PlanningMap& map);
+/// Same, into *mask (resized; its capacity is reused: no allocation in the loop's re-plans).
+void KnownFreeMask(const PlanningMap& map, std::vector<std::uint8_t>* mask);
 
 /// Displacement of MakeBrakingTrajectory(s, a_brake) (a_brake > 0, m/s^2): 0.5 v T + a T^2/12,
 /// T = BrakingDuration(s, a_brake), m.

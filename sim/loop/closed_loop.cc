@@ -484,7 +484,7 @@ void ClosedLoop::RebuildPlanningMap() {
   } catch (const std::invalid_argument& e) {
     throw ConfigError(config_.source + ": map: " + e.what());
   }
-  known_free_ = planner::KnownFreeMask(planning_map_);
+  planner::KnownFreeMask(planning_map_, &known_free_);
 }
 
 // How far ahead the known free space reaches from the cycle's start (along its velocity, or
@@ -567,7 +567,7 @@ void ClosedLoop::EscapeInflation(const Cycle& cycle, planner::PlanResult* result
   } catch (const std::invalid_argument& e) {
     throw ConfigError(config_.source + ": map: " + e.what());
   }
-  escape_known_free_ = planner::KnownFreeMask(escape_map_);
+  planner::KnownFreeMask(escape_map_, &escape_known_free_);
   const Eigen::Vector3d exit = NearestFreeCell(planning_map_, p, 2.0, config_.loop.altitude_m,
                                                [](const Eigen::Vector3d&) { return true; });
   if (!planning_map_.IsFree(exit)) return;
