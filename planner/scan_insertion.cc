@@ -183,10 +183,22 @@ void InsertRay(OccupancyGrid* grid, const Eigen::Vector3d& from_W, const Eigen::
     delta[i] = step[i] * stride[i];
   }
   std::int8_t* cells = data.data();
-  for (int n = left[0] + left[1] + left[2]; n > 0; --n) {
-    const int axis = (tm[0] <= tm[1] && tm[0] <= tm[2]) ? 0 : (tm[1] <= tm[2] ? 1 : 2);
-    idx += delta[axis];
-    tm[axis] = --left[axis] == 0 ? kInf : tm[axis] + t_delta[axis];
+  // In registers (an axis-indexed array puts a store and a load on every step's critical path).
+  double t0 = tm[0], t1 = tm[1], t2 = tm[2];
+  const double dt0 = t_delta[0], dt1 = t_delta[1], dt2 = t_delta[2];
+  int l0 = left[0], l1 = left[1], l2 = left[2];
+  const long d0 = delta[0], d1 = delta[1], d2 = delta[2];
+  for (int n = l0 + l1 + l2; n > 0; --n) {
+    if (t0 <= t1 && t0 <= t2) {
+      idx += d0;
+      t0 = --l0 == 0 ? kInf : t0 + dt0;
+    } else if (t1 <= t2) {
+      idx += d1;
+      t1 = --l1 == 0 ? kInf : t1 + dt1;
+    } else {
+      idx += d2;
+      t2 = --l2 == 0 ? kInf : t2 + dt2;
+    }
     if (cells[idx] != kOccupied) cells[idx] = kFree;
   }
   last = idx;
