@@ -67,27 +67,33 @@ std::vector<double> SquaredDistanceTransformCells(const OccupancyGrid& grid,
 }
 
 void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_occupied,
-                                   std::vector<double>* out_ptr) {
+                                   std::vector<double>* out_ptr, TransformBox* box_out) {
   const int nx = grid.size().x(), ny = grid.size().y(), nz = grid.size().z();
   const std::vector<std::int8_t>& data = grid.data();
   std::vector<double>& out = *out_ptr;
   out.resize(data.size());
+  if (box_out != nullptr) *box_out = TransformBox{};
   if (data.empty()) return;
-  // 0 on obstacles, +inf elsewhere, and the bounding box of the non-obstacle cells.
+  // 0 on obstacles, +inf elsewhere, and the bounding box of the non-obstacle cells. Per row:
+  // the first and last non-obstacle cell on the bytes, then a fill or a branch-free select.
   int lo[3] = {nx, ny, nz}, hi[3] = {-1, -1, -1};
   for (int z = 0; z < nz; ++z) {
     for (int y = 0; y < ny; ++y) {
       const std::size_t row = (static_cast<std::size_t>(z) * ny + y) * nx;
-      int first = -1, last = -1;
-      for (int x = 0; x < nx; ++x) {
-        const bool obstacle = IsObstacleValue(data[row + x], unknown_is_occupied);
-        out[row + x] = obstacle ? 0.0 : kInf;
-        if (!obstacle) {
-          if (first < 0) first = x;
-          last = x;
-        }
+      const std::int8_t* v = data.data() + row;
+      double* o = out.data() + row;
+      int first = 0;
+      while (first < nx && IsObstacleValue(v[first], unknown_is_occupied)) ++first;
+      if (first == nx) {
+        std::fill(o, o + nx, 0.0);
+        continue;
       }
-      if (first < 0) continue;
+      int last = nx - 1;
+      while (IsObstacleValue(v[last], unknown_is_occupied)) --last;
+      for (int x = 0; x < nx; ++x) {
+        const bool obstacle = (v[x] > 0) | (unknown_is_occupied & (v[x] == kUnknown));
+        o[x] = obstacle ? 0.0 : kInf;
+      }
       lo[0] = std::min(lo[0], first);
       hi[0] = std::max(hi[0], last);
       lo[1] = std::min(lo[1], y);
@@ -157,6 +163,12 @@ void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_oc
   const std::int64_t sy = nx, sz = static_cast<std::int64_t>(nx) * ny;
   pass(lo[1], hi[1], sy, lo[2], hi[2], sz);
   if (grid.dim() == 3 && nz > 1) pass(lo[2], hi[2], sz, lo[1], hi[1], sy);
+  if (box_out != nullptr) {
+    for (int a = 0; a < 3; ++a) {
+      box_out->lo[a] = lo[a];
+      box_out->hi[a] = hi[a];
+    }
+  }
 }
 
 std::vector<double> EuclideanDistanceField(const OccupancyGrid& grid, bool unknown_is_occupied) {

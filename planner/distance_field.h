@@ -17,9 +17,19 @@ inline bool IsObstacleValue(std::int8_t v, bool unknown_is_occupied) {
 // +infinity if the grid holds no obstacle. 2-D grids use x and y only.
 std::vector<double> SquaredDistanceTransformCells(const OccupancyGrid& grid,
                                                   bool unknown_is_occupied);
-// Same, into *out (resized; its capacity is reused, which avoids page faults on rebuilds).
+// The cells a transform computed: outside [lo, hi] (inclusive, per axis) every cell is an
+// obstacle (0). Empty (lo > hi on x) if every cell is an obstacle.
+struct TransformBox {
+  int lo[3] = {0, 0, 0};
+  int hi[3] = {-1, -1, -1};
+  bool empty() const { return hi[0] < lo[0]; }
+};
+
+// Same, into *out (resized; its capacity is reused, which avoids page faults on rebuilds). The
+// transform runs on the bounding box of the non-obstacle cells grown by one cell (exact: see
+// the .cc), returned in *box if not null.
 void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_occupied,
-                                   std::vector<double>* out);
+                                   std::vector<double>* out, TransformBox* box = nullptr);
 
 // Distance in metres from each cell centre to the nearest obstacle cell centre (0 on obstacles,
 // +infinity if there is none), indexed like grid.data().

@@ -151,16 +151,27 @@ void BuildPlanningMap(const OccupancyGrid& raw, double robot_radius_m, bool unkn
   const double res = raw.resolution();
   // Squared cell distances in place, thresholded for the ball inflation, then converted to m.
   std::vector<double>& d = map.raw_distance_m;
-  SquaredDistanceTransformCells(raw, unknown_is_occupied, &d);
+  TransformBox box;
+  SquaredDistanceTransformCells(raw, unknown_is_occupied, &d, &box);
   if (map.inflated.dim() != raw.dim() || map.inflated.size() != raw.size() ||
       map.inflated.origin() != raw.origin() || map.inflated.resolution() != res) {
     map.inflated = OccupancyGrid(raw.dim(), raw.origin(), raw.size(), res, kFree);
   }
   std::vector<std::int8_t>& infl = map.inflated.mutable_data();
   const double r2 = InflationSquaredCells(robot_radius_m, res);
-  for (std::size_t i = 0; i < d.size(); ++i) {
-    infl[i] = d[i] <= r2 ? kOccupied : kFree;
-    d[i] = std::sqrt(d[i]) * res;
+  // Outside the transform's box every cell is an obstacle: 0 m, inflated.
+  std::fill(infl.begin(), infl.end(), kOccupied);
+  if (!box.empty()) {
+    const int nx = raw.size().x(), ny = raw.size().y();
+    for (int z = box.lo[2]; z <= box.hi[2]; ++z) {
+      for (int y = box.lo[1]; y <= box.hi[1]; ++y) {
+        const std::size_t row = (static_cast<std::size_t>(z) * ny + y) * nx;
+        for (std::size_t i = row + box.lo[0]; i <= row + box.hi[0]; ++i) {
+          infl[i] = d[i] <= r2 ? kOccupied : kFree;
+          d[i] = std::sqrt(d[i]) * res;
+        }
+      }
+    }
   }
   std::vector<double>& di = map.inflated_distance_m;
   if (!fields.inflated_distance) {

@@ -99,6 +99,13 @@ TEST(DistanceFieldTest, SquaredEdtEqualsBruteForceOnFencedGrids) {
         for (std::size_t i = 0; i < fast.size(); ++i) {
           ASSERT_EQ(fast[i], slow[i]) << "dim " << dim << " rep " << rep << " cell " << i;
         }
+        // The planning map's per-cell passes over the same box: metres and the ball inflation.
+        const PlanningMap m = BuildPlanningMap(g, 0.25, unknown_occ);
+        for (std::size_t i = 0; i < fast.size(); ++i) {
+          ASSERT_EQ(m.raw_distance_m[i], std::sqrt(slow[i]) * g.resolution()) << "cell " << i;
+          ASSERT_EQ(m.inflated.data()[i], slow[i] <= 2.5 * 2.5 + 1e-9 ? kOccupied : kFree)
+              << "cell " << i;
+        }
       }
     }
   }
