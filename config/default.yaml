@@ -287,6 +287,19 @@ loop:                          # receding-horizon navigation loop (sim/scenario/
                                # unknown cell costs this many times its length (1: unknown cells as
                                # free as seen ones; > 1: the path prefers space the lidar has seen,
                                # e.g. a seen window over the unseen top of a wall)
+  known_fallback: auto         # auto | on | off; known-space fallback: after known_fallback_after_s
+                               # without progress toward the goal, each re-plan first plans on the
+                               # map whose unknown cells are obstacles (the optimistic map's
+                               # inflated obstacles plus every unknown cell; planner.robot_radius
+                               # kept from seen obstacles only) toward the seen free cell nearest
+                               # the target, and flies that plan if one is found (the optimistic
+                               # plan otherwise): a plan that rests because its way runs through
+                               # unseen space (the top of a wall above a 30 deg lidar) is replaced
+                               # by one through space already seen (the wall's window); auto = on in
+                               # 3-D, off in 2-D (the 2-D studies' flights)
+  known_fallback_after_s: 2.0  # s, (0, 1000]; loop.known_fallback: time without progress
+                               # (loop.stuck_progress_m toward the goal) before it plans in known
+                               # space
   log_every: 1                 # >= 1; controller steps per log.csv row
   yaw_mode: auto               # auto | fixed | velocity | planned; heading reference: auto =
                                # planned with planner.yaw.mode planned, else fixed; fixed =

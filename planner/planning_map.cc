@@ -59,7 +59,8 @@ double PlanningMap::InflatedDistanceBelow(const Eigen::Vector3d& p_W, double lim
     for (int dy = -r; dy <= r; ++dy) {
       const int y = c.y() + dy;
       if (y < 0 || y >= size.y()) continue;
-      const std::int64_t yz2 = static_cast<std::int64_t>(dy) * dy + static_cast<std::int64_t>(dz) * dz;
+      const std::int64_t yz2 =
+          static_cast<std::int64_t>(dy) * dy + static_cast<std::int64_t>(dz) * dz;
       if (static_cast<double>(yz2) > r2) continue;
       const std::int64_t row = (static_cast<std::int64_t>(z) * size.y() + y) * size.x();
       const int x0 = std::max(0, c.x() - r), x1 = std::min(size.x() - 1, c.x() + r);
@@ -176,6 +177,37 @@ void BuildPlanningMap(const OccupancyGrid& raw, double robot_radius_m, bool unkn
   std::vector<double>& di = map.inflated_distance_m;
   if (!fields.inflated_distance) {
     di.clear();  // keeps the capacity for a later build that asks for it
+    return;
+  }
+  SquaredDistanceTransformCells(map.inflated, false, &di);
+  for (double& v : di) v = std::sqrt(v) * res;
+}
+
+void BuildKnownSpaceMap(const PlanningMap& optimistic, PlanningMap* map_ptr,
+                        PlanningMapFields fields) {
+  if (optimistic.unknown_is_occupied) {
+    throw std::invalid_argument(
+        "BuildKnownSpaceMap: the optimistic map counts unknown cells "
+        "occupied already");
+  }
+  PlanningMap& map = *map_ptr;
+  map.raw = optimistic.raw;
+  map.robot_radius_m = optimistic.robot_radius_m;
+  map.unknown_is_occupied = true;
+  map.inflated = optimistic.inflated;
+  const std::vector<std::int8_t>& raw = map.raw.data();
+  std::vector<std::int8_t>& infl = map.inflated.mutable_data();
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    if (raw[i] == kUnknown) infl[i] = kOccupied;
+  }
+  // Nearest occupied-or-unknown cell: a cell c is at least d(c) - reach from an inflated obstacle
+  // (triangle inequality through its raw obstacle) and at least d(c) from an unknown cell.
+  const double res = map.raw.resolution();
+  SquaredDistanceTransformCells(map.raw, true, &map.raw_distance_m);
+  for (double& v : map.raw_distance_m) v = std::sqrt(v) * res;
+  std::vector<double>& di = map.inflated_distance_m;
+  if (!fields.inflated_distance) {
+    di.clear();
     return;
   }
   SquaredDistanceTransformCells(map.inflated, false, &di);

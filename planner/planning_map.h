@@ -14,12 +14,12 @@ namespace quadloop::planner {
 struct PlanningMap {
   OccupancyGrid raw;       // as given (kUnknown kept)
   OccupancyGrid inflated;  // kFree / kOccupied after the unknown policy and ball inflation
-  std::vector<double> raw_distance_m;       // per cell: distance to nearest raw obstacle, m
+  std::vector<double> raw_distance_m;  // per cell: distance to nearest raw obstacle, m
   // Per cell: distance to the nearest inflated obstacle, m. Empty unless built with
   // PlanningMapFields::inflated_distance (only the collision cost reads it).
   std::vector<double> inflated_distance_m;
-  double robot_radius_m = 0.0;              // inflation radius used, m
-  bool unknown_is_occupied = false;         // unknown policy used
+  double robot_radius_m = 0.0;       // inflation radius used, m
+  bool unknown_is_occupied = false;  // unknown policy used
 
   // Inflated map at p; out of bounds is not free.
   bool IsFree(const Eigen::Vector3d& p_W) const;
@@ -60,5 +60,15 @@ PlanningMap BuildPlanningMap(const OccupancyGrid& raw, double robot_radius_m,
 // use it in loops, first-touch page faults dominate a fresh build).
 void BuildPlanningMap(const OccupancyGrid& raw, double robot_radius_m, bool unknown_is_occupied,
                       PlanningMap* map, PlanningMapFields fields = {});
+
+// The known-space map of an optimistic one (built with unknown cells free): its obstacles are
+// the optimistic map's inflated obstacles and every unknown cell itself (not inflated: a plan on
+// it crosses only cells the sensor has seen free, and keeps the robot radius from seen
+// obstacles only, as the optimistic map does). raw_distance_m is the distance to the nearest
+// occupied or unknown cell, so that the search's shortcut bound (raw distance less
+// InflationReach) still holds; the inflated field is computed on the combined obstacles if
+// `fields` asks. Throws std::invalid_argument if `optimistic` counts unknown cells occupied.
+void BuildKnownSpaceMap(const PlanningMap& optimistic, PlanningMap* map,
+                        PlanningMapFields fields = {});
 
 }  // namespace quadloop::planner

@@ -423,6 +423,7 @@ void ClosedLoop::Replan(FlightSummary* summary, const PlanFn& on_plan) {
     double wall_ms = 0.0;
     planner::PlanResult result = PlanFromReference(cycle, &rec, &wall_ms);
     RecordPlan(result, wall_ms, cycle, &rec, summary);
+    summary->known_space_plans += rec.known_space;
     if (result.status == planner::PlanStatus::kInvalidStart) {
       EscapeInflation(cycle, &result, &rec, summary);
     }
@@ -545,12 +546,48 @@ planner::PlanResult ClosedLoop::PlanFromReference(const Cycle& cycle, PlanRecord
     target = TargetAlongGridPath(planning_map_, cycle.start_ref.p_W, target,
                                  config_.loop.target_path_m, config_.loop.target_unknown_factor);
   }
+  if (parts_.mapping && KnownFallbackDue()) {
+    planner::PlanResult known = PlanInKnownSpace(cycle, target, rec);
+    if (known) {
+      *wall_ms = Ms(Clock::now() - t_begin);
+      return known;
+    }
+  }
   const planner::PlanRequest req = Request(cycle, target, &known_free_);
   rec->target = req.goal_p;
 
   planner::PlanResult result = planner_->Plan(req, planning_map_);
   *wall_ms = Ms(Clock::now() - t_begin);
   return result;
+}
+
+// Known-space fallback (loop.known_fallback): due after known_fallback_after_s without progress
+// (never with planner.unknown_is_occupied, whose map is a known-space map already).
+bool ClosedLoop::KnownFallbackDue() const {
+  return planner::SwitchOn(config_.loop.known_fallback, config_.loop.planning_dim) &&
+         !config_.planner.unknown_is_occupied &&
+         sim_->time() - last_progress_t_ > config_.loop.known_fallback_after_s;
+}
+
+// A plan on the known-space map (planner::BuildKnownSpaceMap) toward the seen free cell nearest
+// `target`, along a grid path on that map; an empty result (status not success) if there is
+// none. Every cell it is checked on is known free, so the loop's stop check holds along all of
+// it, not only its first period.
+planner::PlanResult ClosedLoop::PlanInKnownSpace(const Cycle& cycle, const Eigen::Vector3d& target,
+                                                 PlanRecord* rec) {
+  planner::PlanResult none;
+  planner::BuildKnownSpaceMap(planning_map_, &known_map_, PlanningFields());
+  planner::KnownFreeMask(known_map_, &known_map_free_);
+  Eigen::Vector3d t = NearestFreeCell(known_map_, target, 4.0, config_.loop.altitude_m,
+                                      [](const Eigen::Vector3d&) { return true; });
+  if (!known_map_.IsFree(t) || !known_map_.IsFree(cycle.start_ref.p_W)) return none;
+  t = TargetAlongGridPath(known_map_, cycle.start_ref.p_W, t, config_.loop.target_path_m, 1.0);
+  planner::PlanResult known = planner_->Plan(Request(cycle, t, &known_map_free_), known_map_);
+  if (known) {
+    rec->target = t;
+    rec->known_space = true;
+  }
+  return known;
 }
 
 // A start inside the planner's inflation but clear of the hull (a stop near an obstacle): plan
@@ -562,8 +599,8 @@ void ClosedLoop::EscapeInflation(const Cycle& cycle, planner::PlanResult* result
   const double hull = std::min(sim_->hull_radius_m(), config_.planner.robot_radius);
   if (planning_map_.IsFree(p) || planning_map_.Clearance(p) < hull) return;
   try {
-    planner::BuildPlanningMap(map_->grid(), hull, config_.planner.unknown_is_occupied,
-                              &escape_map_, PlanningFields());
+    planner::BuildPlanningMap(map_->grid(), hull, config_.planner.unknown_is_occupied, &escape_map_,
+                              PlanningFields());
   } catch (const std::invalid_argument& e) {
     throw ConfigError(config_.source + ": map: " + e.what());
   }
@@ -779,6 +816,7 @@ ClosedLoop::RunState ClosedLoop::BeginRun() {
   run.summary.min_ref_clearance_m = std::numeric_limits<double>::infinity();
   run.summary.known_free_ahead_min_m = std::numeric_limits<double>::infinity();
   run.best_goal_dist = std::numeric_limits<double>::infinity();
+  last_progress_t_ = run.last_progress_t;
   run.last_p = sim_->TrueState().p_W;
   flown_.clear();
   flown_.push_back(run.last_p);
@@ -934,6 +972,7 @@ void ClosedLoop::CheckEnd(const controller::VehicleState& s, RunState* run) {
   if (goal_dist < run->best_goal_dist - config_.loop.stuck_progress_m) {
     run->best_goal_dist = goal_dist;
     run->last_progress_t = sim_->time();
+    last_progress_t_ = run->last_progress_t;
   } else if (sim_->time() - run->last_progress_t > config_.loop.stuck_time_s && parts_.mapping) {
     if (GoalCutOff(s.p_W)) {
       sim_->DeclareOutcome(Outcome::kGoalUnreachable,

@@ -87,7 +87,8 @@ struct PlanRecord {
   double collision_cost = 0.0;
   double min_clearance_m = 0.0;  // of the plan, on the planner's map
   PlanAction action = PlanAction::kKeep;
-  bool escape = false;  // the plan is an escape from the inflation (EscapeInflation)
+  bool escape = false;       // the plan is an escape from the inflation (EscapeInflation)
+  bool known_space = false;  // planned on the known-space map (loop.known_fallback)
   Eigen::Vector3d target{Eigen::Vector3d::Zero()};  // goal given to the planner
   double known_free_ahead_m = 0.0;  // known-free range from the start state along its velocity
   bool stop_known_free = false;     // a brake from the start state stays in known-free space
@@ -160,6 +161,7 @@ struct FlightSummary {
   int stops_in_unknown = 0;              // ... of which through unknown cells (none in known space)
   int unchecked_brakes = 0;              // brakes that left the known free space (no stop found)
   int escapes = 0;                       // plans out of the inflation after a stop close to it
+  int known_space_plans = 0;             // plans of the known-space fallback (loop.known_fallback)
   int outruns = 0;                       // plans rejected: a state could not stop in known space
   double known_free_ahead_min_m = 0.0;   // min over re-plans of PlanRecord::known_free_ahead_m
   double known_free_ahead_mean_m = 0.0;  // mean over re-plans
@@ -251,6 +253,9 @@ class ClosedLoop {
   void Replan(FlightSummary* summary, const PlanFn& on_plan);
   Cycle BeginCycle() const;
   double StartYaw(const Cycle& cycle) const;
+  bool KnownFallbackDue() const;
+  planner::PlanResult PlanInKnownSpace(const Cycle& cycle, const Eigen::Vector3d& target,
+                                       PlanRecord* rec);
   planner::PlanningMapFields PlanningFields() const;
   void RebuildPlanningMap();
   planner::PlanResult PlanFromReference(const Cycle& cycle, PlanRecord* rec, double* wall_ms);
@@ -283,6 +288,9 @@ class ClosedLoop {
   std::vector<std::uint8_t> known_free_;  // per cell of planning_map_: observed and free (inflated)
   planner::PlanningMap escape_map_;       // inflated by the hull radius only (escape plans)
   std::vector<std::uint8_t> escape_known_free_;
+  planner::PlanningMap known_map_;  // unknown cells as obstacles (known-space fallback)
+  std::vector<std::uint8_t> known_map_free_;
+  double last_progress_t_ = 0.0;
   std::unique_ptr<planner::Planner> planner_;
   std::unique_ptr<WorldGeometry> geometry_;
   // A trajectory and the sim time at which it starts (and takes over).

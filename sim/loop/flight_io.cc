@@ -56,6 +56,7 @@ nlohmann::ordered_json SummaryToJson(const FlightSummary& s) {
   j["plan_stops_in_unknown"] = s.stops_in_unknown;
   j["unchecked_brakes"] = s.unchecked_brakes;
   j["escapes"] = s.escapes;
+  j["known_space_plans"] = s.known_space_plans;
   j["plans_outrunning_known_free"] = s.outruns;
   j["known_free_ahead_min_m"] = s.known_free_ahead_min_m;
   j["known_free_ahead_mean_m"] = s.known_free_ahead_mean_m;

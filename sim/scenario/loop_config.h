@@ -4,6 +4,7 @@
 #include <string>
 
 #include "config/param.h"
+#include "planner/map_config.h"
 
 namespace quadloop::sim {
 
@@ -49,6 +50,8 @@ struct LoopConfig {
   LoopTarget target = LoopTarget::kAuto;
   double target_path_m = 6.0;
   double target_unknown_factor = 1.0;
+  planner::AutoOnOff known_fallback = planner::AutoOnOff::kAuto;
+  double known_fallback_after_s = 2.0;
   int log_every = 1;
   LoopYawMode yaw_mode = LoopYawMode::kAuto;
   double yaw_rate_max = 1.5;
@@ -96,6 +99,20 @@ struct LoopConfig {
               "many times its length (1: unknown cells as free as seen ones; > 1: the path "
               "prefers space the lidar has seen, e.g. a seen window over the unseen top of a "
               "wall)"});
+    a->Visit("known_fallback", &known_fallback,
+             {"", "",
+              "known-space fallback: after known_fallback_after_s without progress toward the "
+              "goal, each re-plan first plans on the map whose unknown cells are obstacles (the "
+              "optimistic map's inflated obstacles plus every unknown cell; planner.robot_radius "
+              "kept from seen obstacles only) toward the seen free cell nearest the target, and "
+              "flies that plan if one is found (the optimistic plan otherwise): a plan that rests "
+              "because its way runs through unseen space (the top of a wall above a 30 deg "
+              "lidar) is replaced by one through space already seen (the wall's window); auto = "
+              "on in 3-D, off in 2-D (the 2-D studies' flights)"});
+    a->Visit("known_fallback_after_s", &known_fallback_after_s,
+             {"s", "(0, 1000]",
+              "loop.known_fallback: time without progress (loop.stuck_progress_m toward the "
+              "goal) before it plans in known space"});
     a->Visit("log_every", &log_every, {"", ">= 1", "controller steps per log.csv row"});
     a->Visit(
         "yaw_mode", &yaw_mode,

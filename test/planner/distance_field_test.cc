@@ -254,6 +254,54 @@ TEST(PlanningMapTest, InflatedDistanceBelowEqualsTheFieldBelowItsLimit) {
   EXPECT_GT(by_bound, 100);
 }
 
+// The known-space map: the optimistic map's inflated obstacles plus every unknown cell (not
+// inflated), its raw field the distance to the nearest occupied or unknown cell, and the search's
+// shortcut bound (raw field less InflationReach) below the distance to its obstacles.
+TEST(PlanningMapTest, KnownSpaceMapBlocksUnknownCellsAndKeepsTheShortcutBound) {
+  int k = 0, unknown_cells = 0, tight = 0;
+  for (const Eigen::Vector3i& size : {Eigen::Vector3i(40, 30, 1), Eigen::Vector3i(20, 18, 10)}) {
+    const int dim = size.z() == 1 ? 2 : 3;
+    for (double p_unknown : {0.02, 0.3}) {
+      const OccupancyGrid g = RandomGrid(dim, size, 0.01, p_unknown, 900 + k++);
+      for (double r : {0.0, 0.25}) {
+        for (bool with_field : {false, true}) {
+          SCOPED_TRACE("dim " + std::to_string(dim) + " p_unknown " + std::to_string(p_unknown) +
+                       " r " + std::to_string(r) + " field " + std::to_string(with_field));
+          PlanningMapFields fields;
+          fields.inflated_distance = with_field;
+          const PlanningMap optimistic = BuildPlanningMap(g, r, false, fields);
+          PlanningMap known;
+          BuildKnownSpaceMap(optimistic, &known, fields);
+          EXPECT_TRUE(known.unknown_is_occupied);
+          EXPECT_EQ(known.raw.data(), g.data());
+          EXPECT_EQ(known.has_inflated_distance(), with_field);
+          const std::vector<double> both = EuclideanDistanceField(g, true);
+          EXPECT_EQ(known.raw_distance_m, both);
+          const std::vector<double> obstacle_d = EuclideanDistanceField(known.inflated, false);
+          if (with_field) {
+            EXPECT_EQ(known.inflated_distance_m, obstacle_d);
+          }
+          const double reach = known.InflationReach();
+          for (std::size_t i = 0; i < g.data().size(); ++i) {
+            const bool unknown = g.data()[i] == kUnknown;
+            const std::int8_t want = unknown ? kOccupied : optimistic.inflated.data()[i];
+            ASSERT_EQ(known.inflated.data()[i], want) << "cell " << i;
+            unknown_cells += unknown;
+            ASSERT_LE(known.raw_distance_m[i] - reach, obstacle_d[i]) << "cell " << i;
+            tight += std::isfinite(obstacle_d[i]) && obstacle_d[i] > 0.0 &&
+                     obstacle_d[i] - (known.raw_distance_m[i] - reach) < 0.2;
+          }
+        }
+      }
+      PlanningMap known;
+      EXPECT_THROW(BuildKnownSpaceMap(BuildPlanningMap(g, 0.1, true), &known),
+                   std::invalid_argument);
+    }
+  }
+  EXPECT_GT(unknown_cells, 1000);
+  EXPECT_GT(tight, 1000);  // the bound is close, not vacuous
+}
+
 TEST(PlanningMapTest, RebuildIntoExistingMapEqualsFreshBuild) {
   PlanningMap reused;
   int k = 0;

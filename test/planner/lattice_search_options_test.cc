@@ -133,16 +133,15 @@ struct Setting {
 };
 
 TEST(LatticeSearchOptionsTest, AStarEqualsBruteForceWithEveryOptionAtNonDyadicStates) {
-  const std::vector<Setting> settings = {{"distance acc", ControlOrder::kAcc, false, false, 1.0},
-                                         {"distance jrk", ControlOrder::kJrk, false, false, 1.0},
-                                         {"potential", ControlOrder::kAcc, true, false, 1.0},
-                                         {"potential tunnel", ControlOrder::kAcc, true, true, 1.0},
-                                         {"epsilon 1.5", ControlOrder::kAcc, false, false, 1.5},
-                                         {"jrk potential", ControlOrder::kJrk, true, true, 1.0},
-                                         {"raw bound acc", ControlOrder::kAcc, false, false, 1.0,
-                                          true},
-                                         {"raw bound jrk", ControlOrder::kJrk, false, false, 1.0,
-                                          true}};
+  const std::vector<Setting> settings = {
+      {"distance acc", ControlOrder::kAcc, false, false, 1.0},
+      {"distance jrk", ControlOrder::kJrk, false, false, 1.0},
+      {"potential", ControlOrder::kAcc, true, false, 1.0},
+      {"potential tunnel", ControlOrder::kAcc, true, true, 1.0},
+      {"epsilon 1.5", ControlOrder::kAcc, false, false, 1.5},
+      {"jrk potential", ControlOrder::kJrk, true, true, 1.0},
+      {"raw bound acc", ControlOrder::kAcc, false, false, 1.0, true},
+      {"raw bound jrk", ControlOrder::kJrk, false, false, 1.0, true}};
   const Eigen::Vector3d start_p(2.1, 0.35, 0.0);
   int solved = 0, total = 0, with_cost = 0;
   for (const Setting& st : settings) {

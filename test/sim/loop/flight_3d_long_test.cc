@@ -46,11 +46,11 @@ INSTANTIATE_TEST_SUITE_P(VariantControl, Flight3dTest,
                          });
 
 // The windows world (worlds/windows.xml: walls with windows at different heights, a ceiling slab
-// over a sill), default settings but the variant and control: the search under jerk control, the
-// collision-cost search and the path-based baseline under acceleration control reach the goal
-// (session 11: the grid-path target, the stop check up to its horizon, the fence at the world's
-// bounds). The search under acc control does not yet: it stops in front of the third wall
-// (README, "Where 3-D stands").
+// over a sill), default settings but the variant and control: the search under acceleration and
+// jerk control, the collision-cost search and the path-based baseline under acceleration control
+// reach the goal (session 11: the grid-path target, the stop check up to its horizon, the fence at
+// the world's bounds; session 12: the known-space fallback, without which the search under
+// acceleration control stops in front of the third wall: Flight3dKnownFallbackTest).
 class Flight3dWindowsTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(Flight3dWindowsTest, ReachesTheGoalInStillAir) {
@@ -66,16 +66,37 @@ TEST_P(Flight3dWindowsTest, ReachesTheGoalInStillAir) {
   EXPECT_GT(s.min_clearance_m, 0.35) << "closer than the hull radius";
   const Eigen::Vector3d p = loop.simulator().TrueState().p_W;
   EXPECT_LT((p - loop.simulator().mission_goal()).norm(), config.mission.goal_radius + 1e-9);
+  // The search under acc control passes the third wall on plans of the known-space fallback.
+  if (param == "search:acc") {
+    EXPECT_GT(s.known_space_plans, 0);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(VariantControl, Flight3dWindowsTest,
-                         ::testing::Values("search:jrk", "search_collision_cost:acc",
+                         ::testing::Values("search:acc", "search:jrk", "search_collision_cost:acc",
                                            "path_based:acc"),
                          [](const auto& info) {
                            std::string name = info.param;
                            for (char& ch : name) ch = ch == ':' ? '_' : ch;
                            return name;
                          });
+
+// Why the known-space fallback: without it the search under acc control never passes the third
+// wall of windows.xml. Its plans run over the wall's top, which the +-15 deg lidar has not seen;
+// their first period cannot stop in known-free space, so every re-plan rests (the loop's stop
+// check) until loop.stuck_time_s ends the flight.
+TEST(Flight3dKnownFallbackTest, WithoutItTheSearchUnderAccStopsBeforeTheThirdWall) {
+  const ScenarioConfig config =
+      LoadScenario(DefaultConfigPath(), {"world=worlds/windows.xml", "loop.planning_dim=3",
+                                         "planner.control=acc", "loop.known_fallback=off"});
+  ClosedLoop loop(config);
+  const FlightSummary s = loop.Run();
+  EXPECT_EQ(s.outcome, Outcome::kStuck) << ToString(s.outcome) << ": " << s.outcome_detail;
+  EXPECT_EQ(s.known_space_plans, 0);
+  const Eigen::Vector3d p = loop.simulator().TrueState().p_W;
+  EXPECT_GT(p.x(), 26.5) << "past the second wall";
+  EXPECT_LT(p.x(), 32.85) << "before the third wall's face";
+}
 
 }  // namespace
 }  // namespace quadloop::sim
