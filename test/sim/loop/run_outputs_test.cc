@@ -99,6 +99,7 @@ const std::vector<std::pair<std::string, char>>& SummaryKeys() {
       {"plan_stops_in_unknown", 'i'},
       {"unchecked_brakes", 'i'},
       {"escapes", 'i'},
+      {"known_space_plans", 'i'},
       {"plans_outrunning_known_free", 'i'},
       {"known_free_ahead_min_m", 'n'},
       {"known_free_ahead_mean_m", 'n'},
