@@ -104,8 +104,7 @@ long LocalMap::MarkOutsideOccupied(const Eigen::Vector3d& lo_W, const Eigen::Vec
   constexpr double kSlack = 1e-9;
   // Per axis, the index range [first, last] of cells whose [min, min + r] lies in [lo, hi].
   Eigen::Vector3i first = Eigen::Vector3i::Zero(), last = Eigen::Vector3i::Zero();
-  for (int a = 0; a < 3; ++a) {
-    if (a >= g.dim()) break;
+  for (int a = 0; a < g.dim(); ++a) {
     const double f = std::ceil((lo_W[a] - g.origin()[a]) / r - kSlack);
     const double l = std::floor((hi_W[a] - g.origin()[a]) / r + kSlack) - 1.0;
     // Clamped in double first: the box may lie far outside the window.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <utility>
 
 #include "planner/scan_insertion.h"
 
@@ -167,19 +168,18 @@ TEST(GridSearchTest, UnknownStepFactorPrefersSeenCells) {
   EXPECT_LE(max_y(plain), 21);                     // through the near gap
   EXPECT_GE(max_y(seen), 34);                      // round by the far gap
   EXPECT_GT(seen.length_m, plain.length_m + 1.0);  // 4.56 m against 3.4 m
-  double length = 0.0, cost = 0.0;
-  for (std::size_t i = 1; i < seen.cells.size(); ++i) {
-    const double step = (seen.cells[i] - seen.cells[i - 1]).cast<double>().norm() * 0.1;
-    length += step;
-    cost += map.raw.At(seen.cells[i]) == kUnknown ? 3.0 * step : step;
-  }
-  EXPECT_NEAR(seen.length_m, length, 1e-9);
-  double plain_cost = 0.0;
-  for (std::size_t i = 1; i < plain.cells.size(); ++i) {
-    const double step = (plain.cells[i] - plain.cells[i - 1]).cast<double>().norm() * 0.1;
-    plain_cost += map.raw.At(plain.cells[i]) == kUnknown ? 3.0 * step : step;
-  }
-  EXPECT_LT(cost, plain_cost);
+  // A path's length and its weighted cost (steps into unknown cells count 3 times), m.
+  const auto length_and_cost = [&map](const GridPath& p) {
+    double length = 0.0, cost = 0.0;
+    for (std::size_t i = 1; i < p.cells.size(); ++i) {
+      const double step = (p.cells[i] - p.cells[i - 1]).cast<double>().norm() * 0.1;
+      length += step;
+      cost += map.raw.At(p.cells[i]) == kUnknown ? 3.0 * step : step;
+    }
+    return std::make_pair(length, cost);
+  };
+  EXPECT_NEAR(seen.length_m, length_and_cost(seen).first, 1e-9);
+  EXPECT_LT(length_and_cost(seen).second, length_and_cost(plain).second);
   weighted.unknown_step_factor = 0.5;
   EXPECT_THROW(GridAStar(map, a, b, weighted), std::invalid_argument);
 }
