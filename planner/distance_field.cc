@@ -90,10 +90,7 @@ void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_oc
       }
       int last = nx - 1;
       while (IsObstacleValue(v[last], unknown_is_occupied)) --last;
-      for (int x = 0; x < nx; ++x) {
-        const bool obstacle = (v[x] > 0) | (unknown_is_occupied & (v[x] == kUnknown));
-        o[x] = obstacle ? 0.0 : kInf;
-      }
+      for (int x = 0; x < nx; ++x) o[x] = IsObstacleValue(v[x], unknown_is_occupied) ? 0.0 : kInf;
       lo[0] = std::min(lo[0], first);
       hi[0] = std::max(hi[0], last);
       lo[1] = std::min(lo[1], y);

@@ -576,13 +576,13 @@ bool ClosedLoop::KnownFallbackDue() const {
 planner::PlanResult ClosedLoop::PlanInKnownSpace(const Cycle& cycle, const Eigen::Vector3d& target,
                                                  PlanRecord* rec) {
   planner::PlanResult none;
+  // Its free cells are exactly the loop's known-free cells (known_free_).
   planner::BuildKnownSpaceMap(planning_map_, &known_map_, PlanningFields());
-  planner::KnownFreeMask(known_map_, &known_map_free_);
   Eigen::Vector3d t = NearestFreeCell(known_map_, target, 4.0, config_.loop.altitude_m,
                                       [](const Eigen::Vector3d&) { return true; });
   if (!known_map_.IsFree(t) || !known_map_.IsFree(cycle.start_ref.p_W)) return none;
   t = TargetAlongGridPath(known_map_, cycle.start_ref.p_W, t, config_.loop.target_path_m, 1.0);
-  planner::PlanResult known = planner_->Plan(Request(cycle, t, &known_map_free_), known_map_);
+  planner::PlanResult known = planner_->Plan(Request(cycle, t, &known_free_), known_map_);
   if (known) {
     rec->target = t;
     rec->known_space = true;

@@ -289,7 +289,6 @@ class ClosedLoop {
   planner::PlanningMap escape_map_;       // inflated by the hull radius only (escape plans)
   std::vector<std::uint8_t> escape_known_free_;
   planner::PlanningMap known_map_;  // unknown cells as obstacles (known-space fallback)
-  std::vector<std::uint8_t> known_map_free_;
   double last_progress_t_ = 0.0;
   std::unique_ptr<planner::Planner> planner_;
   std::unique_ptr<WorldGeometry> geometry_;
