@@ -413,9 +413,9 @@ LatticeSearch::SearchSetup LatticeSearch::MakeSetup(const PrimitiveState& start,
   for (const double u : opt.axis_controls) u_abs = std::max(u_abs, std::abs(u));
   s.hp.a_bound = s.jrk ? opt.a_max : std::min(u_abs, opt.a_max);
   s.hp.j_bound = s.jrk ? u_abs : 0.0;
-  // Goal at rest on 3-D maps: lqmt_steps bounds the effort to the rest box (heuristic.h). (2-D
-  // keeps the free-end bound, so that 2-D searches stay as they were.)
-  if (opt.goal_at_rest && !opt.goal_anywhere && s.dim == 3 &&
+  // Goal at rest: lqmt_steps bounds the effort to the rest box (heuristic.h), unless the caller
+  // asks for the free-end bound (LatticeSearchOptions::rest_bound).
+  if (opt.goal_at_rest && !opt.goal_anywhere && opt.rest_bound &&
       opt.heuristic == HeuristicKind::kLqmtSteps) {
     s.hp.rest_speed = opt.rest_speed;
     s.hp.rest_acc = s.jrk ? opt.rest_acc : 0.0;

@@ -129,6 +129,12 @@ struct LatticeSearchOptions {
   bool goal_at_rest = false;
   double rest_speed = 0.0;  // m/s, per axis
   double rest_acc = 0.0;    // m/s^2, per axis (jrk only)
+  // With goal_at_rest and heuristic lqmt_steps: bound the effort to the rest box
+  // (HeuristicParams::rest_speed, planner/heuristic.h) instead of to a free end state. Both are
+  // admissible and consistent, so the cost found is the same; the rest bound is the tighter (a
+  // plan to rest from rest 12 m away: 2444 instead of 40721 expansions under jrk), and the order
+  // of expansion, so the plan among equal-cost ones, may differ (planner.rest_bound).
+  bool rest_bound = true;
   // Stop search: the goal is any state at rest (the goal position is ignored; implies
   // goal_at_rest). Heuristic, instead of `heuristic`: rho dt k with k = max_i ceil((|v_i| -
   // rest_speed) / (a_max dt)) (|a_i| <= a_max on a primitive, so one changes v_i by at most

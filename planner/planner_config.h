@@ -41,6 +41,19 @@ inline const auto& EnumNames(StopCheckUntil) {
   return kNames;
 }
 
+/// `planner.rest_bound`: which lower bound lqmt_steps gives when a plan must end at rest (every
+/// plan of the closed loop): the least effort to the rest box, or to a free end state.
+enum class RestBound {
+  kOn,    // the rest box on every map
+  kOff,   // the free end state on every map
+  kAuto,  // the rest box on 3-D maps, the free end state on 2-D maps (quadloop before session 13)
+};
+inline const auto& EnumNames(RestBound) {
+  static constexpr config::EnumName<RestBound> kNames[] = {
+      {RestBound::kOn, "on"}, {RestBound::kOff, "off"}, {RestBound::kAuto, "auto"}};
+  return kNames;
+}
+
 /// `planner.collision_check`: how a primitive is tested against the map.
 enum class CollisionCheck {
   kSweep,    // every cell of the box swept by each piece (exact, no corner clipping)
@@ -213,6 +226,7 @@ struct PlannerConfig {
   double goal_tolerance = 0.5;
   double epsilon = 1.0;
   HeuristicKind heuristic = HeuristicKind::kLqmtSteps;
+  RestBound rest_bound = RestBound::kOn;
   double robot_radius = 0.4;
   std::int64_t max_expansions = 500000;
   std::int64_t stop_max_expansions = 20000;
@@ -254,6 +268,13 @@ struct PlannerConfig {
               "cheap: rho * time lower bound; lqmt: min over continuous T of the unconstrained "
               "min-effort cost + rho T; lqmt_steps: the same over whole steps T = k dt, tighter "
               "(planner/heuristic.h)"});
+    a->Visit("rest_bound", &rest_bound,
+             {"", "",
+              "on | off | auto; lqmt_steps for a plan that must end at rest (every closed-loop "
+              "plan): on bounds the effort to the rest box, off to a free end state; the same "
+              "cost is found either way, on with far fewer expansions (2-D corridor, jrk: about "
+              "a tenth), the plan among equal-cost ones may differ; auto = on for 3-D maps, off "
+              "for 2-D (how the 2-D studies before session 13 were flown)"});
     a->Visit("robot_radius", &robot_radius,
              {"m", ">= 0",
               "obstacle inflation of the planning map (vehicle collision radius "

@@ -142,17 +142,26 @@ ChasePlacement ChaseCamera::Update(const ChasePose& pose) {
   ChasePlacement c = Wanted(pose);
   if (!occlusion_) return c;
   const double now = ClearDistance(pose);
+  const double dt = pose.time_s - last_time_;
+  const bool restart = !started_ || dt < 0.0 || dt > kMaxGap;
+  // The acceleration since the last frame (none at a restart), at most kLookAheadAccel.
+  Eigen::Vector3d a_W = Eigen::Vector3d::Zero();
+  if (!restart && dt > 0.0) {
+    a_W = (pose.v_W - last_v_W_) / dt;
+    const double n = a_W.norm();
+    if (n > kLookAheadAccel) a_W *= kLookAheadAccel / n;
+  }
   double target = now;
   for (int k = 1; k <= kLookAheadSteps; ++k) {
     const double tau = kLookAhead * k / kLookAheadSteps;
     ChasePose ahead = pose;
     ahead.time_s += tau;
-    ahead.p_W += tau * pose.v_W;
+    ahead.p_W += tau * pose.v_W + 0.5 * tau * tau * a_W;
     ahead.R_WB = YawRotation(tau * pose.yaw_rate) * pose.R_WB;
     target = std::min(target, ClearDistance(ahead));
   }
-  const double dt = pose.time_s - last_time_;
-  if (!started_ || dt < 0.0 || dt > kMaxGap) {
+  if (dt != 0.0 || restart) last_v_W_ = pose.v_W;
+  if (restart) {
     distance_ = target;
   } else if (dt == 0.0) {
     // The same instant drawn again: the same placement (as far as it is clear).

@@ -10,8 +10,10 @@
 //                that widens to kNearMargin at the camera (the near plane must not cut a geom);
 //   clearance    sphere tracing of those cones through WorldGeometry's exact signed distance
 //                (all static geoms, visual-only ones and the ground plane included);
-//   look-ahead   the same for the pose extrapolated kLookAhead seconds ahead (velocity, yaw
-//                rate), so the camera starts moving in before a pillar crosses the line of sight;
+//   look-ahead   the same for the pose extrapolated kLookAhead seconds ahead (velocity, the
+//                acceleration since the last frame up to kLookAheadAccel, yaw rate), so the
+//                camera starts moving in before a pillar crosses the line of sight, also when
+//                the vehicle is turning toward it;
 //   smoothing    in sim time: in towards the clear distance with time constant kTimeConstantIn
 //                but at most kSpeedIn m/s, out at kSpeedOut m/s, and never beyond the distance
 //                clear now, so no drawn frame is blocked (unless even kMinDistance, the nearest
@@ -55,6 +57,7 @@ class ChaseCamera {
   static constexpr double kMinDistance = 0.8;     // m, nearest camera distance
   static constexpr double kLookAhead = 0.5;       // s, pose extrapolation horizon
   static constexpr int kLookAheadSteps = 5;       // extrapolated poses within it
+  static constexpr double kLookAheadAccel = 10.0;  // m/s^2, most acceleration extrapolated
   static constexpr double kTimeConstantIn = 0.1;  // s, moving in ...
   static constexpr double kSpeedIn = 6.0;         // m/s, ... at most this fast
   static constexpr double kSpeedOut = 1.0;        // m/s, moving back out
@@ -92,6 +95,7 @@ class ChaseCamera {
   bool started_ = false;
   double last_time_ = 0.0;
   double distance_ = 0.0;  // smoothed camera distance, m
+  Eigen::Vector3d last_v_W_{Eigen::Vector3d::Zero()};  // velocity of the last frame, m/s
 };
 
 }  // namespace quadloop::sim

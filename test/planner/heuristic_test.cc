@@ -128,6 +128,52 @@ TEST(HeuristicTest, ConsistentAlongLatticeEdges) {
 // Goal at rest (3-D searches, HeuristicParams::rest_speed): consistent along 3-D lattice edges,
 // never above the box minimum of the effort (checked on a grid of end states), at least the
 // free-end bound, and a search with it finds the optimum of the cheap search.
+// planner.rest_bound on (the default) uses the rest-box bound on 2-D maps too: consistent along
+// 2-D lattice edges and never below the free-end bound. (Its optimality on 2-D maps against a
+// brute-force Dijkstra: LatticeSearchTest.GoalAtRestAStarEqualsBruteForceDijkstra.)
+TEST(HeuristicTest, RestBoundConsistentIn2D) {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> pos(-3.0, 3.0), unit(-1.0, 1.0);
+  const Eigen::Vector3d goal(0.5, -0.5, 0.0);
+  int edges = 0, tighter = 0;
+  for (const DynamicsCase& s : {DynamicsCase{ControlOrder::kAcc, 1.0, 2.0, 1.0},
+                                DynamicsCase{ControlOrder::kJrk, 1.0, 2.0, 1.0}}) {
+    const bool jrk = s.order == ControlOrder::kJrk;
+    HeuristicParams hp = Params(s, HeuristicKind::kLqmtSteps, goal);
+    hp.dim = 2;
+    const std::vector<double> axis = AxisControlValues(s.u_max, 1, 1e9);
+    LatticeRestTolerances(axis, hp.dt, s.order, &hp.rest_speed, &hp.rest_acc);
+    HeuristicParams free_end = hp;
+    free_end.rest_speed = -1.0;
+    const std::vector<Eigen::Vector3d> controls = ControlSet(2, s.u_max, 1, 1e9);
+    for (int k = 0; k < 300; ++k) {
+      Primitive pr;
+      pr.order = s.order;
+      pr.dt = hp.dt;
+      pr.start.p = Eigen::Vector3d(pos(rng), pos(rng), 0.0);
+      pr.start.v = s.v_max * Eigen::Vector3d(unit(rng), unit(rng), 0.0);
+      if (jrk) pr.start.a = s.a_max * Eigen::Vector3d(unit(rng), unit(rng), 0.0);
+      const double* p0 = pr.start.p.data();
+      const double* v0 = pr.start.v.data();
+      const double* a0 = pr.start.a.data();
+      const double h0 = LqmtStepsHeuristic(hp, p0, v0, a0);
+      const double h_free = LqmtStepsHeuristic(free_end, p0, v0, a0);
+      EXPECT_GE(h0, h_free - 1e-9);
+      if (h0 > h_free + 1e-6) ++tighter;
+      for (const Eigen::Vector3d& u : controls) {
+        pr.u = u;
+        if (!pr.WithinLimits(2, s.v_max, s.a_max)) continue;
+        const PrimitiveState e = pr.Evaluate(pr.dt);
+        const double c = pr.ControlCost() + hp.rho * pr.dt;
+        EXPECT_LE(h0, c + LqmtStepsHeuristic(hp, e.p.data(), e.v.data(), e.a.data()) + 1e-9);
+        ++edges;
+      }
+    }
+  }
+  EXPECT_GT(edges, 1000);
+  EXPECT_GT(tighter, 300);  // of 600 states: the rest box adds the deceleration's effort
+}
+
 TEST(HeuristicTest, RestBoundConsistentAndAdmissibleIn3D) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> pos(-3.0, 3.0), unit(-1.0, 1.0);

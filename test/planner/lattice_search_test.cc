@@ -289,6 +289,7 @@ TEST(LatticeSearchTest, GoalAtRestAStarEqualsBruteForceDijkstra) {
                                    {2, ControlOrder::kJrk, true, true},
                                    {3, ControlOrder::kAcc, true, true}};
   int solved = 0, total = 0, dearer = 0;
+  std::int64_t rest_expanded = 0, free_end_expanded = 0;  // lqmt_steps cases
   for (const Case& cs : cases) {
     for (std::uint64_t seed = 1; seed <= (cs.dim == 2 ? 4u : 1u); ++seed) {
       const Eigen::Vector3d start(0.3, 0.5, cs.dim == 3 ? 0.5 : 0.0);
@@ -318,14 +319,24 @@ TEST(LatticeSearchTest, GoalAtRestAStarEqualsBruteForceDijkstra) {
       opt.goal_at_rest = true;
       LatticeRestTolerances(opt.axis_controls, opt.dt, opt.order, &opt.rest_speed, &opt.rest_acc);
       const LatticeSearchResult r = search.Search(st, goal, grid, opt);
+      // The free-end bound instead of the rest box's (planner.rest_bound off): the same cost.
+      opt.rest_bound = false;
+      const LatticeSearchResult free_end = search.Search(st, goal, grid, opt);
+      opt.rest_bound = true;
       const double ref = BruteForceDijkstra(st, goal, grid, opt, opt.rest_speed, opt.rest_acc);
       ++total;
       const std::string what = "dim " + std::to_string(cs.dim) + " seed " + std::to_string(seed);
+      EXPECT_EQ(free_end.status, r.status) << what;
       if (std::isinf(ref)) {
         EXPECT_EQ(r.status, PlanStatus::kNoPath) << what;
         continue;
       }
       ++solved;
+      EXPECT_NEAR(free_end.cost, ref, 1e-9) << what;
+      if (cs.lqmt) {
+        rest_expanded += r.expanded;
+        free_end_expanded += free_end.expanded;
+      }
       ASSERT_EQ(r.status, PlanStatus::kSuccess) << what;
       EXPECT_NEAR(r.cost, ref, 1e-9) << what;
       ASSERT_EQ(any.status, PlanStatus::kSuccess) << what;
@@ -347,8 +358,13 @@ TEST(LatticeSearchTest, GoalAtRestAStarEqualsBruteForceDijkstra) {
       }
     }
   }
-  std::printf("goal at rest: %d of %d solved, %d dearer than at any velocity\n", solved, total,
-              dearer);
+  std::printf(
+      "goal at rest: %d of %d solved, %d dearer than at any velocity; lqmt_steps expansions "
+      "with the rest bound %lld, with the free-end bound %lld\n",
+      solved, total, dearer, static_cast<long long>(rest_expanded),
+      static_cast<long long>(free_end_expanded));
+  // The tighter bound expands fewer nodes over these cases (not a theorem case by case: ties).
+  EXPECT_LT(rest_expanded, free_end_expanded);
   EXPECT_GE(solved, total / 2);
   EXPECT_GE(dearer, solved / 2);
 }

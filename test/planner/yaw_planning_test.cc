@@ -534,8 +534,12 @@ TEST(YawPlanningTest, YawNoneIsTheSearchItWas) {
   };
   for (const Stored& st : stored) {
     const PlanningMap map = BuildPlanningMap(RandomMap(st.seed, st.dim), 0.1, false);
-    const PlannerConfig c = SmallConfig(static_cast<ControlOrder>(st.order));
+    PlannerConfig c = SmallConfig(static_cast<ControlOrder>(st.order));
     ASSERT_EQ(c.yaw.mode, YawMode::kNone);  // the default
+    // The stored 2-D goal-at-rest rows were printed with the free-end bound on 2-D maps, which
+    // planner.rest_bound auto keeps (the default, on, finds plans of the same lattice cost with
+    // fewer expansions; the rest tail after them, and so r.cost, can differ).
+    c.rest_bound = RestBound::kAuto;
     std::unique_ptr<Planner> planner = MakePlanner(c);
     PlanRequest rq;
     rq.start_p = st.dim == 2 ? Eigen::Vector3d(0.35, 0.35, 0) : Eigen::Vector3d(0.35, 0.35, 0.35);

@@ -110,9 +110,10 @@ TEST(ReplanFailureTest, UnsafeTrajectoryBrakesStraightToRestThenKeepsRest) {
 
 // A tight expansion budget: the plan from the first moving state runs out of nodes while the
 // trajectory flown is still safe: it is kept (no brake, no jump), and the flight goes on to the
-// goal on later plans.
+// goal on later plans. (1000 nodes: with the full budget the plans of this flight expand 565,
+// 1582, then at most 384 nodes; 3000 before planner.rest_bound on, whose bound is tighter.)
 TEST(ReplanFailureTest, SafeTrajectoryIsKeptWhenAPlanFailsInFlight) {
-  const Recorded r = Fly({"world=worlds/single_obstacle.xml", "planner.max_expansions=3000"});
+  const Recorded r = Fly({"world=worlds/single_obstacle.xml", "planner.max_expansions=1000"});
   EXPECT_EQ(r.summary.outcome, Outcome::kGoal) << r.summary.outcome_detail;
   int moving_keeps = 0;
   for (const PlanRecord& p : r.plans) {
@@ -130,9 +131,12 @@ TEST(ReplanFailureTest, SafeTrajectoryIsKeptWhenAPlanFailsInFlight) {
 // cannot brake straight inside it (stop_known_free false): the loop flies a planned stop on
 // known-free cells (PlanStop), not the straight brake. Then the vehicle stays short of the first
 // gate, whose far side it cannot see (known to get stuck on the corridor): no crash.
+// planner.rest_bound auto: the flight of the free-end bound, which meets that situation at 8 s
+// (with the default rest bound the 20000-node plans succeed longer and the flight passes it).
 TEST(ReplanFailureTest, StraightBrakeOutOfTheKnownFreeSpaceBecomesAPlannedStop) {
-  const Recorded r = Fly({"planner.unknown_is_occupied=true", "lidar.fov_deg=360",
-                          "planner.max_expansions=20000", "mission.max_time=12"});
+  const Recorded r =
+      Fly({"planner.unknown_is_occupied=true", "lidar.fov_deg=360", "planner.max_expansions=20000",
+           "mission.max_time=12", "planner.rest_bound=auto"});
   EXPECT_EQ(r.summary.outcome, Outcome::kTimeout) << r.summary.outcome_detail;
   int stops = 0;
   for (const PlanRecord& p : r.plans) {
