@@ -257,8 +257,8 @@ LatticeSearchOptions NominalOptions(const PlannerConfig& c, const PlanningMap& m
   if (request.goal_at_rest) {
     opt.goal_at_rest = true;
     LatticeRestTolerances(opt.axis_controls, opt.dt, opt.order, &opt.rest_speed, &opt.rest_acc);
-    opt.rest_bound = c.rest_bound == RestBound::kOn ||
-                     (c.rest_bound == RestBound::kAuto && map.dim() == 3);
+    opt.rest_bound =
+        c.rest_bound == RestBound::kOn || (c.rest_bound == RestBound::kAuto && map.dim() == 3);
   }
   if (request.stop_check_s > 0.0) {
     opt.known_free = request.known_free;

@@ -53,15 +53,15 @@ struct ChasePose {
 
 class ChaseCamera {
  public:
-  static constexpr double kNearMargin = 0.2;      // m, cone radius at the camera
-  static constexpr double kMinDistance = 0.8;     // m, nearest camera distance
-  static constexpr double kLookAhead = 0.5;       // s, pose extrapolation horizon
-  static constexpr int kLookAheadSteps = 5;       // extrapolated poses within it
+  static constexpr double kNearMargin = 0.2;       // m, cone radius at the camera
+  static constexpr double kMinDistance = 0.8;      // m, nearest camera distance
+  static constexpr double kLookAhead = 0.5;        // s, pose extrapolation horizon
+  static constexpr int kLookAheadSteps = 5;        // extrapolated poses within it
   static constexpr double kLookAheadAccel = 10.0;  // m/s^2, most acceleration extrapolated
-  static constexpr double kTimeConstantIn = 0.1;  // s, moving in ...
-  static constexpr double kSpeedIn = 6.0;         // m/s, ... at most this fast
-  static constexpr double kSpeedOut = 1.0;        // m/s, moving back out
-  static constexpr double kMaxGap = 0.5;          // s, longer gaps restart the smoothing
+  static constexpr double kTimeConstantIn = 0.1;   // s, moving in ...
+  static constexpr double kSpeedIn = 6.0;          // m/s, ... at most this fast
+  static constexpr double kSpeedOut = 1.0;         // m/s, moving back out
+  static constexpr double kMaxGap = 0.5;           // s, longer gaps restart the smoothing
 
   /// The world of `sim` (all geoms but the vehicle's) and the vehicle's sample points, from the
   /// sim's current state. chase_distance > 0, chase_height: RenderConfig's, m. `occlusion`
@@ -94,7 +94,7 @@ class ChaseCamera {
   std::vector<Eigen::Vector3d> points_B_;
   bool started_ = false;
   double last_time_ = 0.0;
-  double distance_ = 0.0;  // smoothed camera distance, m
+  double distance_ = 0.0;                              // smoothed camera distance, m
   Eigen::Vector3d last_v_W_{Eigen::Vector3d::Zero()};  // velocity of the last frame, m/s
 };
 

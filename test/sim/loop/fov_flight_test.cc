@@ -33,8 +33,8 @@ struct Recorded {
 // plans of the same lattice cost, which turn at other times (0.48 rad of lag in the velocity mode
 // instead of < 0.35; 0.917 of the launched sideways path fast in seen space instead of < 0.9).
 std::vector<std::string> Sideways(const std::string& yaw_mode) {
-  return {"lidar.fov_deg=90",     "mission.start_yaw=1.5707963267948966",
-          "mission.goal=[6,0,1.5]", "mission.max_time=20",
+  return {"lidar.fov_deg=90",          "mission.start_yaw=1.5707963267948966",
+          "mission.goal=[6,0,1.5]",    "mission.max_time=20",
           "loop.yaw_mode=" + yaw_mode, "planner.rest_bound=auto"};
 }
 
