@@ -8,6 +8,7 @@
 #include "config/check.h"
 #include "planner/distance_field.h"
 #include "planner/polynomial_smoothing.h"
+#include "planner/reachability.h"
 #include "planner/safe_stop.h"
 
 namespace quadloop::planner {
@@ -322,6 +323,11 @@ PlanResult SearchPlanner::Plan(const PlanRequest& request, const PlanningMap& ma
   const PrimitiveState start = SearchStart(request, dim, c.control == ControlOrder::kJrk, yaw);
   const PlanStatus ends = CheckEnds(c, map, start, request.goal_p);
   if (ends != PlanStatus::kSuccess) return finish(ends);
+  // No chain of free cells to the goal box: no plan (planner/reachability.h), without searching.
+  if (c.collision_check == CollisionCheck::kSweep &&
+      !GoalBoxReachable(map.inflated, start.p, request.goal_p, c.goal_tolerance + kGoalSlack)) {
+    return finish(PlanStatus::kNoPath);
+  }
 
   const LatticeSearchOptions opt = NominalOptions(c, map, request);
   LatticeSearchResult nominal = search_.Search(start, request.goal_p, map.inflated, opt);
