@@ -166,13 +166,13 @@ planner:                       # search-based motion planner (planner/planner_co
                                # over continuous T of the unconstrained min-effort cost + rho T;
                                # lqmt_steps: the same over whole steps T = k dt, tighter
                                # (planner/heuristic.h)
-  rest_bound: "on"             # on | off | auto; on | off | auto; lqmt_steps for a plan that must
-                               # end at rest (every closed-loop plan): on bounds the effort to the
-                               # rest box, off to a free end state; the same cost is found either
-                               # way, on with far fewer expansions (2-D corridor, jrk: about a
-                               # tenth), the plan among equal-cost ones may differ; auto = on for
-                               # 3-D maps, off for 2-D (how the 2-D studies before session 13 were
-                               # flown)
+  rest_bound: "on"             # on | off | auto; lqmt_steps for a plan that must end at rest (every
+                               # closed-loop plan): on bounds the effort to the rest box, off to a
+                               # free end state; the same lattice cost is found either way, on with
+                               # fewer expansions (the 2-D corridor flight: a quarter of them under
+                               # acc, an eleventh under jrk), the plan among equal-cost ones may
+                               # differ; auto = on for 3-D maps, off for 2-D (how the 2-D studies
+                               # before session 13 were flown)
   robot_radius: 0.4            # m, >= 0; obstacle inflation of the planning map (vehicle collision
                                # radius 0.35 m)
   max_expansions: 500000       # nodes, >= 1; A* budget in nodes

@@ -16,7 +16,7 @@
 # jrk (piecewise-constant jerk, planner.u_max). Everything else is config/default.yaml's.
 # The windows world is closed at the 2-D flight altitude (worlds/windows.xml header), so the 2-D
 # cells there end without reaching the goal (goal_unreachable or stuck): their planning times are
-# those of plans that fail or end at the wall, shown as they are.
+# those of plans that fail or end at the wall, shown as they are (with the fence: no_path).
 #
 # What the table is not: the thesis timed its planner on fixed maps, one query each; these are the
 # re-plans of a receding-horizon loop (3 Hz, each from the reference 0.1 s ahead, to a target in a
@@ -35,4 +35,9 @@ variants:
   - {name: 3d_jrk, sets: [loop.planning_dim=3, planner.control=jrk]}
 levels:
   - {name: corridor, sets: [world=worlds/corridor.xml]}
-  - {name: windows, sets: [world=worlds/windows.xml]}
+  # map.fence on: the flight volume is known, as 3-D planning assumes by default (map.fence auto);
+  # without it the 2-D map's unknown cells beyond the world's side walls count as free, and every
+  # 2-D plan searches around the closed wall out there until its 500000 nodes are spent (about
+  # 3 s each under jerk control, every one an overrun); with it the planner sees no free chain to
+  # the goal and answers no_path at once (planner/reachability.h). 3-D cells: unchanged (auto = on).
+  - {name: windows, sets: [world=worlds/windows.xml, map.fence=on]}

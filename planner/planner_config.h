@@ -270,11 +270,12 @@ struct PlannerConfig {
               "(planner/heuristic.h)"});
     a->Visit("rest_bound", &rest_bound,
              {"", "",
-              "on | off | auto; lqmt_steps for a plan that must end at rest (every closed-loop "
+              "lqmt_steps for a plan that must end at rest (every closed-loop "
               "plan): on bounds the effort to the rest box, off to a free end state; the same "
-              "cost is found either way, on with far fewer expansions (2-D corridor, jrk: about "
-              "a tenth), the plan among equal-cost ones may differ; auto = on for 3-D maps, off "
-              "for 2-D (how the 2-D studies before session 13 were flown)"});
+              "lattice cost is found either way, on with fewer expansions (the 2-D corridor "
+              "flight: a quarter of them under acc, an eleventh under jrk), the plan among "
+              "equal-cost ones may differ; auto = on for 3-D maps, off for 2-D (how the 2-D "
+              "studies before session 13 were flown)"});
     a->Visit("robot_radius", &robot_radius,
              {"m", ">= 0",
               "obstacle inflation of the planning map (vehicle collision radius "

@@ -73,8 +73,8 @@ TEST(ReachabilityTest, NeverFalseWhereTheSearchFindsAPlanAndFalseInsideASealedRi
         st.p = start;
         LatticeSearch search;
         const LatticeSearchResult r = search.Search(st, goal, grid, opt);
-        const std::string what = "dim " + std::to_string(dim) + " sweep " +
-                                 std::to_string(sweep) + " seed " + std::to_string(seed);
+        const std::string what = "dim " + std::to_string(dim) + " sweep " + std::to_string(sweep) +
+                                 " seed " + std::to_string(seed);
         if (r.status == PlanStatus::kSuccess) {
           ++plans;
           EXPECT_TRUE(reachable) << what;
@@ -109,8 +109,8 @@ TEST(ReachabilityTest, TheGoalBoxIsOneCellWiderThanTheBox) {
   // A goal box outside the grid.
   EXPECT_FALSE(GoalBoxReachable(g, start, Eigen::Vector3d(10.0, 0.55, 0), 0.3));
   // A start inside the wall: its free neighbours seed the fill.
-  EXPECT_TRUE(GoalBoxReachable(g, Eigen::Vector3d(1.55, 0.55, 0), Eigen::Vector3d(2.1, 0.55, 0),
-                               0.3));
+  EXPECT_TRUE(
+      GoalBoxReachable(g, Eigen::Vector3d(1.55, 0.55, 0), Eigen::Vector3d(2.1, 0.55, 0), 0.3));
 }
 
 TEST(ReachabilityTest, SearchPlannerAnswersASealedGoalWithNoPathWithoutExpanding) {
