@@ -125,90 +125,108 @@ TEST(HeuristicTest, ConsistentAlongLatticeEdges) {
   EXPECT_GT(edges, 1000);
 }
 
-// Goal at rest (3-D searches, HeuristicParams::rest_speed): consistent along 3-D lattice edges,
-// never above the box minimum of the effort (checked on a grid of end states), at least the
-// free-end bound, and a search with it finds the optimum of the cheap search.
+// The rest bound of `s` on `dim` axes (lqmt_steps with the lattice's rest tolerances), the same
+// bound with a free end state, and the lattice's inputs.
+struct RestBounds {
+  HeuristicParams rest, free_end;
+  std::vector<double> axis;
+  std::vector<Eigen::Vector3d> controls;
+};
+RestBounds MakeRestBounds(const DynamicsCase& s, int dim, const Eigen::Vector3d& goal) {
+  RestBounds b;
+  b.rest = Params(s, HeuristicKind::kLqmtSteps, goal);
+  b.rest.dim = dim;
+  b.axis = AxisControlValues(s.u_max, 1, 1e9);
+  LatticeRestTolerances(b.axis, b.rest.dt, s.order, &b.rest.rest_speed, &b.rest.rest_acc);
+  b.free_end = b.rest;
+  b.free_end.rest_speed = -1.0;
+  b.controls = ControlSet(dim, s.u_max, 1, 1e9);
+  return b;
+}
+
+// A primitive of `s` from a random state: p in [-3, 3], |v_i| <= v_max, |a_i| <= a_max (jrk).
+Primitive RandomStart(const DynamicsCase& s, int dim, double dt, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> pos(-3.0, 3.0), unit(-1.0, 1.0);
+  Primitive pr;
+  pr.order = s.order;
+  pr.dt = dt;
+  if (dim == 3) {
+    pr.start.p = Eigen::Vector3d(pos(rng), pos(rng), pos(rng));
+    pr.start.v = s.v_max * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    if (s.order == ControlOrder::kJrk) {
+      pr.start.a = s.a_max * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    }
+  } else {
+    pr.start.p = Eigen::Vector3d(pos(rng), pos(rng), 0.0);
+    pr.start.v = s.v_max * Eigen::Vector3d(unit(rng), unit(rng), 0.0);
+    if (s.order == ControlOrder::kJrk)
+      pr.start.a = s.a_max * Eigen::Vector3d(unit(rng), unit(rng), 0.0);
+  }
+  return pr;
+}
+
+// At pr.start the rest bound is at least the free-end bound and at most c + h(end) along every
+// lattice edge from it (consistency). Returns the rest bound there; adds the edges checked.
+double ExpectConsistentAlongEdges(const RestBounds& b, const DynamicsCase& s, int dim, Primitive pr,
+                                  int* edges) {
+  const double* p0 = pr.start.p.data();
+  const double* v0 = pr.start.v.data();
+  const double* a0 = pr.start.a.data();
+  const double h0 = LqmtStepsHeuristic(b.rest, p0, v0, a0);
+  EXPECT_GE(h0, LqmtStepsHeuristic(b.free_end, p0, v0, a0) - 1e-9);
+  for (const Eigen::Vector3d& u : b.controls) {
+    pr.u = u;
+    if (!pr.WithinLimits(dim, s.v_max, s.a_max)) continue;
+    const PrimitiveState e = pr.Evaluate(pr.dt);
+    const double c = pr.ControlCost() + b.rest.rho * pr.dt;
+    EXPECT_LE(h0, c + LqmtStepsHeuristic(b.rest, e.p.data(), e.v.data(), e.a.data()) + 1e-9);
+    ++*edges;
+  }
+  return h0;
+}
+
 // planner.rest_bound on (the default) uses the rest-box bound on 2-D maps too: consistent along
 // 2-D lattice edges and never below the free-end bound. (Its optimality on 2-D maps against a
 // brute-force Dijkstra: LatticeSearchTest.GoalAtRestAStarEqualsBruteForceDijkstra.)
 TEST(HeuristicTest, RestBoundConsistentIn2D) {
   std::mt19937_64 rng(13);
-  std::uniform_real_distribution<double> pos(-3.0, 3.0), unit(-1.0, 1.0);
   const Eigen::Vector3d goal(0.5, -0.5, 0.0);
   int edges = 0, tighter = 0;
   for (const DynamicsCase& s : {DynamicsCase{ControlOrder::kAcc, 1.0, 2.0, 1.0},
                                 DynamicsCase{ControlOrder::kJrk, 1.0, 2.0, 1.0}}) {
-    const bool jrk = s.order == ControlOrder::kJrk;
-    HeuristicParams hp = Params(s, HeuristicKind::kLqmtSteps, goal);
-    hp.dim = 2;
-    const std::vector<double> axis = AxisControlValues(s.u_max, 1, 1e9);
-    LatticeRestTolerances(axis, hp.dt, s.order, &hp.rest_speed, &hp.rest_acc);
-    HeuristicParams free_end = hp;
-    free_end.rest_speed = -1.0;
-    const std::vector<Eigen::Vector3d> controls = ControlSet(2, s.u_max, 1, 1e9);
+    const RestBounds b = MakeRestBounds(s, 2, goal);
     for (int k = 0; k < 300; ++k) {
-      Primitive pr;
-      pr.order = s.order;
-      pr.dt = hp.dt;
-      pr.start.p = Eigen::Vector3d(pos(rng), pos(rng), 0.0);
-      pr.start.v = s.v_max * Eigen::Vector3d(unit(rng), unit(rng), 0.0);
-      if (jrk) pr.start.a = s.a_max * Eigen::Vector3d(unit(rng), unit(rng), 0.0);
-      const double* p0 = pr.start.p.data();
-      const double* v0 = pr.start.v.data();
-      const double* a0 = pr.start.a.data();
-      const double h0 = LqmtStepsHeuristic(hp, p0, v0, a0);
-      const double h_free = LqmtStepsHeuristic(free_end, p0, v0, a0);
-      EXPECT_GE(h0, h_free - 1e-9);
+      const Primitive pr = RandomStart(s, 2, b.rest.dt, rng);
+      const double h0 = ExpectConsistentAlongEdges(b, s, 2, pr, &edges);
+      const double h_free =
+          LqmtStepsHeuristic(b.free_end, pr.start.p.data(), pr.start.v.data(), pr.start.a.data());
       if (h0 > h_free + 1e-6) ++tighter;
-      for (const Eigen::Vector3d& u : controls) {
-        pr.u = u;
-        if (!pr.WithinLimits(2, s.v_max, s.a_max)) continue;
-        const PrimitiveState e = pr.Evaluate(pr.dt);
-        const double c = pr.ControlCost() + hp.rho * pr.dt;
-        EXPECT_LE(h0, c + LqmtStepsHeuristic(hp, e.p.data(), e.v.data(), e.a.data()) + 1e-9);
-        ++edges;
-      }
     }
   }
   EXPECT_GT(edges, 1000);
   EXPECT_GT(tighter, 300);  // of 600 states: the rest box adds the deceleration's effort
 }
 
+// Goal at rest (3-D searches, HeuristicParams::rest_speed): consistent along 3-D lattice edges,
+// never above the box minimum of the effort (checked on a grid of end states), at least the
+// free-end bound, and a search with it finds the optimum of the cheap search.
 TEST(HeuristicTest, RestBoundConsistentAndAdmissibleIn3D) {
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> pos(-3.0, 3.0), unit(-1.0, 1.0);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const Eigen::Vector3d goal(0.5, -0.5, 0.25);
   int edges = 0, compared = 0;
   for (const DynamicsCase& s : {DynamicsCase{ControlOrder::kAcc, 1.0, 2.0, 1.0},
                                 DynamicsCase{ControlOrder::kJrk, 1.0, 2.0, 1.0}}) {
     const bool jrk = s.order == ControlOrder::kJrk;
-    HeuristicParams hp = Params(s, HeuristicKind::kLqmtSteps, goal);
-    hp.dim = 3;
-    const std::vector<double> axis = AxisControlValues(s.u_max, 1, 1e9);
-    LatticeRestTolerances(axis, hp.dt, s.order, &hp.rest_speed, &hp.rest_acc);
-    HeuristicParams free_end = hp;
-    free_end.rest_speed = -1.0;
-    const std::vector<Eigen::Vector3d> controls = ControlSet(3, s.u_max, 1, 1e9);
+    const RestBounds b = MakeRestBounds(s, 3, goal);
+    const HeuristicParams& hp = b.rest;
+    const std::vector<double>& axis = b.axis;
     for (int k = 0; k < 200; ++k) {
-      Primitive pr;
-      pr.order = s.order;
-      pr.dt = hp.dt;
-      pr.start.p = Eigen::Vector3d(pos(rng), pos(rng), pos(rng));
-      pr.start.v = s.v_max * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-      if (jrk) pr.start.a = s.a_max * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      const Primitive pr = RandomStart(s, 3, hp.dt, rng);
       const double* p0 = pr.start.p.data();
       const double* v0 = pr.start.v.data();
       const double* a0 = pr.start.a.data();
-      const double h0 = LqmtStepsHeuristic(hp, p0, v0, a0);
-      EXPECT_GE(h0, LqmtStepsHeuristic(free_end, p0, v0, a0) - 1e-9);
-      for (const Eigen::Vector3d& u : controls) {
-        pr.u = u;
-        if (!pr.WithinLimits(3, s.v_max, s.a_max)) continue;
-        const PrimitiveState e = pr.Evaluate(pr.dt);
-        const double c = pr.ControlCost() + hp.rho * pr.dt;
-        EXPECT_LE(h0, c + LqmtStepsHeuristic(hp, e.p.data(), e.v.data(), e.a.data()) + 1e-9);
-        ++edges;
-      }
+      ExpectConsistentAlongEdges(b, s, 3, pr, &edges);
       // The exact box minimum is never above the effort to any end state of the box.
       const double T = hp.dt * (1 + k % 6);
       const double tol = hp.goal_tolerance + kGoalSlack;
