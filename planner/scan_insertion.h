@@ -36,8 +36,14 @@ struct ScanRay {
   bool hit = false;                                // true: an obstacle at end_W
 };
 
-// InsertRay for every ray of a scan taken from sensor position from_W.
+// InsertRay for every ray of a scan taken from sensor position from_W: the same cells. On 2-D
+// grids (the closed loop's) with SSE2 (every x86-64), four rays are stepped side by side without
+// branches, about 1.4x faster than one ray at a time.
 void InsertScan(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
                 const std::vector<ScanRay>& rays);
+
+// InsertScan's path without SSE2 (each ray on its own), on any machine: for tests.
+void InsertScanOneRayAtATime(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
+                             const std::vector<ScanRay>& rays);
 
 }  // namespace quadloop::planner

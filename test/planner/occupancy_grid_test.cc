@@ -174,5 +174,53 @@ TEST(ScanInsertionTest, ScanResultIndependentOfRayOrder) {
   }
 }
 
+// InsertScan on 2-D grids steps four rays side by side (scan_insertion.cc), and its path without
+// SSE2 sets each ray up on its own: both must mark exactly the cells of InsertRay per ray: scans of
+// 1081 rays from inside, on and outside the grid, with ends on cell boundaries, axis-parallel and
+// diagonal rays, rays leaving the grid, zero-length and non-finite rays, on grids that already hold
+// occupied and free cells.
+TEST(ScanInsertionTest, TwoDimensionalScanEqualsRayByRay) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::Vector3d origin(-12.0, -12.0, 1.0);
+  long changed = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    OccupancyGrid ray_by_ray(2, origin, Eigen::Vector3i(240, 200, 1), 0.1, kUnknown);
+    // Some occupied and free cells already (earlier scans).
+    for (int i = 0; i < 2000; ++i) {
+      ray_by_ray.Set(
+          Eigen::Vector3i(static_cast<int>(u(rng) * 240), static_cast<int>(u(rng) * 200), 0),
+          u(rng) < 0.5 ? kOccupied : kFree);
+    }
+    OccupancyGrid scanned = ray_by_ray;
+    OccupancyGrid one_at_a_time = ray_by_ray;
+    const std::vector<std::int8_t> before = scanned.data();
+    Eigen::Vector3d from(-12.0 + 24.0 * u(rng), -12.0 + 20.0 * u(rng), 1.0);
+    if (trial % 10 == 1) from.x() = 13.5;                       // outside the grid
+    if (trial % 10 == 2) from = Eigen::Vector3d(0.3, -2.0, 1);  // on cell boundaries
+    if (trial % 10 == 3) from.x() = -12.0;                      // on the grid's edge
+    std::vector<ScanRay> rays;
+    for (int i = 0; i < 1081; ++i) {
+      const double angle = -2.356 + 4.712 * i / 1080.0 + 0.1 * trial;
+      double range = 0.2 + 18.0 * u(rng);
+      if (i % 7 == 0) range = std::round(range * 10.0) / 10.0;  // ends near cell boundaries
+      Eigen::Vector3d end = from + range * Eigen::Vector3d(std::cos(angle), std::sin(angle), 0.3);
+      if (i % 97 == 0) end = from + Eigen::Vector3d(range, 0.0, 0.0);    // along x
+      if (i % 89 == 0) end = from + Eigen::Vector3d(0.0, -range, 0.0);   // along y
+      if (i % 83 == 0) end = from + Eigen::Vector3d(range, range, 0.0);  // diagonal
+      if (i % 211 == 0) end = from;                                      // zero length
+      if (i % 307 == 0) end.x() = std::nan("");
+      rays.push_back({end, u(rng) < 0.7});
+    }
+    for (const ScanRay& r : rays) InsertRay(&ray_by_ray, from, r.end_W, r.hit);
+    InsertScan(&scanned, from, rays);
+    InsertScanOneRayAtATime(&one_at_a_time, from, rays);
+    ASSERT_EQ(scanned.data(), ray_by_ray.data()) << "trial " << trial;
+    ASSERT_EQ(one_at_a_time.data(), ray_by_ray.data()) << "trial " << trial;
+    for (std::size_t i = 0; i < before.size(); ++i) changed += before[i] != scanned.data()[i];
+  }
+  EXPECT_GT(changed, 100000);  // the scans did mark cells
+}
+
 }  // namespace
 }  // namespace quadloop::planner
