@@ -4,8 +4,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <utility>
 
@@ -433,7 +438,7 @@ WorldGeometry::WorldGeometry(const mjModel* m, const mjData* d,
     SetAabb(geom);
     geoms_.push_back(std::move(geom));
   }
-  BuildPruningGrid();
+  BuildPruningGridMemo();
 }
 
 WorldGeometry::WorldGeometry(const Simulator& sim, const WorldGeometryOptions& options)
@@ -507,6 +512,77 @@ GeomDistance WorldGeometry::Nearest(const Eigen::Vector3d& p_W) const {
     if (d < best.distance) best = {d, g.id};
   }
   return best;
+}
+
+namespace {
+
+// The pruning grid of a world, as BuildPruningGrid leaves it.
+struct PruningGrid {
+  Eigen::Vector3d origin_W;
+  double cell_m = 0.0;
+  Eigen::Vector3i size;
+  std::vector<int> offsets;
+  std::vector<int> candidates;
+};
+
+std::atomic<long> pruning_grid_builds{0};
+
+}  // namespace
+
+long WorldGeometry::PruningGridBuilds() { return pruning_grid_builds.load(); }
+
+// The grid is a pure function of the cached geoms (shape, pose, size, bounds; names aside), the
+// bounds and the options, so a grid built for the same inputs before is that grid: every trial of
+// a Monte Carlo batch flies the same world, and its grid (tens of ms) is built once per process.
+// The key holds those inputs' bytes; the memo is bounded (cleared when full).
+void WorldGeometry::BuildPruningGridMemo() {
+  std::string key;
+  auto put = [&key](const void* p, std::size_t n) { key.append(static_cast<const char*>(p), n); };
+  for (const Geom& g : geoms_) {
+    put(&g.id, sizeof g.id);
+    put(&g.shape, sizeof g.shape);
+    put(&g.bounding_box_only, sizeof g.bounding_box_only);
+    put(g.p_W.data(), 3 * sizeof(double));
+    put(g.R_WG.data(), 9 * sizeof(double));
+    put(g.size.data(), 3 * sizeof(double));
+    put(g.aabb_min_W.data(), 3 * sizeof(double));
+    put(g.aabb_max_W.data(), 3 * sizeof(double));
+  }
+  put(bounds_min_W_.data(), 3 * sizeof(double));
+  put(bounds_max_W_.data(), 3 * sizeof(double));
+  put(&options_.include_planes, sizeof options_.include_planes);
+  put(&options_.include_non_colliding, sizeof options_.include_non_colliding);
+  put(&options_.prune, sizeof options_.prune);
+  put(&options_.max_grid_cells, sizeof options_.max_grid_cells);
+  put(&options_.min_grid_cell_m, sizeof options_.min_grid_cell_m);
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_ptr<const PruningGrid>> memo;
+  constexpr std::size_t kMaxEntries = 8;
+  std::shared_ptr<const PruningGrid> grid;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto it = memo.find(key);
+    if (it != memo.end()) grid = it->second;
+  }
+  if (grid == nullptr) {
+    BuildPruningGrid();
+    ++pruning_grid_builds;
+    auto built = std::make_shared<PruningGrid>();
+    built->origin_W = grid_origin_W_;
+    built->cell_m = grid_cell_m_;
+    built->size = grid_size_;
+    built->offsets = offsets_;
+    built->candidates = candidates_;
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (memo.size() >= kMaxEntries) memo.clear();
+    memo.emplace(std::move(key), std::move(built));
+    return;
+  }
+  grid_origin_W_ = grid->origin_W;
+  grid_cell_m_ = grid->cell_m;
+  grid_size_ = grid->size;
+  offsets_ = grid->offsets;
+  candidates_ = grid->candidates;
 }
 
 void WorldGeometry::BuildPruningGrid() {

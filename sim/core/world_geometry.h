@@ -125,11 +125,15 @@ class WorldGeometry {
   /// Pruning grid cells per axis (zero if there is no grid) and mean candidates per cell.
   const Eigen::Vector3i& prune_grid_size() const { return grid_size_; }
   double mean_candidates_per_cell() const;
+  /// Pruning grids built so far in this process; a WorldGeometry of a world, bounds and options
+  /// seen before takes that grid (a memo; same grid, so same answers).
+  static long PruningGridBuilds();
 
  private:
   GeomDistance NearestBestFirst(const Eigen::Vector3d& p_W) const;
   double LowerBound(std::size_t index, const Eigen::Vector3d& p_W) const;
   void BuildPruningGrid();
+  void BuildPruningGridMemo();
   planner::OccupancyGrid Rasterize(int dim, double altitude_m, double resolution_m,
                                    const Eigen::Vector3d& min_W,
                                    const Eigen::Vector3d& max_W) const;

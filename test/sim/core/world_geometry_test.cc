@@ -361,6 +361,35 @@ TEST_F(WorldGeometryRandomTest, PrunedEqualsBruteForceOnRandomPoints) {
   EXPECT_GT(inside_count, 20);  // the inside branch is exercised
 }
 
+// The pruning grid is memoised per process (every Monte Carlo trial flies the same world): a
+// second WorldGeometry of the same world builds no grid and answers as the first; a world with
+// other geoms builds its own, which answers as brute force does.
+TEST_F(WorldGeometryRandomTest, PruningGridMemoReusesOnlyTheSameWorld) {
+  const WorldGeometry first(*sim_);
+  const long builds = WorldGeometry::PruningGridBuilds();
+  const WorldGeometry second(*sim_);
+  EXPECT_EQ(WorldGeometry::PruningGridBuilds(), builds);
+  EXPECT_EQ(second.prune_grid_size(), first.prune_grid_size());
+  EXPECT_EQ(second.mean_candidates_per_cell(), first.mean_candidates_per_cell());
+
+  const std::vector<RandomGeom> other_geoms = MakeRandomGeoms(12, 100);
+  const auto dir = test::TempDir("world_geometry_memo");
+  const std::string other_path = test::WriteFile(dir / "other.xml", RandomWorldXml(other_geoms));
+  const Simulator other_sim(LoadScenario("", {"world=\"" + other_path + "\""}));
+  std::filesystem::remove_all(dir);
+  const WorldGeometry other(other_sim);
+  EXPECT_EQ(WorldGeometry::PruningGridBuilds(), builds + 1);
+
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> xy(-12.0, 12.0), z(-1.0, 7.0);
+  for (int i = 0; i < 5000; ++i) {
+    const Vector3d p(xy(rng), xy(rng), z(rng));
+    ASSERT_EQ(second.Nearest(p).distance, first.Nearest(p).distance) << p.transpose();
+    ASSERT_EQ(second.Nearest(p).distance, first.NearestBruteForce(p).distance) << p.transpose();
+    ASSERT_EQ(other.Nearest(p).distance, other.NearestBruteForce(p).distance) << p.transpose();
+  }
+}
+
 TEST_F(WorldGeometryRandomTest, PrunedEqualsBruteForceNearSurfaces) {
   const WorldGeometry pruned(*sim_);
   std::mt19937_64 rng(6);
