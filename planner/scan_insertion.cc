@@ -213,228 +213,273 @@ void InsertRay(OccupancyGrid* grid, const Eigen::Vector3d& from_W, const Eigen::
 
 namespace {
 
-// One ray of a 2-D scan, set up for InsertRay's 2-D loop: the first cell, per axis the
-// parameter of the next boundary (+inf once the axis has reached its end cell), the parameter
-// per cell, the index step and the steps left.
-struct Ray2D {
+// One ray of a scan, set up for InsertRay's loop on an ND-dimensional grid: the first cell, per
+// axis the parameter of the next boundary (+inf once the axis has reached its end cell), the
+// parameter per cell, the index step and the steps left.
+template <int ND>
+struct RayND {
   long idx = 0;
-  double t0 = 0.0, t1 = 0.0, dt0 = 0.0, dt1 = 0.0;
-  long s0 = 0, s1 = 0;
-  int l0 = 0, l1 = 0;
+  double t[ND], dt[ND];
+  long s[ND];
+  int l[ND];
 };
 
 // Marks a cell free unless it is occupied, without a branch.
 inline void FreeCell(std::int8_t* p) { *p = *p == kOccupied ? kOccupied : kFree; }
 
-// InsertRay's 2-D loop for one set-up ray.
-inline void TraceRay2D(std::int8_t* cells, const Ray2D& r) {
+// InsertRay's loops for one set-up ray: the axis of the smallest t, the lower axis on ties, in
+// locals (an axis-indexed array puts a store and a load on every step's critical path).
+inline void TraceRay(std::int8_t* cells, const RayND<2>& r) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   long idx = r.idx;
-  double t0 = r.t0, t1 = r.t1;
-  int l0 = r.l0, l1 = r.l1;
+  double t0 = r.t[0], t1 = r.t[1];
+  int l0 = r.l[0], l1 = r.l[1];
   for (int n = l0 + l1; n > 0; --n) {
     if (t0 <= t1) {
-      idx += r.s0;
-      t0 = --l0 == 0 ? kInf : t0 + r.dt0;
+      idx += r.s[0];
+      t0 = --l0 == 0 ? kInf : t0 + r.dt[0];
     } else {
-      idx += r.s1;
-      t1 = --l1 == 0 ? kInf : t1 + r.dt1;
+      idx += r.s[1];
+      t1 = --l1 == 0 ? kInf : t1 + r.dt[1];
     }
     FreeCell(cells + idx);
   }
 }
 
+inline void TraceRay(std::int8_t* cells, const RayND<3>& r) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  long idx = r.idx;
+  double t0 = r.t[0], t1 = r.t[1], t2 = r.t[2];
+  const double dt0 = r.dt[0], dt1 = r.dt[1], dt2 = r.dt[2];
+  int l0 = r.l[0], l1 = r.l[1], l2 = r.l[2];
+  const long d0 = r.s[0], d1 = r.s[1], d2 = r.s[2];
+  for (int n = l0 + l1 + l2; n > 0; --n) {
+    if (t0 <= t1 && t0 <= t2) {
+      idx += d0;
+      t0 = --l0 == 0 ? kInf : t0 + dt0;
+    } else if (t1 <= t2) {
+      idx += d1;
+      t1 = --l1 == 0 ? kInf : t1 + dt1;
+    } else {
+      idx += d2;
+      t2 = --l2 == 0 ? kInf : t2 + dt2;
+    }
+    FreeCell(cells + idx);
+  }
+}
+
+// Sets up the ray from the sensor (grid coordinates a, once per scan) to `to` as SetupTraversal
+// does, term by term (so the same doubles), marks its first cell free and its end cell occupied
+// if it is a hit inside the grid (CellOf(to) is in bounds iff 0 <= b < n per axis, b the end's
+// grid coordinates). False if the segment misses the grid.
+template <int ND>
+bool SetUpRay(const OccupancyGrid& grid, const double a[ND], const ScanRay& ray, std::int8_t* cells,
+              RayND<ND>* out) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d& to = ray.end_W;
+  if (!to.allFinite()) return false;
+  const double res = grid.resolution();
+  const Eigen::Vector3d& o = grid.origin();
+  const Eigen::Vector3i& size = grid.size();
+  double b[ND], d[ND];
+  for (int i = 0; i < ND; ++i) {
+    b[i] = (to[i] - o[i]) / res;
+    d[i] = b[i] - a[i];
+  }
+  double t0 = 0.0, t1 = 1.0;
+  for (int i = 0; i < ND; ++i) {
+    const double lo = 0.0, hi = size[i];
+    if (d[i] == 0.0) {
+      if (a[i] < lo || a[i] >= hi) return false;
+      continue;
+    }
+    double ta = (lo - a[i]) / d[i], tb = (hi - a[i]) / d[i];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+  }
+  if (t0 > t1) return false;
+  const long stride[3] = {1, size.x(), static_cast<long>(size.x()) * size.y()};
+  RayND<ND>& r = *out;
+  r.idx = 0;
+  bool end_inside = true;
+  long last = 0;
+  for (int i = 0; i < ND; ++i) {
+    const int c = std::clamp(static_cast<int>(std::floor(a[i] + t0 * d[i])), 0, size[i] - 1);
+    const int end = std::clamp(static_cast<int>(std::floor(a[i] + t1 * d[i])), 0, size[i] - 1);
+    int step = 0;
+    double t_max = kInf;
+    r.dt[i] = kInf;
+    if (d[i] > 0) {
+      step = 1;
+      t_max = (c + 1 - a[i]) / d[i];
+      r.dt[i] = 1.0 / d[i];
+    } else if (d[i] < 0) {
+      step = -1;
+      t_max = (c - a[i]) / d[i];
+      r.dt[i] = -1.0 / d[i];
+    }
+    r.idx += c * stride[i];
+    r.s[i] = step * stride[i];
+    r.l[i] = std::abs(end - c);
+    r.t[i] = r.l[i] > 0 ? t_max : kInf;
+    last += r.l[i] * r.s[i];  // exactly l[i] steps along each axis
+    end_inside = end_inside && b[i] >= 0.0 && b[i] < size[i];
+  }
+  FreeCell(cells + r.idx);
+  if (ray.hit && end_inside) cells[r.idx + last] = kOccupied;
+  return true;
+}
+
 #if defined(__SSE2__)
 // Two rays side by side in SSE2 registers (one per 64-bit half), stepped without a branch: one
 // ray's steps form a chain of dependent choices that follow its slope, which the branch
-// predictor cannot learn; the choices of independent rays overlap.
+// predictor cannot learn; the choices of independent rays overlap. Per half, RayND's fields as
+// doubles (exact), the index steps as s[ND-1] plus the differences ds[i] = s[i] - s[ND-1].
+template <int ND>
 struct RayPair {
-  // per half: Ray2D's fields as doubles (exact), with ds = s0 - s1 in place of s0
-  __m128d t0, t1, dt0, dt1, ds, s1, idx, l0, l1;
+  __m128d t[ND], dt[ND], ds[ND - 1], s_last, idx, l[ND];
 };
+template <int ND>
+constexpr int kPairFields = 4 * ND + 1;
 
-// One step of both rays (the next cell of each, InsertRay's rule); returns the two cell
-// indices.
-inline __m128i StepPair(RayPair* p) {
+// One step of both rays (the next cell of each, InsertRay's rule: axis 0 iff t0 <= t1); returns the
+// two cell indices (low 32 bits of each half).
+template <int ND>
+inline __m128i StepPair(RayPair<ND>* p) {
   const __m128d inf = _mm_set1_pd(std::numeric_limits<double>::infinity());
   const __m128d one = _mm_set1_pd(1.0), zero = _mm_setzero_pd();
-  const __m128d m = _mm_cmple_pd(p->t0, p->t1);  // all ones: the step is along axis 0
-  p->idx = _mm_add_pd(_mm_add_pd(p->idx, p->s1), _mm_and_pd(m, p->ds));
-  p->l0 = _mm_sub_pd(p->l0, _mm_and_pd(m, one));
-  p->l1 = _mm_sub_pd(p->l1, _mm_andnot_pd(m, one));
+  static_assert(ND == 2, "lanes are for 2-D grids (3-D: one ray at a time, InsertScan)");
+  __m128d m[ND];  // all ones in a half: the step is along that axis
+  m[0] = _mm_cmple_pd(p->t[0], p->t[1]);
+  m[1] = _mm_andnot_pd(m[0], _mm_cmpeq_pd(one, one));
+  __m128d idx = _mm_add_pd(p->idx, p->s_last);
+  for (int i = 0; i + 1 < ND; ++i) idx = _mm_add_pd(idx, _mm_and_pd(m[i], p->ds[i]));
+  p->idx = idx;
   // t += dt on the stepped axis, then + inf once that axis has no steps left (exact: x + 0 = x,
   // and an axis at +inf stays there).
-  p->t0 = _mm_add_pd(p->t0, _mm_and_pd(m, p->dt0));
-  p->t1 = _mm_add_pd(p->t1, _mm_andnot_pd(m, p->dt1));
-  p->t0 = _mm_add_pd(p->t0, _mm_and_pd(_mm_cmpeq_pd(p->l0, zero), inf));
-  p->t1 = _mm_add_pd(p->t1, _mm_and_pd(_mm_cmpeq_pd(p->l1, zero), inf));
+  for (int i = 0; i < ND; ++i) {
+    p->l[i] = _mm_sub_pd(p->l[i], _mm_and_pd(m[i], one));
+    p->t[i] = _mm_add_pd(p->t[i], _mm_and_pd(m[i], p->dt[i]));
+    p->t[i] = _mm_add_pd(p->t[i], _mm_and_pd(_mm_cmpeq_pd(p->l[i], zero), inf));
+  }
   return _mm_cvttpd_epi32(p->idx);
 }
-#endif
 
-// InsertScan on a 2-D grid: the same cells as InsertRay per ray. The result does not depend on
-// the order of the rays (policy in the header), so the hit cells are marked first, then every
-// ray's cells, four rays at a time.
-void InsertScan2D(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
-                  const std::vector<ScanRay>& rays, bool lanes) {
+// Four lanes in two pairs over the set-up rays, in order. A lane without a ray steps on a private
+// cell with no steps left to count down to (its l[0] is 2^60, which stays 2^60 under - 1 in
+// double, and its t are +inf).
+template <int ND, int kPairs>
+void TraceLanes(std::int8_t* cells, const std::vector<RayND<ND>>& todo) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  const Eigen::Vector3i& size = grid->size();
-  const long stride1 = size.x();
-  std::int8_t* cells = grid->mutable_data().data();
-  thread_local std::vector<Ray2D> todo;  // the scan's rays, reused between scans
-  todo.clear();
-  if (!from_W.allFinite()) return;
-  // SetupTraversal's arithmetic for nd = 2, term by term (so the same doubles), with the sensor's
-  // grid coordinates once per scan, and the end cell's bounds test (CellOf + InBounds) on them.
-  const double res = grid->resolution();
-  const Eigen::Vector3d& o = grid->origin();
-  const double ax = (from_W.x() - o.x()) / res, ay = (from_W.y() - o.y()) / res;
-  const int nx = size.x(), ny = size.y();
-  for (const ScanRay& ray : rays) {
-    const Eigen::Vector3d& to = ray.end_W;
-    if (!to.allFinite()) continue;
-    const double a[2] = {ax, ay};
-    const double b[2] = {(to.x() - o.x()) / res, (to.y() - o.y()) / res};
-    const double d[2] = {b[0] - a[0], b[1] - a[1]};
-    const int n[2] = {nx, ny};
-    double t0 = 0.0, t1 = 1.0;
-    bool miss = false;
-    for (int i = 0; i < 2; ++i) {
-      const double lo = 0.0, hi = n[i];
-      if (d[i] == 0.0) {
-        if (a[i] < lo || a[i] >= hi) miss = true;
-        continue;
-      }
-      double ta = (lo - a[i]) / d[i], tb = (hi - a[i]) / d[i];
-      if (ta > tb) std::swap(ta, tb);
-      t0 = std::max(t0, ta);
-      t1 = std::min(t1, tb);
-    }
-    if (miss || t0 > t1) continue;
-    Ray2D l;
-    int c[2], step[2], left[2];
-    double t_max[2], t_delta[2];
-    for (int i = 0; i < 2; ++i) {
-      c[i] = std::clamp(static_cast<int>(std::floor(a[i] + t0 * d[i])), 0, n[i] - 1);
-      const int end = std::clamp(static_cast<int>(std::floor(a[i] + t1 * d[i])), 0, n[i] - 1);
-      step[i] = 0;
-      t_max[i] = t_delta[i] = kInf;
-      if (d[i] > 0) {
-        step[i] = 1;
-        t_max[i] = (c[i] + 1 - a[i]) / d[i];
-        t_delta[i] = 1.0 / d[i];
-      } else if (d[i] < 0) {
-        step[i] = -1;
-        t_max[i] = (c[i] - a[i]) / d[i];
-        t_delta[i] = -1.0 / d[i];
-      }
-      left[i] = std::abs(end - c[i]);
-    }
-    l.idx = c[0] + c[1] * stride1;
-    l.l0 = left[0];
-    l.l1 = left[1];
-    l.t0 = l.l0 > 0 ? t_max[0] : kInf;
-    l.t1 = l.l1 > 0 ? t_max[1] : kInf;
-    l.dt0 = t_delta[0];
-    l.dt1 = t_delta[1];
-    l.s0 = step[0];
-    l.s1 = step[1] * stride1;
-    FreeCell(cells + l.idx);
-    // The last cell: exactly l0 steps along axis 0 and l1 along axis 1. CellOf(to) is in bounds
-    // iff floor(b) is, iff 0 <= b < n per axis.
-    const bool end_inside = b[0] >= 0.0 && b[0] < nx && b[1] >= 0.0 && b[1] < ny;
-    if (ray.hit && end_inside) cells[l.idx + l.l0 * l.s0 + l.l1 * l.s1] = kOccupied;
-    if (l.l0 + l.l1 > 0) todo.push_back(l);
-  }
-#if defined(__SSE2__)
-  if (!lanes) {
-    for (const Ray2D& r : todo) TraceRay2D(cells, r);
-    return;
-  }
-  std::size_t next = 0;
-  // Four lanes in two pairs. A lane without a ray steps on a private cell with no steps left
-  // to count down to (its l0 is 2^60, which stays 2^60 under - 1 in double).
+  constexpr int kFields = kPairFields<ND>;
+  constexpr int kLanes = 2 * kPairs;
   std::int8_t idle_cell = kFree;
-  alignas(16) double lane[9][4];  // field f of lane k: lane[f][k], the pairs' memory image
-  std::int8_t* base[4];
+  alignas(16) double lane[kFields][kLanes];  // field f of lane k: lane[f][k], the pairs' image
+  std::int8_t* base[kLanes];
+  std::size_t next = 0;
   auto load = [&](int k) {
+    double v[kFields];
+    double* f = v;
     if (next < todo.size()) {
-      const Ray2D& r = todo[next++];
-      const double v[9] = {r.t0,
-                           r.t1,
-                           r.dt0,
-                           r.dt1,
-                           static_cast<double>(r.s0 - r.s1),
-                           static_cast<double>(r.s1),
-                           static_cast<double>(r.idx),
-                           static_cast<double>(r.l0),
-                           static_cast<double>(r.l1)};
-      for (int f = 0; f < 9; ++f) lane[f][k] = v[f];
+      const RayND<ND>& r = todo[next++];
+      for (int i = 0; i < ND; ++i) *f++ = r.t[i];
+      for (int i = 0; i < ND; ++i) *f++ = r.dt[i];
+      for (int i = 0; i + 1 < ND; ++i) *f++ = static_cast<double>(r.s[i] - r.s[ND - 1]);
+      *f++ = static_cast<double>(r.s[ND - 1]);
+      *f++ = static_cast<double>(r.idx);
+      for (int i = 0; i < ND; ++i) *f++ = r.l[i];
       base[k] = cells;
-      return true;
+    } else {
+      for (int i = 0; i < ND; ++i) *f++ = kInf;
+      for (int i = 0; i < 3 * ND + 1; ++i) *f++ = 0.0;
+      v[3 * ND + 1] = 0x1p60;  // l[0]
+      base[k] = &idle_cell;
     }
-    const double v[9] = {kInf, kInf, 0.0, 0.0, 0.0, 0.0, 0.0, 0x1p60, 0.0};
-    for (int f = 0; f < 9; ++f) lane[f][k] = v[f];
-    base[k] = &idle_cell;
-    return false;
+    for (int i = 0; i < kFields; ++i) lane[i][k] = v[i];
+    return base[k] == cells;
   };
   int busy = 0;
-  for (int k = 0; k < 4; ++k) busy += load(k);
-  RayPair pair[2];
+  for (int k = 0; k < kLanes; ++k) busy += load(k);
+  RayPair<ND> pair[kPairs];
   auto to_registers = [&] {
-    for (int h = 0; h < 2; ++h) {
-      __m128d* f = &pair[h].t0;
-      for (int i = 0; i < 9; ++i) f[i] = _mm_load_pd(&lane[i][2 * h]);
+    for (int h = 0; h < kPairs; ++h) {
+      __m128d* f = &pair[h].t[0];
+      for (int i = 0; i < kFields; ++i) f[i] = _mm_load_pd(&lane[i][2 * h]);
     }
   };
   auto to_memory = [&] {
-    for (int h = 0; h < 2; ++h) {
-      const __m128d* f = &pair[h].t0;
-      for (int i = 0; i < 9; ++i) _mm_store_pd(&lane[i][2 * h], f[i]);
+    for (int h = 0; h < kPairs; ++h) {
+      const __m128d* f = &pair[h].t[0];
+      for (int i = 0; i < kFields; ++i) _mm_store_pd(&lane[i][2 * h], f[i]);
     }
   };
+  static_assert(sizeof(RayPair<ND>) == kFields * sizeof(__m128d), "RayPair: packed fields");
   to_registers();
   const __m128d zero = _mm_setzero_pd();
   while (busy > 0) {
-    const __m128i a = StepPair(&pair[0]);
-    const __m128i b = StepPair(&pair[1]);
-    FreeCell(base[0] + _mm_cvtsi128_si32(a));
-    FreeCell(base[1] + _mm_cvtsi128_si32(_mm_shuffle_epi32(a, 1)));
-    FreeCell(base[2] + _mm_cvtsi128_si32(b));
-    FreeCell(base[3] + _mm_cvtsi128_si32(_mm_shuffle_epi32(b, 1)));
-    const int done = _mm_movemask_pd(_mm_cmpeq_pd(_mm_add_pd(pair[0].l0, pair[0].l1), zero)) |
-                     _mm_movemask_pd(_mm_cmpeq_pd(_mm_add_pd(pair[1].l0, pair[1].l1), zero)) << 2;
+    int done = 0;
+    for (int h = 0; h < kPairs; ++h) {
+      const __m128i c = StepPair(&pair[h]);
+      FreeCell(base[2 * h] + _mm_cvtsi128_si32(c));
+      FreeCell(base[2 * h + 1] + _mm_cvtsi128_si32(_mm_shuffle_epi32(c, 1)));
+      __m128d left = pair[h].l[0];
+      for (int i = 1; i < ND; ++i) left = _mm_add_pd(left, pair[h].l[i]);
+      done |= _mm_movemask_pd(_mm_cmpeq_pd(left, zero)) << (2 * h);
+    }
     if (done == 0) continue;
     to_memory();
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < kLanes; ++k) {
       if ((done >> k) & 1) busy += load(k) ? 0 : -1;
     }
     to_registers();
   }
-#else
-  (void)lanes;
-  for (const Ray2D& r : todo) TraceRay2D(cells, r);
+}
 #endif
+
+// InsertScan on a 2-D or 3-D grid (ND = its dim): the same cells as InsertRay per ray. The
+// result does not depend on the order of the rays (policy in the header), so the hit cells are
+// marked first, then every ray's cells, four rays at a time (lanes) or one at a time.
+template <int ND>
+void InsertScanND(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
+                  const std::vector<ScanRay>& rays, bool lanes) {
+  std::int8_t* cells = grid->mutable_data().data();
+  thread_local std::vector<RayND<ND>> todo;  // the scan's rays, reused between scans
+  todo.clear();
+  if (!from_W.allFinite()) return;
+  // The sensor's grid coordinates, once per scan (SetupTraversal's a).
+  double a[ND];
+  for (int i = 0; i < ND; ++i) a[i] = (from_W[i] - grid->origin()[i]) / grid->resolution();
+  RayND<ND> r;
+  for (const ScanRay& ray : rays) {
+    if (!SetUpRay<ND>(*grid, a, ray, cells, &r)) continue;
+    int n = 0;
+    for (int i = 0; i < ND; ++i) n += r.l[i];
+    if (n > 0) todo.push_back(r);
+  }
+#if defined(__SSE2__)
+  if constexpr (ND == 2) {
+    if (lanes) return TraceLanes<ND, 2>(cells, todo);
+  }
+#endif
+  (void)lanes;
+  for (const RayND<ND>& t : todo) TraceRay(cells, t);
 }
 
 }  // namespace
 
 void InsertScan(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
                 const std::vector<ScanRay>& rays) {
-  if (grid->dim() == 2) {
-    InsertScan2D(grid, from_W, rays, /*lanes=*/true);
-    return;
-  }
-  for (const ScanRay& r : rays) InsertRay(grid, from_W, r.end_W, r.hit);
+  if (grid->dim() == 2) return InsertScanND<2>(grid, from_W, rays, /*lanes=*/true);
+  // 3-D: one ray at a time (lanes measured slower there: the cells of a 3-D window lie far apart
+  // in memory, and stepping is not what bounds the traversal).
+  if (grid->dim() == 3) return InsertScanND<3>(grid, from_W, rays, /*lanes=*/false);
 }
 
 void InsertScanOneRayAtATime(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
                              const std::vector<ScanRay>& rays) {
-  if (grid->dim() == 2) {
-    InsertScan2D(grid, from_W, rays, /*lanes=*/false);
-    return;
-  }
-  for (const ScanRay& r : rays) InsertRay(grid, from_W, r.end_W, r.hit);
+  if (grid->dim() == 2) return InsertScanND<2>(grid, from_W, rays, /*lanes=*/false);
+  if (grid->dim() == 3) return InsertScanND<3>(grid, from_W, rays, /*lanes=*/false);
 }
 
 }  // namespace quadloop::planner

@@ -36,9 +36,10 @@ struct ScanRay {
   bool hit = false;                                // true: an obstacle at end_W
 };
 
-// InsertRay for every ray of a scan taken from sensor position from_W: the same cells. On 2-D
-// grids (the closed loop's) with SSE2 (every x86-64), four rays are stepped side by side without
-// branches, about 1.4x faster than one ray at a time.
+// InsertRay for every ray of a scan taken from sensor position from_W: the same cells. The
+// sensor's grid coordinates are computed once per scan. On 2-D grids (the closed loop's) with
+// SSE2 (every x86-64), four rays are stepped side by side without branches, about 1.4x faster
+// than one ray at a time; 3-D grids take one ray at a time (there lanes measured slower).
 void InsertScan(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
                 const std::vector<ScanRay>& rays);
 

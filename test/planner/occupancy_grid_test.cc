@@ -222,5 +222,52 @@ TEST(ScanInsertionTest, TwoDimensionalScanEqualsRayByRay) {
   EXPECT_GT(changed, 100000);  // the scans did mark cells
 }
 
+// The same in 3-D (the VLP-16 scans of 3-D flight): 16 channels over +-15 deg, from inside, on
+// and outside the grid, with ends near cell boundaries, axis-parallel and diagonal rays.
+TEST(ScanInsertionTest, ThreeDimensionalScanEqualsRayByRay) {
+  std::mt19937_64 rng(19);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::Vector3d origin(-6.0, -6.0, 0.0);
+  long changed = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    OccupancyGrid ray_by_ray(3, origin, Eigen::Vector3i(120, 100, 40), 0.1, kUnknown);
+    for (int i = 0; i < 20000; ++i) {
+      ray_by_ray.Set(Eigen::Vector3i(static_cast<int>(u(rng) * 120), static_cast<int>(u(rng) * 100),
+                                     static_cast<int>(u(rng) * 40)),
+                     u(rng) < 0.5 ? kOccupied : kFree);
+    }
+    OccupancyGrid scanned = ray_by_ray;
+    OccupancyGrid one_at_a_time = ray_by_ray;
+    const std::vector<std::int8_t> before = scanned.data();
+    Eigen::Vector3d from(-6.0 + 12.0 * u(rng), -6.0 + 10.0 * u(rng), 4.0 * u(rng));
+    if (trial % 4 == 1) from.z() = 4.5;                          // above the grid
+    if (trial % 4 == 2) from = Eigen::Vector3d(0.3, -2.0, 1.2);  // on cell boundaries
+    std::vector<ScanRay> rays;
+    for (int ch = 0; ch < 16; ++ch) {
+      const double el = (-15.0 + 2.0 * ch) * 3.14159265358979 / 180.0;
+      for (int j = 0; j < 360; ++j) {
+        const double az = j * 2.0 * 3.14159265358979 / 360.0 + 0.05 * trial;
+        double range = 0.2 + 9.0 * u(rng);
+        if (j % 7 == 0) range = std::round(range * 10.0) / 10.0;
+        const Eigen::Vector3d dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                  std::sin(el));
+        Eigen::Vector3d end = from + range * dir;
+        if (j % 97 == 0) end = from + Eigen::Vector3d(0.0, 0.0, -range);     // along z
+        if (j % 89 == 0) end = from + Eigen::Vector3d(range, range, range);  // diagonal
+        if (j % 83 == 0) end = from + Eigen::Vector3d(range, 0.0, 0.0);      // along x
+        if (j % 211 == 0) end = from;                                        // zero length
+        rays.push_back({end, u(rng) < 0.7});
+      }
+    }
+    for (const ScanRay& r : rays) InsertRay(&ray_by_ray, from, r.end_W, r.hit);
+    InsertScan(&scanned, from, rays);
+    InsertScanOneRayAtATime(&one_at_a_time, from, rays);
+    ASSERT_EQ(scanned.data(), ray_by_ray.data()) << "trial " << trial;
+    ASSERT_EQ(one_at_a_time.data(), ray_by_ray.data()) << "trial " << trial;
+    for (std::size_t i = 0; i < before.size(); ++i) changed += before[i] != scanned.data()[i];
+  }
+  EXPECT_GT(changed, 100000);
+}
+
 }  // namespace
 }  // namespace quadloop::planner
