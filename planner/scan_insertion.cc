@@ -459,7 +459,10 @@ void InsertScanND(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
   }
 #if defined(__SSE2__)
   if constexpr (ND == 2) {
-    if (lanes) return TraceLanes<ND, 2>(cells, todo);
+    // The lanes carry cell indices as 32-bit integers.
+    if (lanes && grid->num_cells() <= std::numeric_limits<std::int32_t>::max()) {
+      return TraceLanes<ND, 2>(cells, todo);
+    }
   }
 #endif
   (void)lanes;
