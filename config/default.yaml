@@ -183,15 +183,14 @@ planner:                       # search-based motion planner (planner/planner_co
                                # depend on machine load, so the default lets max_expansions bind;
                                # the loop counts slow plans as overruns
   unknown_is_occupied: false   # unknown map cells are occupied (true) or free (false)
-  stop_check_until: auto       # auto | horizon | primitive_end; auto | horizon | primitive_end; the
-                               # search's stop check of its first-period primitives: horizon tests
-                               # their states up to the re-plan period (the loop's own check);
-                               # primitive_end also the end state of a primitive that outlasts the
-                               # period (dt 0.5 s > 1/3 s: stricter than the loop, a plan cannot
-                               # start a motion whose braking room it needs only later, so under a
-                               # low ceiling it rests through its first primitive at every re-plan);
-                               # auto = horizon on 3-D maps, primitive_end on 2-D maps (the 2-D
-                               # studies were flown with it)
+  stop_check_until: auto       # auto | horizon | primitive_end; the search's stop check of its
+                               # first-period primitives: horizon tests their states up to the
+                               # re-plan period (the loop's own check); primitive_end also the end
+                               # state of a primitive that outlasts the period (dt 0.5 s > 1/3 s:
+                               # stricter than the loop, a plan cannot start a motion whose braking
+                               # room it needs only later, so under a low ceiling it rests through
+                               # its first primitive at every re-plan); auto = horizon on 3-D maps,
+                               # primitive_end on 2-D maps (the 2-D studies were flown with it)
   collision_check: sweep       # sweep | samples; sweep: every cell of the box swept by each piece
                                # of a primitive (exact, no corner clipping); samples: only the
                                # sample points, one cell apart per axis (as MPL)

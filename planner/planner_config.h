@@ -293,7 +293,7 @@ struct PlannerConfig {
              {"", "", "unknown map cells are occupied (true) or free (false)"});
     a->Visit("stop_check_until", &stop_check_until,
              {"", "",
-              "auto | horizon | primitive_end; the search's stop check of its first-period "
+              "the search's stop check of its first-period "
               "primitives: horizon tests their states up to the re-plan period (the loop's own "
               "check); primitive_end also the end state of a primitive that outlasts the period "
               "(dt 0.5 s > 1/3 s: stricter than the loop, a plan cannot start a motion whose "
