@@ -13,7 +13,7 @@ namespace quadloop::planner {
 
 namespace {
 
-// The start of the voxel traversal shared by RayCells and InsertRay: the segment in grid
+// The start of the voxel traversal shared by RayCells and the insertion: the segment in grid
 // coordinates clipped to the grid box (slab method), its entry and exit cells, and the
 // Amanatides-Woo stepping state. Returns false if the segment misses the grid.
 struct RayTraversal {
@@ -26,16 +26,10 @@ struct RayTraversal {
   int max_steps = 0;              // |end - c|_1: the steps to the exit cell
 };
 
-bool SetupTraversal(const OccupancyGrid& grid, const Eigen::Vector3d& from_W,
-                    const Eigen::Vector3d& to_W, RayTraversal* r) {
-  const int nd = grid.dim();
-  if (nd != 2 && nd != 3) return false;
-  if (!from_W.allFinite() || !to_W.allFinite()) return false;
-  const Eigen::Vector3i& size = grid.size();
-  // Grid coordinates: cell c covers [c, c+1) per axis.
-  const Eigen::Vector3d a = (from_W - grid.origin()) / grid.resolution();
-  const Eigen::Vector3d b = (to_W - grid.origin()) / grid.resolution();
-  const Eigen::Vector3d d = b - a;
+// The traversal from the segment's grid coordinates: start a, direction d (the end is a + d),
+// nd axes of a grid of `size` cells.
+bool StartTraversal(const double* a, const double* d, int nd, const Eigen::Vector3i& size,
+                    RayTraversal* r) {
   double t0 = 0.0, t1 = 1.0;
   for (int i = 0; i < nd; ++i) {
     const double lo = 0.0, hi = size[i];
@@ -70,6 +64,18 @@ bool SetupTraversal(const OccupancyGrid& grid, const Eigen::Vector3d& from_W,
     r->max_steps += std::abs(r->end[i] - r->c[i]);
   }
   return true;
+}
+
+bool SetupTraversal(const OccupancyGrid& grid, const Eigen::Vector3d& from_W,
+                    const Eigen::Vector3d& to_W, RayTraversal* r) {
+  const int nd = grid.dim();
+  if (nd != 2 && nd != 3) return false;
+  if (!from_W.allFinite() || !to_W.allFinite()) return false;
+  // Grid coordinates: cell c covers [c, c+1) per axis.
+  const Eigen::Vector3d a = (from_W - grid.origin()) / grid.resolution();
+  const Eigen::Vector3d b = (to_W - grid.origin()) / grid.resolution();
+  const Eigen::Vector3d d = b - a;
+  return StartTraversal(a.data(), d.data(), nd, grid.size(), r);
 }
 
 }  // namespace
@@ -126,94 +132,9 @@ std::vector<Eigen::Vector3i> RayCells(const OccupancyGrid& grid, const Eigen::Ve
   return cells;
 }
 
-void InsertRay(OccupancyGrid* grid, const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W,
-               bool hit) {
-  // The traversal of RayCells (same setup, same stepping rule, so the same cells), written
-  // on linear indices without building the cell list: this is the closed loop's hot path.
-  RayTraversal r;
-  if (!SetupTraversal(*grid, from_W, to_W, &r)) return;
-  const int nd = r.nd;
-  const Eigen::Vector3i& size = grid->size();
-  int* c = r.c;
-  const int* end = r.end;
-  const int* step = r.step;
-  double* t_max = r.t_max;
-  const double* t_delta = r.t_delta;
-  const int max_steps = r.max_steps;
-  const long stride[3] = {1, size.x(), static_cast<long>(size.x()) * size.y()};
-  long idx = 0;
-  for (int i = 0; i < nd; ++i) idx += c[i] * stride[i];
-  std::vector<std::int8_t>& data = grid->mutable_data();
-  auto free_cell = [&](long i) {
-    if (data[i] != kOccupied) data[i] = kFree;
-  };
-  long last = idx;
-  free_cell(idx);
-  if (nd == 2) {
-    // The same stepping rule in locals (the closed loop's maps are 2-D): axis 0 unless axis 1
-    // crosses strictly first, never along an axis that has reached its end cell.
-    int left0 = std::abs(end[0] - c[0]), left1 = std::abs(end[1] - c[1]);
-    double tm0 = t_max[0], tm1 = t_max[1];
-    const double td0 = t_delta[0], td1 = t_delta[1];
-    const long s0 = step[0] * stride[0], s1 = step[1] * stride[1];
-    std::int8_t* cells = data.data();
-    while (left0 > 0 || left1 > 0) {
-      if (left0 > 0 && (left1 == 0 || tm0 <= tm1)) {
-        tm0 += td0;
-        idx += s0;
-        --left0;
-      } else {
-        tm1 += td1;
-        idx += s1;
-        --left1;
-      }
-      if (cells[idx] != kOccupied) cells[idx] = kFree;
-    }
-    last = idx;
-    const bool end_inside = grid->InBounds(grid->CellOf(to_W));
-    if (hit && end_inside) data[last] = kOccupied;
-    return;
-  }
-  // 3-D: the same rule with the axes that have reached their end cell at t_max = +inf, so that
-  // the axis is the first of the smallest t_max (ties to the lower axis, as RayCells' strict `<`
-  // over axes in order), and the loop runs exactly |end - c|_1 steps.
-  (void)max_steps;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  double tm[3];
-  int left[3];
-  long delta[3];
-  for (int i = 0; i < 3; ++i) {
-    left[i] = i < nd ? std::abs(end[i] - c[i]) : 0;
-    tm[i] = left[i] > 0 ? t_max[i] : kInf;
-    delta[i] = step[i] * stride[i];
-  }
-  std::int8_t* cells = data.data();
-  // In registers (an axis-indexed array puts a store and a load on every step's critical path).
-  double t0 = tm[0], t1 = tm[1], t2 = tm[2];
-  const double dt0 = t_delta[0], dt1 = t_delta[1], dt2 = t_delta[2];
-  int l0 = left[0], l1 = left[1], l2 = left[2];
-  const long d0 = delta[0], d1 = delta[1], d2 = delta[2];
-  for (int n = l0 + l1 + l2; n > 0; --n) {
-    if (t0 <= t1 && t0 <= t2) {
-      idx += d0;
-      t0 = --l0 == 0 ? kInf : t0 + dt0;
-    } else if (t1 <= t2) {
-      idx += d1;
-      t1 = --l1 == 0 ? kInf : t1 + dt1;
-    } else {
-      idx += d2;
-      t2 = --l2 == 0 ? kInf : t2 + dt2;
-    }
-    if (cells[idx] != kOccupied) cells[idx] = kFree;
-  }
-  last = idx;
-  const bool end_inside = grid->InBounds(grid->CellOf(to_W));
-  if (hit && end_inside) data[last] = kOccupied;
-}
-
 namespace {
 
-// One ray of a scan, set up for InsertRay's loop on an ND-dimensional grid: the first cell, per
+// One ray of a scan, set up for the insertion's loop on an ND-dimensional grid: the first cell, per
 // axis the parameter of the next boundary (+inf once the axis has reached its end cell), the
 // parameter per cell, the index step and the steps left.
 template <int ND>
@@ -227,7 +148,8 @@ struct RayND {
 // Marks a cell free unless it is occupied, without a branch.
 inline void FreeCell(std::int8_t* p) { *p = *p == kOccupied ? kOccupied : kFree; }
 
-// InsertRay's loops for one set-up ray: the axis of the smallest t, the lower axis on ties, in
+// The insertion's loops for one set-up ray, RayCells' stepping rule: the axis of the smallest t,
+// the lower axis on ties, never an axis that has reached its end cell (there t = +inf). In
 // locals (an axis-indexed array puts a store and a load on every step's critical path).
 inline void TraceRay(std::int8_t* cells, const RayND<2>& r) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -269,11 +191,11 @@ inline void TraceRay(std::int8_t* cells, const RayND<3>& r) {
 }
 
 // Sets up the ray from the sensor (grid coordinates a, once per scan) to `to` as SetupTraversal
-// does, term by term (so the same doubles), marks its first cell free and its end cell occupied
+// does (StartTraversal on the same doubles), marks its first cell free and its end cell occupied
 // if it is a hit inside the grid (CellOf(to) is in bounds iff 0 <= b < n per axis, b the end's
 // grid coordinates). False if the segment misses the grid.
 template <int ND>
-bool SetUpRay(const OccupancyGrid& grid, const double a[ND], const ScanRay& ray, std::int8_t* cells,
+bool SetUpRay(const OccupancyGrid& grid, const double a[3], const ScanRay& ray, std::int8_t* cells,
               RayND<ND>* out) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const Eigen::Vector3d& to = ray.end_W;
@@ -281,48 +203,24 @@ bool SetUpRay(const OccupancyGrid& grid, const double a[ND], const ScanRay& ray,
   const double res = grid.resolution();
   const Eigen::Vector3d& o = grid.origin();
   const Eigen::Vector3i& size = grid.size();
-  double b[ND], d[ND];
+  double b[3] = {0.0, 0.0, 0.0}, d[3] = {0.0, 0.0, 0.0};
   for (int i = 0; i < ND; ++i) {
     b[i] = (to[i] - o[i]) / res;
     d[i] = b[i] - a[i];
   }
-  double t0 = 0.0, t1 = 1.0;
-  for (int i = 0; i < ND; ++i) {
-    const double lo = 0.0, hi = size[i];
-    if (d[i] == 0.0) {
-      if (a[i] < lo || a[i] >= hi) return false;
-      continue;
-    }
-    double ta = (lo - a[i]) / d[i], tb = (hi - a[i]) / d[i];
-    if (ta > tb) std::swap(ta, tb);
-    t0 = std::max(t0, ta);
-    t1 = std::min(t1, tb);
-  }
-  if (t0 > t1) return false;
+  RayTraversal t;
+  if (!StartTraversal(a, d, ND, size, &t)) return false;
   const long stride[3] = {1, size.x(), static_cast<long>(size.x()) * size.y()};
   RayND<ND>& r = *out;
   r.idx = 0;
   bool end_inside = true;
   long last = 0;
   for (int i = 0; i < ND; ++i) {
-    const int c = std::clamp(static_cast<int>(std::floor(a[i] + t0 * d[i])), 0, size[i] - 1);
-    const int end = std::clamp(static_cast<int>(std::floor(a[i] + t1 * d[i])), 0, size[i] - 1);
-    int step = 0;
-    double t_max = kInf;
-    r.dt[i] = kInf;
-    if (d[i] > 0) {
-      step = 1;
-      t_max = (c + 1 - a[i]) / d[i];
-      r.dt[i] = 1.0 / d[i];
-    } else if (d[i] < 0) {
-      step = -1;
-      t_max = (c - a[i]) / d[i];
-      r.dt[i] = -1.0 / d[i];
-    }
-    r.idx += c * stride[i];
-    r.s[i] = step * stride[i];
-    r.l[i] = std::abs(end - c);
-    r.t[i] = r.l[i] > 0 ? t_max : kInf;
+    r.idx += t.c[i] * stride[i];
+    r.s[i] = t.step[i] * stride[i];
+    r.l[i] = std::abs(t.end[i] - t.c[i]);
+    r.t[i] = r.l[i] > 0 ? t.t_max[i] : kInf;
+    r.dt[i] = t.t_delta[i];
     last += r.l[i] * r.s[i];  // exactly l[i] steps along each axis
     end_inside = end_inside && b[i] >= 0.0 && b[i] < size[i];
   }
@@ -448,7 +346,7 @@ void InsertScanND(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
   todo.clear();
   if (!from_W.allFinite()) return;
   // The sensor's grid coordinates, once per scan (SetupTraversal's a).
-  double a[ND];
+  double a[3] = {0.0, 0.0, 0.0};
   for (int i = 0; i < ND; ++i) a[i] = (from_W[i] - grid->origin()[i]) / grid->resolution();
   RayND<ND> r;
   for (const ScanRay& ray : rays) {
@@ -483,6 +381,11 @@ void InsertScanOneRayAtATime(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
                              const std::vector<ScanRay>& rays) {
   if (grid->dim() == 2) return InsertScanND<2>(grid, from_W, rays, /*lanes=*/false);
   if (grid->dim() == 3) return InsertScanND<3>(grid, from_W, rays, /*lanes=*/false);
+}
+
+void InsertRay(OccupancyGrid* grid, const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W,
+               bool hit) {
+  InsertScanOneRayAtATime(grid, from_W, {ScanRay{to_W, hit}});
 }
 
 }  // namespace quadloop::planner

@@ -174,8 +174,43 @@ TEST(ScanInsertionTest, ScanResultIndependentOfRayOrder) {
   }
 }
 
+// The insertion policy written on RayCells' cell lists (its own stepping loop): every cell of a
+// ray free unless occupied, and the ray's last cell occupied if it is a hit whose end lies in the
+// grid.
+OccupancyGrid InsertWithRayCells(OccupancyGrid grid, const Eigen::Vector3d& from,
+                                 const std::vector<ScanRay>& rays) {
+  for (const ScanRay& r : rays) {
+    const std::vector<Eigen::Vector3i> cells = RayCells(grid, from, r.end_W);
+    for (const Eigen::Vector3i& c : cells) {
+      if (grid.At(c) != kOccupied) grid.Set(c, kFree);
+    }
+    if (r.hit && !cells.empty() && grid.InBounds(grid.CellOf(r.end_W))) {
+      grid.Set(cells.back(), kOccupied);
+    }
+  }
+  return grid;
+}
+
+// Inserts a scan four ways into copies of `grid`: by RayCells' lists, InsertRay per ray,
+// InsertScan, and InsertScanOneRayAtATime. All must give the same cells. Adds to *changed the
+// cells the scan changed.
+void ExpectScanEqualsRayByRay(const OccupancyGrid& grid, const Eigen::Vector3d& from,
+                              const std::vector<ScanRay>& rays, int trial, long* changed) {
+  const OccupancyGrid reference = InsertWithRayCells(grid, from, rays);
+  OccupancyGrid ray_by_ray = grid, scanned = grid, one_at_a_time = grid;
+  for (const ScanRay& r : rays) InsertRay(&ray_by_ray, from, r.end_W, r.hit);
+  InsertScan(&scanned, from, rays);
+  InsertScanOneRayAtATime(&one_at_a_time, from, rays);
+  EXPECT_EQ(ray_by_ray.data(), reference.data()) << "trial " << trial;
+  EXPECT_EQ(scanned.data(), reference.data()) << "trial " << trial;
+  EXPECT_EQ(one_at_a_time.data(), reference.data()) << "trial " << trial;
+  for (std::size_t i = 0; i < grid.data().size(); ++i) {
+    *changed += grid.data()[i] != scanned.data()[i];
+  }
+}
+
 // InsertScan on 2-D grids steps four rays side by side (scan_insertion.cc), and its path without
-// SSE2 sets each ray up on its own: both must mark exactly the cells of InsertRay per ray: scans of
+// SSE2 sets each ray up on its own: both must mark exactly the cells of RayCells per ray: scans of
 // 1081 rays from inside, on and outside the grid, with ends on cell boundaries, axis-parallel and
 // diagonal rays, rays leaving the grid, zero-length and non-finite rays, on grids that already hold
 // occupied and free cells.
@@ -185,16 +220,12 @@ TEST(ScanInsertionTest, TwoDimensionalScanEqualsRayByRay) {
   const Eigen::Vector3d origin(-12.0, -12.0, 1.0);
   long changed = 0;
   for (int trial = 0; trial < 60; ++trial) {
-    OccupancyGrid ray_by_ray(2, origin, Eigen::Vector3i(240, 200, 1), 0.1, kUnknown);
+    OccupancyGrid grid(2, origin, Eigen::Vector3i(240, 200, 1), 0.1, kUnknown);
     // Some occupied and free cells already (earlier scans).
     for (int i = 0; i < 2000; ++i) {
-      ray_by_ray.Set(
-          Eigen::Vector3i(static_cast<int>(u(rng) * 240), static_cast<int>(u(rng) * 200), 0),
-          u(rng) < 0.5 ? kOccupied : kFree);
+      grid.Set(Eigen::Vector3i(static_cast<int>(u(rng) * 240), static_cast<int>(u(rng) * 200), 0),
+               u(rng) < 0.5 ? kOccupied : kFree);
     }
-    OccupancyGrid scanned = ray_by_ray;
-    OccupancyGrid one_at_a_time = ray_by_ray;
-    const std::vector<std::int8_t> before = scanned.data();
     Eigen::Vector3d from(-12.0 + 24.0 * u(rng), -12.0 + 20.0 * u(rng), 1.0);
     if (trial % 10 == 1) from.x() = 13.5;                       // outside the grid
     if (trial % 10 == 2) from = Eigen::Vector3d(0.3, -2.0, 1);  // on cell boundaries
@@ -212,12 +243,8 @@ TEST(ScanInsertionTest, TwoDimensionalScanEqualsRayByRay) {
       if (i % 307 == 0) end.x() = std::nan("");
       rays.push_back({end, u(rng) < 0.7});
     }
-    for (const ScanRay& r : rays) InsertRay(&ray_by_ray, from, r.end_W, r.hit);
-    InsertScan(&scanned, from, rays);
-    InsertScanOneRayAtATime(&one_at_a_time, from, rays);
-    ASSERT_EQ(scanned.data(), ray_by_ray.data()) << "trial " << trial;
-    ASSERT_EQ(one_at_a_time.data(), ray_by_ray.data()) << "trial " << trial;
-    for (std::size_t i = 0; i < before.size(); ++i) changed += before[i] != scanned.data()[i];
+    ExpectScanEqualsRayByRay(grid, from, rays, trial, &changed);
+    if (HasFailure()) break;
   }
   EXPECT_GT(changed, 100000);  // the scans did mark cells
 }
@@ -230,15 +257,12 @@ TEST(ScanInsertionTest, ThreeDimensionalScanEqualsRayByRay) {
   const Eigen::Vector3d origin(-6.0, -6.0, 0.0);
   long changed = 0;
   for (int trial = 0; trial < 12; ++trial) {
-    OccupancyGrid ray_by_ray(3, origin, Eigen::Vector3i(120, 100, 40), 0.1, kUnknown);
+    OccupancyGrid grid(3, origin, Eigen::Vector3i(120, 100, 40), 0.1, kUnknown);
     for (int i = 0; i < 20000; ++i) {
-      ray_by_ray.Set(Eigen::Vector3i(static_cast<int>(u(rng) * 120), static_cast<int>(u(rng) * 100),
-                                     static_cast<int>(u(rng) * 40)),
-                     u(rng) < 0.5 ? kOccupied : kFree);
+      grid.Set(Eigen::Vector3i(static_cast<int>(u(rng) * 120), static_cast<int>(u(rng) * 100),
+                               static_cast<int>(u(rng) * 40)),
+               u(rng) < 0.5 ? kOccupied : kFree);
     }
-    OccupancyGrid scanned = ray_by_ray;
-    OccupancyGrid one_at_a_time = ray_by_ray;
-    const std::vector<std::int8_t> before = scanned.data();
     Eigen::Vector3d from(-6.0 + 12.0 * u(rng), -6.0 + 10.0 * u(rng), 4.0 * u(rng));
     if (trial % 4 == 1) from.z() = 4.5;                          // above the grid
     if (trial % 4 == 2) from = Eigen::Vector3d(0.3, -2.0, 1.2);  // on cell boundaries
@@ -259,12 +283,8 @@ TEST(ScanInsertionTest, ThreeDimensionalScanEqualsRayByRay) {
         rays.push_back({end, u(rng) < 0.7});
       }
     }
-    for (const ScanRay& r : rays) InsertRay(&ray_by_ray, from, r.end_W, r.hit);
-    InsertScan(&scanned, from, rays);
-    InsertScanOneRayAtATime(&one_at_a_time, from, rays);
-    ASSERT_EQ(scanned.data(), ray_by_ray.data()) << "trial " << trial;
-    ASSERT_EQ(one_at_a_time.data(), ray_by_ray.data()) << "trial " << trial;
-    for (std::size_t i = 0; i < before.size(); ++i) changed += before[i] != scanned.data()[i];
+    ExpectScanEqualsRayByRay(grid, from, rays, trial, &changed);
+    if (HasFailure()) break;
   }
   EXPECT_GT(changed, 100000);
 }
