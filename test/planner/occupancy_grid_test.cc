@@ -174,6 +174,16 @@ TEST(ScanInsertionTest, ScanResultIndependentOfRayOrder) {
   }
 }
 
+// Sets n random cells of `grid` occupied or free (the cells of earlier scans).
+void ScatterCells(OccupancyGrid* grid, int n, std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int i = 0; i < n; ++i) {
+    Eigen::Vector3i c = Eigen::Vector3i::Zero();
+    for (int a = 0; a < grid->dim(); ++a) c[a] = static_cast<int>(u(*rng) * grid->size()[a]);
+    grid->Set(c, u(*rng) < 0.5 ? kOccupied : kFree);
+  }
+}
+
 // The insertion policy written on RayCells' cell lists (its own stepping loop): every cell of a
 // ray free unless occupied, and the ray's last cell occupied if it is a hit whose end lies in the
 // grid.
@@ -221,11 +231,7 @@ TEST(ScanInsertionTest, TwoDimensionalScanEqualsRayByRay) {
   long changed = 0;
   for (int trial = 0; trial < 60; ++trial) {
     OccupancyGrid grid(2, origin, Eigen::Vector3i(240, 200, 1), 0.1, kUnknown);
-    // Some occupied and free cells already (earlier scans).
-    for (int i = 0; i < 2000; ++i) {
-      grid.Set(Eigen::Vector3i(static_cast<int>(u(rng) * 240), static_cast<int>(u(rng) * 200), 0),
-               u(rng) < 0.5 ? kOccupied : kFree);
-    }
+    ScatterCells(&grid, 2000, &rng);  // occupied and free cells of earlier scans
     Eigen::Vector3d from(-12.0 + 24.0 * u(rng), -12.0 + 20.0 * u(rng), 1.0);
     if (trial % 10 == 1) from.x() = 13.5;                       // outside the grid
     if (trial % 10 == 2) from = Eigen::Vector3d(0.3, -2.0, 1);  // on cell boundaries
@@ -258,11 +264,7 @@ TEST(ScanInsertionTest, ThreeDimensionalScanEqualsRayByRay) {
   long changed = 0;
   for (int trial = 0; trial < 12; ++trial) {
     OccupancyGrid grid(3, origin, Eigen::Vector3i(120, 100, 40), 0.1, kUnknown);
-    for (int i = 0; i < 20000; ++i) {
-      grid.Set(Eigen::Vector3i(static_cast<int>(u(rng) * 120), static_cast<int>(u(rng) * 100),
-                               static_cast<int>(u(rng) * 40)),
-               u(rng) < 0.5 ? kOccupied : kFree);
-    }
+    ScatterCells(&grid, 20000, &rng);
     Eigen::Vector3d from(-6.0 + 12.0 * u(rng), -6.0 + 10.0 * u(rng), 4.0 * u(rng));
     if (trial % 4 == 1) from.z() = 4.5;                          // above the grid
     if (trial % 4 == 2) from = Eigen::Vector3d(0.3, -2.0, 1.2);  // on cell boundaries
