@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "sim/sensors/ray_geom.h"
+
 namespace quadloop::sim {
 namespace {
 
@@ -157,20 +159,41 @@ double PrunedRayCaster::RayGeom(const mjData* d, int g, const double* pnt,
   }
 }
 
+template <typename Distance>
+void PrunedRayCaster::TraceCandidate(const Candidate& cand, Distance distance) {
+  const int g = cand.geom;
+  for (int i = cand.lo; i <= cand.hi; ++i) {
+    const double best = best_t_[i];
+    if (best >= 0.0 && cand.near > best) continue;
+    const double t = distance(i);
+    if (t >= 0.0 && (best < 0.0 || t < best || (t == best && g < best_g_[i]))) {
+      best_t_[i] = t;
+      best_g_[i] = g;
+    }
+  }
+}
+
 void PrunedRayCaster::Trace(const mjData* d) {
   // Ties in distance go to the lower geom id, as in mj_ray (strict comparison in id order).
   std::sort(candidates_.begin(), candidates_.end(),
             [](const Candidate& a, const Candidate& b) { return a.near < b.near; });
+  // ray_sphere's a of every ray, once per scan (GeomRay::Distance takes it)
+  const int n = static_cast<int>(best_t_.size());
+  dir_dot_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const double* v = &dir_[3 * i];
+    dir_dot_[i] = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
+  }
   for (const Candidate& cand : candidates_) {
     const int g = cand.geom;
-    for (int i = cand.lo; i <= cand.hi; ++i) {
-      const double best = best_t_[i];
-      if (best >= 0.0 && cand.near > best) continue;
-      const double t = RayGeom(d, g, origin_, &dir_[3 * i]);
-      if (t >= 0.0 && (best < 0.0 || t < best || (t == best && g < best_g_[i]))) {
-        best_t_[i] = t;
-        best_g_[i] = g;
-      }
+    const int type = m_->geom_type[g];
+    if (type == mjGEOM_MESH || type == mjGEOM_HFIELD) {
+      TraceCandidate(cand, [&](int i) { return RayGeom(d, g, origin_, &dir_[3 * i]); });
+    } else {
+      // what does not depend on the ray, once per candidate
+      const GeomRay geom_ray(d->geom_xpos + 3 * g, d->geom_xmat + 9 * g, m_->geom_size + 3 * g,
+                             type, origin_);
+      TraceCandidate(cand, [&](int i) { return geom_ray.Distance(&dir_[3 * i], dir_dot_[i]); });
     }
   }
 }

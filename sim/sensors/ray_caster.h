@@ -90,8 +90,12 @@ class PrunedRayCaster {
     int geom;
     int lo, hi;
   };
+  // The candidate's rays that its bound does not rule out: distance(i) against their nearest hit.
+  template <typename Distance>
+  void TraceCandidate(const Candidate& cand, Distance distance);
   std::vector<Candidate> candidates_;
   std::vector<double> dir_;
+  std::vector<double> dir_dot_;  // dir(i) . dir(i), as ray_sphere computes it
   std::vector<double> best_t_;
   std::vector<int> best_g_;
   double origin_[3] = {0, 0, 0};
