@@ -147,7 +147,8 @@ TEST(GeomRayTest, ExactCornerAndAxisCases) {
   // edges, from outside and from on its surface.
   const double pos[3] = {0, 0, 0}, mat[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, size[3] = {1, 1, 1};
   const double starts[][3] = {{3, 0, 0}, {3, 1, 0}, {3, 1, 1}, {1, 1, 1}, {1, 0, 0}, {-3, -3, -3}};
-  const double dirs[][3] = {{-1, 0, 0}, {0, -1, 0}, {-1, -1, 0}, {-1, -1, -1}, {1, 0, 0}, {0, 0, 1}};
+  const double dirs[][3] = {{-1, 0, 0},   {0, -1, 0}, {-1, -1, 0},
+                            {-1, -1, -1}, {1, 0, 0},  {0, 0, 1}};
   int hits = 0;
   for (const int type : {mjGEOM_BOX, mjGEOM_CYLINDER, mjGEOM_PLANE}) {
     for (const auto& s : starts) {
