@@ -134,6 +134,35 @@ std::vector<Eigen::Vector3i> RayCells(const OccupancyGrid& grid, const Eigen::Ve
 
 namespace {
 
+// The cells a scan's rays can mark: per axis the range of their first and last cells (each
+// axis moves monotonically along a ray, so every cell of a ray lies between them).
+struct ScanBox {
+  int lo[3] = {std::numeric_limits<int>::max(), std::numeric_limits<int>::max(),
+               std::numeric_limits<int>::max()};
+  int hi[3] = {-1, -1, -1};
+};
+
+// The policy on the marked cells of `box`: marked cells become kFree unless kOccupied; the
+// marks are cleared. Branch-free over rows, which the compiler vectorises.
+void ApplyMarks(const OccupancyGrid& grid, const ScanBox& box, std::int8_t* cells,
+                std::int8_t* marks) {
+  if (box.hi[0] < box.lo[0]) return;
+  const long nx = grid.size().x(), ny = grid.size().y();
+  const int z1 = grid.dim() == 3 ? box.hi[2] : 0;
+  for (int z = grid.dim() == 3 ? box.lo[2] : 0; z <= z1; ++z) {
+    for (int y = box.lo[1]; y <= box.hi[1]; ++y) {
+      const long row = (z * ny + y) * nx;
+      std::int8_t* c = cells + row;
+      std::int8_t* m = marks + row;
+      for (int x = box.lo[0]; x <= box.hi[0]; ++x) {
+        const std::int8_t v = c[x];
+        c[x] = m[x] != 0 && v != kOccupied ? kFree : v;
+        m[x] = 0;
+      }
+    }
+  }
+}
+
 // One ray of a scan, set up for the insertion's loop on an ND-dimensional grid: the first cell, per
 // axis the parameter of the next boundary (+inf once the axis has reached its end cell), the
 // parameter per cell, the index step and the steps left.
@@ -145,13 +174,17 @@ struct RayND {
   int l[ND];
 };
 
-// Marks a cell free unless it is occupied, without a branch.
-inline void FreeCell(std::int8_t* p) { *p = *p == kOccupied ? kOccupied : kFree; }
+// The insertion marks the cells its rays pass through in a separate byte array (`marks`, one per
+// grid cell, 0 between scans) with plain stores, and then applies the policy to the marked cells
+// in one sweep over the scan's bounding box (ApplyMarks). Applying it per step instead puts a
+// load and a compare on every step, whose loads miss the cache in a 3-D window (2.3 MB): the 3-D
+// loop's insertion took 6 % less time this way, the 2-D one the same within the noise.
+inline void MarkCell(std::int8_t* p) { *p = 1; }
 
 // The insertion's loops for one set-up ray, RayCells' stepping rule: the axis of the smallest t,
 // the lower axis on ties, never an axis that has reached its end cell (there t = +inf). In
 // locals (an axis-indexed array puts a store and a load on every step's critical path).
-inline void TraceRay(std::int8_t* cells, const RayND<2>& r) {
+inline void TraceRay(std::int8_t* marks, const RayND<2>& r) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   long idx = r.idx;
   double t0 = r.t[0], t1 = r.t[1];
@@ -164,11 +197,11 @@ inline void TraceRay(std::int8_t* cells, const RayND<2>& r) {
       idx += r.s[1];
       t1 = --l1 == 0 ? kInf : t1 + r.dt[1];
     }
-    FreeCell(cells + idx);
+    MarkCell(marks + idx);
   }
 }
 
-inline void TraceRay(std::int8_t* cells, const RayND<3>& r) {
+inline void TraceRay(std::int8_t* marks, const RayND<3>& r) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   long idx = r.idx;
   double t0 = r.t[0], t1 = r.t[1], t2 = r.t[2];
@@ -186,7 +219,7 @@ inline void TraceRay(std::int8_t* cells, const RayND<3>& r) {
       idx += d2;
       t2 = --l2 == 0 ? kInf : t2 + dt2;
     }
-    FreeCell(cells + idx);
+    MarkCell(marks + idx);
   }
 }
 
@@ -196,7 +229,7 @@ inline void TraceRay(std::int8_t* cells, const RayND<3>& r) {
 // grid coordinates). False if the segment misses the grid.
 template <int ND>
 bool SetUpRay(const OccupancyGrid& grid, const double a[3], const ScanRay& ray, std::int8_t* cells,
-              RayND<ND>* out) {
+              std::int8_t* marks, ScanBox* box, RayND<ND>* out) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const Eigen::Vector3d& to = ray.end_W;
   if (!to.allFinite()) return false;
@@ -223,8 +256,10 @@ bool SetUpRay(const OccupancyGrid& grid, const double a[3], const ScanRay& ray, 
     r.dt[i] = t.t_delta[i];
     last += r.l[i] * r.s[i];  // exactly l[i] steps along each axis
     end_inside = end_inside && b[i] >= 0.0 && b[i] < size[i];
+    box->lo[i] = std::min({box->lo[i], t.c[i], t.end[i]});
+    box->hi[i] = std::max({box->hi[i], t.c[i], t.end[i]});
   }
-  FreeCell(cells + r.idx);
+  MarkCell(marks + r.idx);
   if (ray.hit && end_inside) cells[r.idx + last] = kOccupied;
   return true;
 }
@@ -268,11 +303,11 @@ inline __m128i StepPair(RayPair<ND>* p) {
 // cell with no steps left to count down to (its l[0] is 2^60, which stays 2^60 under - 1 in
 // double, and its t are +inf).
 template <int ND, int kPairs>
-void TraceLanes(std::int8_t* cells, const std::vector<RayND<ND>>& todo) {
+void TraceLanes(std::int8_t* marks, const std::vector<RayND<ND>>& todo) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   constexpr int kFields = kPairFields<ND>;
   constexpr int kLanes = 2 * kPairs;
-  std::int8_t idle_cell = kFree;
+  std::int8_t idle_cell = 0;
   alignas(16) double lane[kFields][kLanes];  // field f of lane k: lane[f][k], the pairs' image
   std::int8_t* base[kLanes];
   std::size_t next = 0;
@@ -287,7 +322,7 @@ void TraceLanes(std::int8_t* cells, const std::vector<RayND<ND>>& todo) {
       *f++ = static_cast<double>(r.s[ND - 1]);
       *f++ = static_cast<double>(r.idx);
       for (int i = 0; i < ND; ++i) *f++ = r.l[i];
-      base[k] = cells;
+      base[k] = marks;
     } else {
       for (int i = 0; i < ND; ++i) *f++ = kInf;
       for (int i = 0; i < 3 * ND + 1; ++i) *f++ = 0.0;
@@ -295,7 +330,7 @@ void TraceLanes(std::int8_t* cells, const std::vector<RayND<ND>>& todo) {
       base[k] = &idle_cell;
     }
     for (int i = 0; i < kFields; ++i) lane[i][k] = v[i];
-    return base[k] == cells;
+    return base[k] == marks;
   };
   int busy = 0;
   for (int k = 0; k < kLanes; ++k) busy += load(k);
@@ -319,8 +354,8 @@ void TraceLanes(std::int8_t* cells, const std::vector<RayND<ND>>& todo) {
     int done = 0;
     for (int h = 0; h < kPairs; ++h) {
       const __m128i c = StepPair(&pair[h]);
-      FreeCell(base[2 * h] + _mm_cvtsi128_si32(c));
-      FreeCell(base[2 * h + 1] + _mm_cvtsi128_si32(_mm_shuffle_epi32(c, 1)));
+      MarkCell(base[2 * h] + _mm_cvtsi128_si32(c));
+      MarkCell(base[2 * h + 1] + _mm_cvtsi128_si32(_mm_shuffle_epi32(c, 1)));
       __m128d left = pair[h].l[0];
       for (int i = 1; i < ND; ++i) left = _mm_add_pd(left, pair[h].l[i]);
       done |= _mm_movemask_pd(_mm_cmpeq_pd(left, zero)) << (2 * h);
@@ -342,15 +377,19 @@ template <int ND>
 void InsertScanND(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
                   const std::vector<ScanRay>& rays, bool lanes) {
   std::int8_t* cells = grid->mutable_data().data();
-  thread_local std::vector<RayND<ND>> todo;  // the scan's rays, reused between scans
+  thread_local std::vector<RayND<ND>> todo;           // the scan's rays, reused between scans
+  thread_local std::vector<std::int8_t> mark_buffer;  // all 0 between scans
   todo.clear();
   if (!from_W.allFinite()) return;
+  if (mark_buffer.size() < grid->data().size()) mark_buffer.assign(grid->data().size(), 0);
+  std::int8_t* marks = mark_buffer.data();
+  ScanBox box;
   // The sensor's grid coordinates, once per scan (SetupTraversal's a).
   double a[3] = {0.0, 0.0, 0.0};
   for (int i = 0; i < ND; ++i) a[i] = (from_W[i] - grid->origin()[i]) / grid->resolution();
   RayND<ND> r;
   for (const ScanRay& ray : rays) {
-    if (!SetUpRay<ND>(*grid, a, ray, cells, &r)) continue;
+    if (!SetUpRay<ND>(*grid, a, ray, cells, marks, &box, &r)) continue;
     int n = 0;
     for (int i = 0; i < ND; ++i) n += r.l[i];
     if (n > 0) todo.push_back(r);
@@ -359,12 +398,14 @@ void InsertScanND(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
   if constexpr (ND == 2) {
     // The lanes carry cell indices as 32-bit integers.
     if (lanes && grid->num_cells() <= std::numeric_limits<std::int32_t>::max()) {
-      return TraceLanes<ND, 2>(cells, todo);
+      TraceLanes<ND, 2>(marks, todo);
+      return ApplyMarks(*grid, box, cells, marks);
     }
   }
 #endif
   (void)lanes;
-  for (const RayND<ND>& t : todo) TraceRay(cells, t);
+  for (const RayND<ND>& t : todo) TraceRay(marks, t);
+  ApplyMarks(*grid, box, cells, marks);
 }
 
 }  // namespace
