@@ -267,27 +267,44 @@ void MemoUse(bool jrk, double dt, double tol, double rs, double ra) {
   std::memcpy(m.params, params, sizeof params);
 }
 
-// AxisRestEffort at T = k dt through the memo (MemoUse called with the same parameters).
-double MemoAxisRestEffortSteps(bool jrk, double pg, double v, double a, int k, double dt,
-                               double tol, double rs, double ra) {
+// The memo's entry of axis state (pg, v, a) and block of steps, claimed for it if another
+// state held it (MemoUse called before). Its address from the hash only, so that callers can
+// prefetch the entries of all axes before touching them: the table is larger than the caches.
+inline AxisEffortMemo::Entry* MemoSlot(bool jrk, double pg, double v, double a,
+                                       std::int64_t block) {
   AxisEffortMemo& m = axis_effort_memo;
   const double in[3] = {pg, v, jrk ? a : 0.0};
-  const std::int64_t block = k / AxisEffortMemo::kSteps;
-  const int j = k % AxisEffortMemo::kSteps;
   std::uint64_t h = Mix64(static_cast<std::uint64_t>(block));
   for (double x : in) h = Mix64(h ^ Bits(x));  // lattice values have many zero low bits
-  AxisEffortMemo::Entry& e = m.table[h & (AxisEffortMemo::kSize - 1)];
-  if (e.epoch != m.epoch || e.block != block || std::memcmp(e.in, in, sizeof in) != 0) {
-    std::memcpy(e.in, in, sizeof in);
-    e.block = block;
-    e.epoch = m.epoch;
-    e.have = 0;
+  return &m.table[h & (AxisEffortMemo::kSize - 1)];
+}
+
+inline void MemoClaim(AxisEffortMemo::Entry* e, bool jrk, double pg, double v, double a,
+                      std::int64_t block) {
+  const AxisEffortMemo& m = axis_effort_memo;
+  const double in[3] = {pg, v, jrk ? a : 0.0};
+  if (e->epoch != m.epoch || e->block != block || std::memcmp(e->in, in, sizeof in) != 0) {
+    std::memcpy(e->in, in, sizeof in);
+    e->block = block;
+    e->epoch = m.epoch;
+    e->have = 0;
   }
-  if ((e.have >> j & 1u) == 0) {
-    e.val[j] = AxisRestEffort(jrk, pg, v, a, k * dt, tol, rs, ra);
-    e.have |= 1u << j;
+}
+
+// AxisRestEffort at T = k dt through the entry claimed for k's block; computed without the memo
+// if another axis of the same call has claimed that entry since (two axis states, one slot).
+inline double MemoValue(AxisEffortMemo::Entry* e, bool jrk, double pg, double v, double a, int k,
+                        double dt, double tol, double rs, double ra) {
+  const double in[3] = {pg, v, jrk ? a : 0.0};
+  if (e->block != k / AxisEffortMemo::kSteps || std::memcmp(e->in, in, sizeof in) != 0) {
+    return AxisRestEffort(jrk, pg, v, a, k * dt, tol, rs, ra);
   }
-  return e.val[j];
+  const int j = k % AxisEffortMemo::kSteps;
+  if ((e->have >> j & 1u) == 0) {
+    e->val[j] = AxisRestEffort(jrk, pg, v, a, k * dt, tol, rs, ra);
+    e->have |= 1u << j;
+  }
+  return e->val[j];
 }
 
 }  // namespace
@@ -324,16 +341,30 @@ double LqmtStepsHeuristic(const HeuristicParams& hp, const double* p, const doub
   if (k_min == 0) return 0.0;
   if (rest) MemoUse(jrk, hp.dt, tol, hp.rest_speed, ra);
   double best = std::numeric_limits<double>::infinity();
+  AxisEffortMemo::Entry* entry[3] = {nullptr, nullptr, nullptr};
+  std::int64_t entry_block = -1;
   int k = k_min;
   for (; k < k_min + kLqmtMaxSteps; ++k) {
     const double t = k * hp.dt;
     if (hp.rho * t >= best) return best;
     if (rest) {
-      // LqmtRestCostAt(hp, p, v, a, t), each axis through the memo.
+      // LqmtRestCostAt(hp, p, v, a, t), each axis through the memo: its entries of k's block
+      // looked up (all axes' addresses first, prefetched) when the block changes.
+      const std::int64_t block = k / AxisEffortMemo::kSteps;
+      if (block != entry_block) {
+        for (int i = 0; i < hp.dim; ++i) {
+          entry[i] = MemoSlot(jrk, p[i] - hp.goal[i], v[i], a[i], block);
+          __builtin_prefetch(entry[i], 1);
+        }
+        for (int i = 0; i < hp.dim; ++i) {
+          MemoClaim(entry[i], jrk, p[i] - hp.goal[i], v[i], a[i], block);
+        }
+        entry_block = block;
+      }
       double effort = 0.0;
       for (int i = 0; i < hp.dim; ++i) {
-        effort += MemoAxisRestEffortSteps(jrk, p[i] - hp.goal[i], v[i], a[i], k, hp.dt, tol,
-                                          hp.rest_speed, ra);
+        effort += MemoValue(entry[i], jrk, p[i] - hp.goal[i], v[i], a[i], k, hp.dt, tol,
+                            hp.rest_speed, ra);
       }
       best = std::min(best, effort + hp.rho * t);
     } else {

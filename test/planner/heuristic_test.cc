@@ -293,6 +293,58 @@ TEST(HeuristicTest, RestBoundConsistentAndAdmissibleIn3D) {
   EXPECT_GE(compared, 4);
 }
 
+// lqmt_steps with the goal at rest goes through a per-axis memo of efforts (its entries looked
+// up once per block of steps, for all axes at once): it must equal the plain minimum of
+// LqmtRestCostAt over whole steps, to the last bit. Axis values come from small sets, so that
+// axis states repeat across calls and across the axes of one call (memo hits, and two axes on
+// one entry), and the first call of each dynamics case fills the memo.
+TEST(HeuristicTest, RestStepsMemoEqualsTheDirectMinimum) {
+  std::mt19937_64 rng(29);
+  const Eigen::Vector3d goal(0.5, -0.5, 0.25);
+  int compared = 0, repeated_axes = 0;
+  for (const DynamicsCase& s : {DynamicsCase{ControlOrder::kAcc, 1.0, 2.0, 1.0},
+                                DynamicsCase{ControlOrder::kJrk, 1.0, 2.0, 1.0}}) {
+    for (const int dim : {2, 3}) {
+      const RestBounds b = MakeRestBounds(s, dim, goal);
+      const HeuristicParams& hp = b.rest;
+      for (int n = 0; n < 3000; ++n) {
+        double p[3] = {0, 0, 0}, v[3] = {0, 0, 0}, a[3] = {0, 0, 0};
+        for (int i = 0; i < dim; ++i) {
+          p[i] = goal[i] + 0.25 * static_cast<double>(static_cast<int>(rng() % 41) - 20);
+          v[i] = 0.5 * static_cast<double>(static_cast<int>(rng() % 9) - 4);
+          if (s.order == ControlOrder::kJrk) {
+            a[i] = 0.5 * static_cast<double>(static_cast<int>(rng() % 5) - 2);
+          }
+        }
+        if (n % 4 == 0 && dim == 3) {  // the same axis state on two axes
+          p[2] = p[1] - goal[1] + goal[2];
+          v[2] = v[1];
+          a[2] = a[1];
+          ++repeated_axes;
+        }
+        const int k_min = std::max(1, MinStepsToGoal(hp, p));
+        double direct = std::numeric_limits<double>::infinity();
+        for (int k = k_min; k < k_min + kLqmtMaxSteps; ++k) {
+          const double t = k * hp.dt;
+          if (hp.rho * t >= direct) break;
+          direct = std::min(direct, LqmtRestCostAt(hp, p, v, a, t));
+        }
+        const bool at_goal = MinStepsToGoal(hp, p) == 0 && std::abs(v[0]) <= hp.rest_speed &&
+                             std::abs(v[1]) <= hp.rest_speed && std::abs(v[2]) <= hp.rest_speed &&
+                             (s.order == ControlOrder::kAcc ||
+                              (std::abs(a[0]) <= hp.rest_acc && std::abs(a[1]) <= hp.rest_acc &&
+                               std::abs(a[2]) <= hp.rest_acc));
+        if (at_goal) direct = 0.0;
+        const double memo = LqmtStepsHeuristic(hp, p, v, a);
+        ASSERT_EQ(memo, direct) << "dim " << dim << " state " << n;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 12000);
+  EXPECT_GT(repeated_axes, 1000);
+}
+
 TEST(HeuristicTest, ZeroInsideTheGoalBoxOnly) {
   const HeuristicParams hp = Params(DynamicsCase{ControlOrder::kAcc, 1, 2, 1}, HeuristicKind::kLqmt,
                                     Eigen::Vector3d::Zero());
