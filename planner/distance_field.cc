@@ -66,6 +66,143 @@ std::vector<double> SquaredDistanceTransformCells(const OccupancyGrid& grid,
   return out;
 }
 
+namespace {
+
+// The 3-D transform (grids with nz > 1). The same box and the same values as the 2-D path below
+// (the transform is separable, so the order of the axes does not change it), in an order that
+// keeps the work in cache: z lines first, by two sweeps on the cell bytes for all x of a y at
+// once; then y lines and x lines with the parabola envelope, on a float copy of the box (the
+// values are integers below 2^24 or +inf, exact in float; the envelope computes in double), the
+// x lines written into the output. A 3-D window is 2.3 M cells (18 MB of doubles); the 2-D path's
+// order reads and writes it whole three times.
+void SquaredTransform3d(const OccupancyGrid& grid, bool unknown_is_occupied,
+                        std::vector<double>* out_ptr, TransformBox* box_out) {
+  const int nx = grid.size().x(), ny = grid.size().y(), nz = grid.size().z();
+  const std::int8_t* data = grid.data().data();
+  std::vector<double>& out = *out_ptr;
+  // The bounding box of the non-obstacle cells, from each row's first and last one (a
+  // branch-free count first: most rows of a fenced window hold obstacles only).
+  int lo[3] = {nx, ny, nz}, hi[3] = {-1, -1, -1};
+  for (int z = 0; z < nz; ++z) {
+    for (int y = 0; y < ny; ++y) {
+      const std::int8_t* v = data + (static_cast<std::size_t>(z) * ny + y) * nx;
+      int free_cells = 0;
+      for (int x = 0; x < nx; ++x) free_cells += !IsObstacleValue(v[x], unknown_is_occupied);
+      if (free_cells == 0) continue;
+      int first = 0;
+      while (IsObstacleValue(v[first], unknown_is_occupied)) ++first;
+      int last = nx - 1;
+      while (IsObstacleValue(v[last], unknown_is_occupied)) --last;
+      lo[0] = std::min(lo[0], first);
+      hi[0] = std::max(hi[0], last);
+      lo[1] = std::min(lo[1], y);
+      hi[1] = std::max(hi[1], y);
+      lo[2] = std::min(lo[2], z);
+      hi[2] = std::max(hi[2], z);
+    }
+  }
+  if (hi[0] < 0) {  // obstacles only: all 0
+    std::fill(out.begin(), out.end(), 0.0);
+    return;
+  }
+  // The box grown by one cell (exact: see the 2-D path), and 0 outside it.
+  const int n_axis[3] = {nx, ny, nz};
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(0, lo[a] - 1);
+    hi[a] = std::min(n_axis[a] - 1, hi[a] + 1);
+  }
+  for (int z = 0; z < nz; ++z) {
+    for (int y = 0; y < ny; ++y) {
+      double* o = out.data() + (static_cast<std::size_t>(z) * ny + y) * nx;
+      if (z < lo[2] || z > hi[2] || y < lo[1] || y > hi[1]) {
+        std::fill(o, o + nx, 0.0);
+        continue;
+      }
+      std::fill(o, o + lo[0], 0.0);
+      std::fill(o + hi[0] + 1, o + nx, 0.0);
+    }
+  }
+  const int bx = hi[0] - lo[0] + 1, by = hi[1] - lo[1] + 1, bz = hi[2] - lo[2] + 1;
+  thread_local std::vector<float> box_buffer, last_buffer;
+  box_buffer.resize(static_cast<std::size_t>(bx) * by * bz);
+  last_buffer.resize(static_cast<std::size_t>(bx));
+  float* g = box_buffer.data();
+  float* last = last_buffer.data();
+  const std::size_t gy = static_cast<std::size_t>(bx), gz = static_cast<std::size_t>(bx) * by;
+  const float finf = std::numeric_limits<float>::infinity();
+  // z lines: 0 on obstacles, +inf elsewhere, so two sweeps give the 1-D distance.
+  for (int y = 0; y < by; ++y) {
+    auto row = [&](int z) {
+      return data + (static_cast<std::size_t>(z + lo[2]) * ny + (y + lo[1])) * nx + lo[0];
+    };
+    std::fill(last, last + bx, -finf);  // z of the last obstacle seen
+    for (int z = 0; z < bz; ++z) {
+      const std::int8_t* v = row(z);
+      float* line = g + z * gz + y * gy;
+      const float fz = static_cast<float>(z);
+      for (int x = 0; x < bx; ++x) {
+        last[x] = IsObstacleValue(v[x], unknown_is_occupied) ? fz : last[x];
+        line[x] = fz - last[x];
+      }
+    }
+    std::fill(last, last + bx, finf);
+    for (int z = bz - 1; z >= 0; --z) {
+      const std::int8_t* v = row(z);
+      float* line = g + z * gz + y * gy;
+      const float fz = static_cast<float>(z);
+      for (int x = 0; x < bx; ++x) {
+        last[x] = IsObstacleValue(v[x], unknown_is_occupied) ? fz : last[x];
+        const float d = std::min(line[x], last[x] - fz);
+        line[x] = d * d;
+      }
+    }
+  }
+  // y lines with the parabola envelope, in blocks of consecutive x (contiguous gathers).
+  LineTransform transform;
+  constexpr int kBlock = 16;
+  const int n_max = std::max(bx, by);
+  std::vector<double> f(static_cast<std::size_t>(n_max) * kBlock),
+      d(static_cast<std::size_t>(n_max));
+  for (int z = 0; z < bz; ++z) {
+    float* plane = g + z * gz;
+    for (int a0 = 0; a0 < bx; a0 += kBlock) {
+      const int w = std::min(kBlock, bx - a0);
+      for (int q = 0; q < by; ++q) {
+        const float* src = plane + q * gy + a0;
+        for (int a = 0; a < w; ++a) f[static_cast<std::size_t>(a) * by + q] = src[a];
+      }
+      for (int a = 0; a < w; ++a) {
+        double* fa = f.data() + static_cast<std::size_t>(a) * by;
+        transform.Run(fa, d.data(), by);
+        std::copy(d.begin(), d.begin() + by, fa);
+      }
+      for (int q = 0; q < by; ++q) {
+        float* dst = plane + q * gy + a0;
+        for (int a = 0; a < w; ++a)
+          dst[a] = static_cast<float>(f[static_cast<std::size_t>(a) * by + q]);
+      }
+    }
+  }
+  // x lines, into the output.
+  for (int z = 0; z < bz; ++z) {
+    for (int y = 0; y < by; ++y) {
+      const float* src = g + z * gz + y * gy;
+      for (int x = 0; x < bx; ++x) f[static_cast<std::size_t>(x)] = src[x];
+      double* o =
+          out.data() + (static_cast<std::size_t>(z + lo[2]) * ny + (y + lo[1])) * nx + lo[0];
+      transform.Run(f.data(), o, bx);
+    }
+  }
+  if (box_out != nullptr) {
+    for (int a = 0; a < 3; ++a) {
+      box_out->lo[a] = lo[a];
+      box_out->hi[a] = hi[a];
+    }
+  }
+}
+
+}  // namespace
+
 void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_occupied,
                                    std::vector<double>* out_ptr, TransformBox* box_out) {
   const int nx = grid.size().x(), ny = grid.size().y(), nz = grid.size().z();
@@ -74,6 +211,8 @@ void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_oc
   out.resize(data.size());
   if (box_out != nullptr) *box_out = TransformBox{};
   if (data.empty()) return;
+  if (grid.dim() == 3 && nz > 1)
+    return SquaredTransform3d(grid, unknown_is_occupied, out_ptr, box_out);
   // 0 on obstacles, +inf elsewhere, and the bounding box of the non-obstacle cells. Per row:
   // the first and last non-obstacle cell on the bytes, then a fill or a branch-free select.
   int lo[3] = {nx, ny, nz}, hi[3] = {-1, -1, -1};

@@ -112,6 +112,54 @@ TEST(DistanceFieldTest, SquaredEdtEqualsBruteForceOnFencedGrids) {
   EXPECT_GT(fenced, 1000);
 }
 
+// 3-D grids wider than the transform's blocks of 16 x (several blocks, a partial last one),
+// fenced to random boxes, transformed into one reused output vector (so values of the previous,
+// larger or smaller, box must not survive), against the exhaustive search.
+TEST(DistanceFieldTest, SquaredEdtEqualsBruteForceOn3dGridsIntoOneVector) {
+  std::mt19937_64 rng(47);
+  const Eigen::Vector3i size(37, 21, 6);
+  std::vector<double> out;
+  TransformBox box;
+  int compared = 0;
+  for (int rep = 0; rep < 12; ++rep) {
+    OccupancyGrid g = RandomGrid(3, size, rep % 3 == 0 ? 0.003 : 0.03, 0.2, 700 + rep);
+    Eigen::Vector3i lo(0, 0, 0), hi(size.x() - 1, size.y() - 1, size.z() - 1);
+    if (rep % 4 != 3) {  // every fourth grid unfenced
+      for (int a = 0; a < 3; ++a) {
+        std::uniform_int_distribution<int> u(0, size[a] - 1);
+        const int x = u(rng), y = u(rng);
+        lo[a] = std::min(x, y);
+        hi[a] = std::max(x, y);
+      }
+    }
+    for (std::int64_t i = 0; i < g.num_cells(); ++i) {
+      const Eigen::Vector3i c = g.CellOfIndex(i);
+      if ((c.array() < lo.array()).any() || (c.array() > hi.array()).any()) {
+        g.mutable_data()[static_cast<std::size_t>(i)] = kOccupied;
+      }
+    }
+    for (bool unknown_occ : {false, true}) {
+      SquaredDistanceTransformCells(g, unknown_occ, &out, &box);
+      const std::vector<double> slow = BruteForceSquared(g, unknown_occ);
+      ASSERT_EQ(out.size(), slow.size());
+      for (std::size_t i = 0; i < out.size(); ++i) {
+        ASSERT_EQ(out[i], slow[i]) << "rep " << rep << " cell " << i;
+        ++compared;
+      }
+      // Outside the returned box every cell is an obstacle.
+      for (std::int64_t i = 0; i < g.num_cells(); ++i) {
+        const Eigen::Vector3i c = g.CellOfIndex(i);
+        bool inside = !box.empty();
+        for (int a = 0; a < 3; ++a) inside = inside && c[a] >= box.lo[a] && c[a] <= box.hi[a];
+        if (!inside) {
+          ASSERT_TRUE(IsObstacleValue(g.data()[static_cast<std::size_t>(i)], unknown_occ));
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 24 * size.prod());
+}
+
 TEST(DistanceFieldTest, MetricFieldAndEmptyGrid) {
   OccupancyGrid g(3, Eigen::Vector3d::Zero(), Eigen::Vector3i(5, 4, 3), 0.2);
   const std::vector<double> empty = EuclideanDistanceField(g, true);
