@@ -5,7 +5,9 @@
 // lower bound on the hit distance) through AddCandidate / AddInterval, then Trace visits the
 // candidates nearest bound first: a ray skips a geom whose bound lies beyond the ray's current
 // nearest hit, the rest call the same mju_rayGeom / mj_rayMesh / mj_rayHfield that mj_ray calls,
-// on the same inputs, so the distances equal TraceWithMjRay's (one mj_ray per ray) bit for bit.
+// on the same inputs (boxes, cylinders and planes through GeomRay, ray_geom.h: mju_rayGeom's own
+// arithmetic with the per-geom part once per candidate), so the distances equal
+// TraceWithMjRay's (one mj_ray per ray) bit for bit.
 // What is visible is what mj_ray(m, d, p, dir, geomgroup=NULL, flg_static=1, bodyexclude, ...)
 // sees, excluding the vehicle's whole body subtree (a private model copy hides child bodies'
 // geoms from mj_ray, which can exclude one body only).
