@@ -57,6 +57,83 @@ class LineTransform {
   std::vector<double> z_;
 };
 
+// The first and last non-obstacle cell of a row of n cells; false if it has none (a branch-free
+// count first: most rows of a fenced window hold obstacles only).
+bool RowSpan(const std::int8_t* v, int n, bool unknown_is_occupied, int* first, int* last) {
+  int free_cells = 0;
+  for (int x = 0; x < n; ++x) free_cells += !IsObstacleValue(v[x], unknown_is_occupied);
+  if (free_cells == 0) return false;
+  int f = 0;
+  while (IsObstacleValue(v[f], unknown_is_occupied)) ++f;
+  int l = n - 1;
+  while (IsObstacleValue(v[l], unknown_is_occupied)) --l;
+  *first = f;
+  *last = l;
+  return true;
+}
+
+// The box [lo, hi] of non-obstacle cells, grown by the row (y, z) with cells [first, last].
+void GrowBox(int first, int last, int y, int z, int lo[3], int hi[3]) {
+  lo[0] = std::min(lo[0], first);
+  hi[0] = std::max(hi[0], last);
+  lo[1] = std::min(lo[1], y);
+  hi[1] = std::max(hi[1], y);
+  lo[2] = std::min(lo[2], z);
+  hi[2] = std::max(hi[2], z);
+}
+
+// Every cell outside the box is an obstacle (distance 0). For a cell inside it, an obstacle beyond
+// the box is never nearer than the obstacle cell of the one-cell shell that lies between (per axis
+// that cell's index is between the two, or equal to the other's): so the transform restricted to
+// the box grown by one cell (clipped to the grid) is exact. With a fence (cells outside the world's
+// bounds occupied) that box is the flight volume, not the whole window.
+void GrowByOneCell(const Eigen::Vector3i& size, int lo[3], int hi[3]) {
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = std::max(0, lo[a] - 1);
+    hi[a] = std::min(size[a] - 1, hi[a] + 1);
+  }
+}
+
+void SetBox(const int lo[3], const int hi[3], TransformBox* box) {
+  if (box == nullptr) return;
+  for (int a = 0; a < 3; ++a) {
+    box->lo[a] = lo[a];
+    box->hi[a] = hi[a];
+  }
+}
+
+// The parabola envelope along the lines of n samples `stride` apart that start at base + a + b *
+// stride2, for a in [0, width) and b in [0, count), in place. Lines are taken in blocks of
+// consecutive a, so that the gathers and scatters read contiguous memory. T: double or float
+// (exact integers or +inf); the envelope computes in double.
+template <typename T>
+void EnvelopeLines(T* base, int n, std::int64_t stride, int width, int count, std::int64_t stride2,
+                   LineTransform* line) {
+  constexpr int kBlock = 16;
+  thread_local std::vector<double> f, d;
+  f.resize(static_cast<std::size_t>(n) * kBlock);
+  d.resize(static_cast<std::size_t>(n));
+  for (int b = 0; b < count; ++b) {
+    for (int a0 = 0; a0 < width; a0 += kBlock) {
+      const int w = std::min(kBlock, width - a0);
+      T* block = base + a0 + b * stride2;
+      for (int q = 0; q < n; ++q) {
+        const T* src = block + q * stride;
+        for (int a = 0; a < w; ++a) f[static_cast<std::size_t>(a) * n + q] = src[a];
+      }
+      for (int a = 0; a < w; ++a) {
+        double* fa = f.data() + static_cast<std::size_t>(a) * n;
+        line->Run(fa, d.data(), n);
+        std::copy(d.begin(), d.begin() + n, fa);
+      }
+      for (int q = 0; q < n; ++q) {
+        T* dst = block + q * stride;
+        for (int a = 0; a < w; ++a) dst[a] = static_cast<T>(f[static_cast<std::size_t>(a) * n + q]);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<double> SquaredDistanceTransformCells(const OccupancyGrid& grid,
@@ -80,37 +157,20 @@ void SquaredTransform3d(const OccupancyGrid& grid, bool unknown_is_occupied,
   const int nx = grid.size().x(), ny = grid.size().y(), nz = grid.size().z();
   const std::int8_t* data = grid.data().data();
   std::vector<double>& out = *out_ptr;
-  // The bounding box of the non-obstacle cells, from each row's first and last one (a
-  // branch-free count first: most rows of a fenced window hold obstacles only).
   int lo[3] = {nx, ny, nz}, hi[3] = {-1, -1, -1};
   for (int z = 0; z < nz; ++z) {
     for (int y = 0; y < ny; ++y) {
+      int first = 0, last = 0;
       const std::int8_t* v = data + (static_cast<std::size_t>(z) * ny + y) * nx;
-      int free_cells = 0;
-      for (int x = 0; x < nx; ++x) free_cells += !IsObstacleValue(v[x], unknown_is_occupied);
-      if (free_cells == 0) continue;
-      int first = 0;
-      while (IsObstacleValue(v[first], unknown_is_occupied)) ++first;
-      int last = nx - 1;
-      while (IsObstacleValue(v[last], unknown_is_occupied)) --last;
-      lo[0] = std::min(lo[0], first);
-      hi[0] = std::max(hi[0], last);
-      lo[1] = std::min(lo[1], y);
-      hi[1] = std::max(hi[1], y);
-      lo[2] = std::min(lo[2], z);
-      hi[2] = std::max(hi[2], z);
+      if (RowSpan(v, nx, unknown_is_occupied, &first, &last)) GrowBox(first, last, y, z, lo, hi);
     }
   }
   if (hi[0] < 0) {  // obstacles only: all 0
     std::fill(out.begin(), out.end(), 0.0);
     return;
   }
-  // The box grown by one cell (exact: see the 2-D path), and 0 outside it.
-  const int n_axis[3] = {nx, ny, nz};
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = std::max(0, lo[a] - 1);
-    hi[a] = std::min(n_axis[a] - 1, hi[a] + 1);
-  }
+  GrowByOneCell(grid.size(), lo, hi);
+  // 0 outside the box.
   for (int z = 0; z < nz; ++z) {
     for (int y = 0; y < ny; ++y) {
       double* o = out.data() + (static_cast<std::size_t>(z) * ny + y) * nx;
@@ -157,48 +217,21 @@ void SquaredTransform3d(const OccupancyGrid& grid, bool unknown_is_occupied,
       }
     }
   }
-  // y lines with the parabola envelope, in blocks of consecutive x (contiguous gathers).
+  // y lines, then x lines into the output.
   LineTransform transform;
-  constexpr int kBlock = 16;
-  const int n_max = std::max(bx, by);
-  std::vector<double> f(static_cast<std::size_t>(n_max) * kBlock),
-      d(static_cast<std::size_t>(n_max));
-  for (int z = 0; z < bz; ++z) {
-    float* plane = g + z * gz;
-    for (int a0 = 0; a0 < bx; a0 += kBlock) {
-      const int w = std::min(kBlock, bx - a0);
-      for (int q = 0; q < by; ++q) {
-        const float* src = plane + q * gy + a0;
-        for (int a = 0; a < w; ++a) f[static_cast<std::size_t>(a) * by + q] = src[a];
-      }
-      for (int a = 0; a < w; ++a) {
-        double* fa = f.data() + static_cast<std::size_t>(a) * by;
-        transform.Run(fa, d.data(), by);
-        std::copy(d.begin(), d.begin() + by, fa);
-      }
-      for (int q = 0; q < by; ++q) {
-        float* dst = plane + q * gy + a0;
-        for (int a = 0; a < w; ++a)
-          dst[a] = static_cast<float>(f[static_cast<std::size_t>(a) * by + q]);
-      }
-    }
-  }
-  // x lines, into the output.
+  EnvelopeLines(g, by, static_cast<std::int64_t>(gy), bx, bz, static_cast<std::int64_t>(gz),
+                &transform);
+  std::vector<double> f(static_cast<std::size_t>(bx));
   for (int z = 0; z < bz; ++z) {
     for (int y = 0; y < by; ++y) {
       const float* src = g + z * gz + y * gy;
-      for (int x = 0; x < bx; ++x) f[static_cast<std::size_t>(x)] = src[x];
+      std::copy(src, src + bx, f.begin());
       double* o =
           out.data() + (static_cast<std::size_t>(z + lo[2]) * ny + (y + lo[1])) * nx + lo[0];
       transform.Run(f.data(), o, bx);
     }
   }
-  if (box_out != nullptr) {
-    for (int a = 0; a < 3; ++a) {
-      box_out->lo[a] = lo[a];
-      box_out->hi[a] = hi[a];
-    }
-  }
+  SetBox(lo, hi, box_out);
 }
 
 }  // namespace
@@ -221,34 +254,17 @@ void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_oc
       const std::size_t row = (static_cast<std::size_t>(z) * ny + y) * nx;
       const std::int8_t* v = data.data() + row;
       double* o = out.data() + row;
-      int first = 0;
-      while (first < nx && IsObstacleValue(v[first], unknown_is_occupied)) ++first;
-      if (first == nx) {
+      int first = 0, last = 0;
+      if (!RowSpan(v, nx, unknown_is_occupied, &first, &last)) {
         std::fill(o, o + nx, 0.0);
         continue;
       }
-      int last = nx - 1;
-      while (IsObstacleValue(v[last], unknown_is_occupied)) --last;
       for (int x = 0; x < nx; ++x) o[x] = IsObstacleValue(v[x], unknown_is_occupied) ? 0.0 : kInf;
-      lo[0] = std::min(lo[0], first);
-      hi[0] = std::max(hi[0], last);
-      lo[1] = std::min(lo[1], y);
-      hi[1] = std::max(hi[1], y);
-      lo[2] = std::min(lo[2], z);
-      hi[2] = std::max(hi[2], z);
+      GrowBox(first, last, y, z, lo, hi);
     }
   }
   if (hi[0] < 0) return;  // obstacles only: all 0
-  // Every cell outside the box is an obstacle (distance 0). For a cell inside it, an obstacle
-  // beyond the box is never nearer than the obstacle cell of the one-cell shell that lies between
-  // (per axis that cell's index is between the two, or equal to the other's): so the transform
-  // restricted to the box grown by one cell (clipped to the grid) is exact. With a fence (cells
-  // outside the world's bounds occupied) that box is the flight volume, not the whole window.
-  const int n_axis[3] = {nx, ny, nz};
-  for (int a = 0; a < 3; ++a) {
-    lo[a] = std::max(0, lo[a] - 1);
-    hi[a] = std::min(n_axis[a] - 1, hi[a] + 1);
-  }
+  GrowByOneCell(grid.size(), lo, hi);
   // x lines: f is 0 on obstacles and +inf elsewhere, so two sweeps give the 1-D distance.
   for (int z = lo[2]; z <= hi[2]; ++z) {
     for (int y = lo[1]; y <= hi[1]; ++y) {
@@ -266,45 +282,12 @@ void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_oc
       }
     }
   }
-  // y and z lines with the parabola envelope. Lines are processed in blocks of consecutive x,
-  // so the gathers and scatters read contiguous memory.
+  // y lines with the parabola envelope (nz is 1 here: 3-D grids take SquaredTransform3d).
   LineTransform line;
-  constexpr int kBlock = 16;
-  const int max_n = std::max(ny, nz);
-  std::vector<double> f(static_cast<std::size_t>(max_n) * kBlock), d(max_n);
-  // Lines along an axis of the given stride over [q0, q1], one per x in [lo0, hi0] and per index
-  // b in [b0, b1] of the remaining axis (stride2).
-  auto pass = [&](int q0, int q1, std::int64_t stride, int b0, int b1, std::int64_t stride2) {
-    const int n = q1 - q0 + 1;
-    for (int b = b0; b <= b1; ++b) {
-      for (int a0 = lo[0]; a0 <= hi[0]; a0 += kBlock) {
-        const int w = std::min(kBlock, hi[0] + 1 - a0);
-        double* base = out.data() + a0 + b * stride2 + q0 * stride;
-        for (int q = 0; q < n; ++q) {
-          const double* src = base + q * stride;
-          for (int a = 0; a < w; ++a) f[static_cast<std::size_t>(a) * n + q] = src[a];
-        }
-        for (int a = 0; a < w; ++a) {
-          double* fa = f.data() + static_cast<std::size_t>(a) * n;
-          line.Run(fa, d.data(), n);
-          std::copy(d.begin(), d.begin() + n, fa);
-        }
-        for (int q = 0; q < n; ++q) {
-          double* dst = base + q * stride;
-          for (int a = 0; a < w; ++a) dst[a] = f[static_cast<std::size_t>(a) * n + q];
-        }
-      }
-    }
-  };
   const std::int64_t sy = nx, sz = static_cast<std::int64_t>(nx) * ny;
-  pass(lo[1], hi[1], sy, lo[2], hi[2], sz);
-  if (grid.dim() == 3 && nz > 1) pass(lo[2], hi[2], sz, lo[1], hi[1], sy);
-  if (box_out != nullptr) {
-    for (int a = 0; a < 3; ++a) {
-      box_out->lo[a] = lo[a];
-      box_out->hi[a] = hi[a];
-    }
-  }
+  EnvelopeLines(out.data() + lo[0] + lo[1] * sy + lo[2] * sz, hi[1] - lo[1] + 1, sy,
+                hi[0] - lo[0] + 1, hi[2] - lo[2] + 1, sz, &line);
+  SetBox(lo, hi, box_out);
 }
 
 std::vector<double> EuclideanDistanceField(const OccupancyGrid& grid, bool unknown_is_occupied) {
