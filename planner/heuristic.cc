@@ -291,14 +291,19 @@ inline void MemoClaim(AxisEffortMemo::Entry* e, bool jrk, double pg, double v, d
   }
 }
 
-// AxisRestEffort at T = k dt through the entry claimed for k's block; computed without the memo
-// if another axis of the same call has claimed that entry since (two axis states, one slot).
+// True if e still holds axis state (pg, v, a) of `block` (after MemoClaim, unless another axis
+// of the same call has claimed that entry since: two axis states, one slot).
+inline bool MemoHolds(const AxisEffortMemo::Entry* e, bool jrk, double pg, double v, double a,
+                      std::int64_t block) {
+  const double in[3] = {pg, v, jrk ? a : 0.0};
+  return e->block == block && std::memcmp(e->in, in, sizeof in) == 0;
+}
+
+// AxisRestEffort at T = k dt through an entry that holds the axis state for k's block (e), or
+// without the memo (e null).
 inline double MemoValue(AxisEffortMemo::Entry* e, bool jrk, double pg, double v, double a, int k,
                         double dt, double tol, double rs, double ra) {
-  const double in[3] = {pg, v, jrk ? a : 0.0};
-  if (e->block != k / AxisEffortMemo::kSteps || std::memcmp(e->in, in, sizeof in) != 0) {
-    return AxisRestEffort(jrk, pg, v, a, k * dt, tol, rs, ra);
-  }
+  if (e == nullptr) return AxisRestEffort(jrk, pg, v, a, k * dt, tol, rs, ra);
   const int j = k % AxisEffortMemo::kSteps;
   if ((e->have >> j & 1u) == 0) {
     e->val[j] = AxisRestEffort(jrk, pg, v, a, k * dt, tol, rs, ra);
@@ -358,6 +363,9 @@ double LqmtStepsHeuristic(const HeuristicParams& hp, const double* p, const doub
         }
         for (int i = 0; i < hp.dim; ++i) {
           MemoClaim(entry[i], jrk, p[i] - hp.goal[i], v[i], a[i], block);
+        }
+        for (int i = 0; i < hp.dim; ++i) {
+          if (!MemoHolds(entry[i], jrk, p[i] - hp.goal[i], v[i], a[i], block)) entry[i] = nullptr;
         }
         entry_block = block;
       }
