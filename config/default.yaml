@@ -261,6 +261,17 @@ map:                           # occupancy grid built from the lidar (planner/ma
                                # top, 4 m, open sky above); auto = on for 3-D planning, off for 2-D
                                # (it stands in for wall cells not yet seen, which changes 2-D
                                # flights: the 2-D studies were flown without it)
+  free_rays: full_at_replan    # every_beam | one_per_end_cell | full_at_replan; which beams of a
+                               # scan free the cells they cross (hits are marked either way):
+                               # every_beam; one_per_end_cell = of the beams whose last cell in the
+                               # window is the same, only the first (OctoMap's discretize: a subset
+                               # of the free cells, 0.5 % fewer per planar scan and 1.4 % per VLP-16
+                               # scan, for about a third of the ray steps; the cells missed, far out
+                               # between the beams kept, stay unknown until a later scan crosses
+                               # them); full_at_replan = one_per_end_cell, and before each re-plan
+                               # the latest scan's other beams, so that the map every plan is made
+                               # on holds every beam of the latest scan (the flights before session
+                               # 16 were flown with every_beam)
 
 loop:                          # receding-horizon navigation loop (sim/scenario/loop_config.h)
   replan_hz: 3.0               # Hz, (0, 50]; re-planning rate

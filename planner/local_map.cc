@@ -94,8 +94,9 @@ void LocalMap::Recenter(const Eigen::Vector3d& p_W) {
   grid_ = std::move(next);
 }
 
-void LocalMap::Insert(const Eigen::Vector3d& from_W, const std::vector<ScanRay>& rays) {
-  InsertScan(&grid_, from_W, rays);
+void LocalMap::Insert(const Eigen::Vector3d& from_W, const std::vector<ScanRay>& rays,
+                      FreeRays free_rays, std::vector<ScanRay>* skipped) {
+  InsertScan(&grid_, from_W, rays, free_rays, skipped);
 }
 
 long LocalMap::MarkOutsideOccupied(const Eigen::Vector3d& lo_W, const Eigen::Vector3d& hi_W) {

@@ -44,8 +44,10 @@ class LocalMap {
   /// No effect in 2-D. Throws std::invalid_argument unless lo_m <= hi_m (finite).
   void KeepZWithin(double lo_m, double hi_m);
 
-  /// Inserts one scan taken from from_W (rays: end points and hit flags).
-  void Insert(const Eigen::Vector3d& from_W, const std::vector<ScanRay>& rays);
+  /// Inserts one scan taken from from_W (rays: end points and hit flags; free_rays and skipped:
+  /// which of them free cells, InsertScan in scan_insertion.h).
+  void Insert(const Eigen::Vector3d& from_W, const std::vector<ScanRay>& rays,
+              FreeRays free_rays = FreeRays::kEveryBeam, std::vector<ScanRay>* skipped = nullptr);
   /// The cells the vehicle's body occupies hold no obstacle: every kUnknown cell whose box
   /// intersects (closed sets) one of `parts` placed at body origin p_W becomes kFree; kFree and
   /// kOccupied cells are left as they are (a later hit still marks a cell occupied). The same

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "config/param.h"
+#include "planner/scan_insertion.h"
 
 namespace quadloop::planner {
 
@@ -30,12 +31,27 @@ inline bool SwitchOn(AutoOnOff s, int planning_dim) {
   return s == AutoOnOff::kOn || (s == AutoOnOff::kAuto && planning_dim == 3);
 }
 
+/// `map.free_rays`: which beams of a scan free the cells they cross (scan_insertion.h, FreeRays).
+enum class FreeRaysRule {
+  kEveryBeam,      // every scan, every beam
+  kOnePerEndCell,  // every scan, the first beam per last cell (FreeRays::kOnePerEndCell)
+  kFullAtReplan,   // kOnePerEndCell, and before each re-plan the latest scan's other beams
+};
+inline const auto& EnumNames(FreeRaysRule) {
+  static constexpr config::EnumName<FreeRaysRule> kNames[] = {
+      {FreeRaysRule::kEveryBeam, "every_beam"},
+      {FreeRaysRule::kOnePerEndCell, "one_per_end_cell"},
+      {FreeRaysRule::kFullAtReplan, "full_at_replan"}};
+  return kNames;
+}
+
 struct MapConfig {
   double resolution = 0.1;
   double window_size_m = 24.0;
   double height_m = 4.0;
   BodyFree body_free = BodyFree::kAuto;
   AutoOnOff fence = AutoOnOff::kAuto;
+  FreeRaysRule free_rays = FreeRaysRule::kFullAtReplan;
 
   /// body_free and fence resolved for a planning dimension (2 or 3).
   bool BodyFreeOn(int planning_dim) const { return SwitchOn(body_free, planning_dim); }
@@ -65,6 +81,17 @@ struct MapConfig {
               "in view (windows.xml: its walls end at the bounds' top, 4 m, open sky above); "
               "auto = on for 3-D planning, off for 2-D (it stands in for wall cells not yet "
               "seen, which changes 2-D flights: the 2-D studies were flown without it)"});
+    a->Visit("free_rays", &free_rays,
+             {"", "",
+              "which beams of a scan free the cells they cross (hits are marked either way): "
+              "every_beam; one_per_end_cell = of the beams whose last cell in the window is the "
+              "same, only the first (OctoMap's discretize: a subset of the free cells, 0.5 % "
+              "fewer per planar scan and 1.4 % per VLP-16 scan, for about a third of the ray "
+              "steps; the cells missed, far out between the beams kept, stay unknown until a "
+              "later scan crosses them); full_at_replan = one_per_end_cell, and before each "
+              "re-plan the latest scan's other beams, so that the map every plan is made on "
+              "holds every beam of the latest scan (the flights before session 16 were flown "
+              "with every_beam)"});
   }
 
   void Validate() const {

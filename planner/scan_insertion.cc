@@ -179,7 +179,10 @@ struct RayND {
 // in one sweep over the scan's bounding box (ApplyMarks). Applying it per step instead puts a
 // load and a compare on every step, whose loads miss the cache in a 3-D window (2.3 MB): the 3-D
 // loop's insertion took 6 % less time this way, the 2-D one the same within the noise.
-inline void MarkCell(std::int8_t* p) { *p = 1; }
+// A mark is nonzero: kPassed from a traversal; kClaimed (with FreeRays::kOnePerEndCell, set
+// before any ray is traced) on the last cell of a ray that is traced.
+constexpr std::int8_t kPassed = 1, kClaimed = 2;
+inline void MarkCell(std::int8_t* p) { *p = kPassed; }
 
 // The insertion's loops for one set-up ray, RayCells' stepping rule: the axis of the smallest t,
 // the lower axis on ties, never an axis that has reached its end cell (there t = +inf). In
@@ -224,12 +227,13 @@ inline void TraceRay(std::int8_t* marks, const RayND<3>& r) {
 }
 
 // Sets up the ray from the sensor (grid coordinates a, once per scan) to `to` as SetupTraversal
-// does (StartTraversal on the same doubles), marks its first cell free and its end cell occupied
-// if it is a hit inside the grid (CellOf(to) is in bounds iff 0 <= b < n per axis, b the end's
-// grid coordinates). False if the segment misses the grid.
+// does (StartTraversal on the same doubles) and marks its end cell occupied if it is a hit inside
+// the grid (CellOf(to) is in bounds iff 0 <= b < n per axis, b the end's grid coordinates). Sets
+// *end_idx to the index of its last cell (the end cell, or where it leaves the grid). False if
+// the segment misses the grid.
 template <int ND>
 bool SetUpRay(const OccupancyGrid& grid, const double a[3], const ScanRay& ray, std::int8_t* cells,
-              std::int8_t* marks, ScanBox* box, RayND<ND>* out) {
+              ScanBox* box, RayND<ND>* out, long* end_idx) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const Eigen::Vector3d& to = ray.end_W;
   if (!to.allFinite()) return false;
@@ -259,8 +263,30 @@ bool SetUpRay(const OccupancyGrid& grid, const double a[3], const ScanRay& ray, 
     box->lo[i] = std::min({box->lo[i], t.c[i], t.end[i]});
     box->hi[i] = std::max({box->hi[i], t.c[i], t.end[i]});
   }
-  MarkCell(marks + r.idx);
-  if (ray.hit && end_inside) cells[r.idx + last] = kOccupied;
+  *end_idx = r.idx + last;
+  if (ray.hit && end_inside) cells[*end_idx] = kOccupied;
+  return true;
+}
+
+// If the end point `to` lies inside the grid, sets *idx to the index of its cell as SetUpRay
+// finds it (the same doubles: there the slab clipping gives t1 = 1 exactly, since fl(b - a) lies
+// between the box's bounds minus a, and the end cell is floor(a + 1 * d)) and returns true.
+template <int ND>
+bool EndCellInside(const OccupancyGrid& grid, const double a[3], const Eigen::Vector3d& to,
+                   long* idx) {
+  if (!to.allFinite()) return false;
+  const double res = grid.resolution(), t1 = 1.0;
+  const Eigen::Vector3d& o = grid.origin();
+  const Eigen::Vector3i& size = grid.size();
+  long index = 0, stride = 1;
+  for (int i = 0; i < ND; ++i) {
+    const double b = (to[i] - o[i]) / res;
+    if (!(b >= 0.0 && b < size[i])) return false;
+    const double d = b - a[i];
+    index += std::clamp(static_cast<int>(std::floor(a[i] + t1 * d)), 0, size[i] - 1) * stride;
+    stride *= size[i];
+  }
+  *idx = index;
   return true;
 }
 
@@ -375,11 +401,13 @@ void TraceLanes(std::int8_t* marks, const std::vector<RayND<ND>>& todo) {
 // marked first, then every ray's cells, four rays at a time (lanes) or one at a time.
 template <int ND>
 void InsertScanND(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
-                  const std::vector<ScanRay>& rays, bool lanes) {
+                  const std::vector<ScanRay>& rays, FreeRays free_rays, bool lanes,
+                  std::vector<ScanRay>* skipped) {
   std::int8_t* cells = grid->mutable_data().data();
   thread_local std::vector<RayND<ND>> todo;           // the scan's rays, reused between scans
   thread_local std::vector<std::int8_t> mark_buffer;  // all 0 between scans
   todo.clear();
+  if (skipped != nullptr) skipped->clear();
   if (!from_W.allFinite()) return;
   if (mark_buffer.size() < grid->data().size()) mark_buffer.assign(grid->data().size(), 0);
   std::int8_t* marks = mark_buffer.data();
@@ -388,8 +416,27 @@ void InsertScanND(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
   double a[3] = {0.0, 0.0, 0.0};
   for (int i = 0; i < ND; ++i) a[i] = (from_W[i] - grid->origin()[i]) / grid->resolution();
   RayND<ND> r;
+  long end_idx = 0;
+  const bool one_per_end_cell = free_rays == FreeRays::kOnePerEndCell;
   for (const ScanRay& ray : rays) {
-    if (!SetUpRay<ND>(*grid, a, ray, cells, marks, &box, &r)) continue;
+    if (one_per_end_cell && EndCellInside<ND>(*grid, a, ray.end_W, &end_idx) &&
+        (marks[end_idx] & kClaimed)) {
+      // The end cell is claimed: only the hit to mark, without the traversal's set-up.
+      if (ray.hit) cells[end_idx] = kOccupied;
+      if (skipped != nullptr) skipped->push_back(ray);
+      continue;
+    }
+    if (!SetUpRay<ND>(*grid, a, ray, cells, &box, &r, &end_idx)) continue;
+    if (one_per_end_cell) {
+      // Before any ray is traced the marks hold only the first cells (bit 0) and the claims
+      // (bit 1): a ray whose last cell an earlier ray claimed is not traced (its hit is marked).
+      if (marks[end_idx] & kClaimed) {
+        if (skipped != nullptr) skipped->push_back(ray);
+        continue;
+      }
+      marks[end_idx] |= kClaimed;
+    }
+    marks[r.idx] |= kPassed;  // the first cell
     int n = 0;
     for (int i = 0; i < ND; ++i) n += r.l[i];
     if (n > 0) todo.push_back(r);
@@ -411,22 +458,24 @@ void InsertScanND(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
 }  // namespace
 
 void InsertScan(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
-                const std::vector<ScanRay>& rays) {
-  if (grid->dim() == 2) return InsertScanND<2>(grid, from_W, rays, /*lanes=*/true);
+                const std::vector<ScanRay>& rays, FreeRays free_rays,
+                std::vector<ScanRay>* skipped) {
   // 3-D: one ray at a time (lanes measured slower there: the cells of a 3-D window lie far apart
   // in memory, and stepping is not what bounds the traversal).
-  if (grid->dim() == 3) return InsertScanND<3>(grid, from_W, rays, /*lanes=*/false);
+  if (grid->dim() == 2) return InsertScanND<2>(grid, from_W, rays, free_rays, true, skipped);
+  if (grid->dim() == 3) return InsertScanND<3>(grid, from_W, rays, free_rays, false, skipped);
 }
 
 void InsertScanOneRayAtATime(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
-                             const std::vector<ScanRay>& rays) {
-  if (grid->dim() == 2) return InsertScanND<2>(grid, from_W, rays, /*lanes=*/false);
-  if (grid->dim() == 3) return InsertScanND<3>(grid, from_W, rays, /*lanes=*/false);
+                             const std::vector<ScanRay>& rays, FreeRays free_rays,
+                             std::vector<ScanRay>* skipped) {
+  if (grid->dim() == 2) return InsertScanND<2>(grid, from_W, rays, free_rays, false, skipped);
+  if (grid->dim() == 3) return InsertScanND<3>(grid, from_W, rays, free_rays, false, skipped);
 }
 
 void InsertRay(OccupancyGrid* grid, const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W,
                bool hit) {
-  InsertScanOneRayAtATime(grid, from_W, {ScanRay{to_W, hit}});
+  InsertScanOneRayAtATime(grid, from_W, {ScanRay{to_W, hit}}, FreeRays::kEveryBeam);
 }
 
 }  // namespace quadloop::planner

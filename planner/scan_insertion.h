@@ -6,7 +6,7 @@
 // is never cleared by a passing ray. Why: at grid resolution a ray grazing a wall corner passes
 // through cells that also hold the wall, so clearing would erase thin walls; the worlds are
 // static, so there is nothing to clear. A consequence, tested: the result does not depend on the
-// order of the rays. A no-hit ray (max range) also frees its end cell.
+// order of the rays (with FreeRays::kEveryBeam). A no-hit ray (max range) also frees its end cell.
 #pragma once
 
 #include <Eigen/Core>
@@ -36,15 +36,38 @@ struct ScanRay {
   bool hit = false;                                // true: an obstacle at end_W
 };
 
-// InsertRay for every ray of a scan taken from sensor position from_W: the same cells. The
+// Which rays of a scan free the cells they pass. Hits are marked either way.
+enum class FreeRays {
+  // Every ray (InsertRay per ray): the result does not depend on the order of the rays.
+  kEveryBeam,
+  // Of the rays whose last cell in the grid (the end cell, or where the ray leaves the grid) is
+  // the same, only the first in the scan's order (OctoMap's `discretize`, Hornung et al. 2013,
+  // with a beam of the scan in place of the cell centre). The free cells are a subset of
+  // kEveryBeam's: no cell is freed that no ray crossed. Neighbouring beams that end in one cell
+  // cross nearly the same cells: in the corridor flight the 1081 planar beams have about 330
+  // distinct last cells (38 % of the steps) and free 0.5 % fewer cells per scan; the 28 800 beams
+  // of a VLP-16 scan about 8 200 (34 % of the steps), 1.4 % fewer. The cells missed lie between
+  // the beams kept, far out, and stay unknown until a later scan crosses them: the closed loop
+  // inserts the skipped rays of its latest scan before each re-plan (map.free_rays). The result
+  // depends on the rays' order (deterministic: the sensor's beam order).
+  kOnePerEndCell,
+};
+
+// The rays of a scan taken from sensor position from_W inserted by the policy above, the rays
+// that free cells chosen by free_rays; kEveryBeam gives the same cells as InsertRay per ray. If
+// `skipped` is not null it receives the rays that freed no cells (kOnePerEndCell; their hits are
+// marked): inserting them later with kEveryBeam completes the scan to kEveryBeam's cells. The
 // sensor's grid coordinates are computed once per scan. On 2-D grids (the closed loop's) with
 // SSE2 (every x86-64), four rays are stepped side by side without branches, about 1.4x faster
 // than one ray at a time; 3-D grids take one ray at a time (there lanes measured slower).
 void InsertScan(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
-                const std::vector<ScanRay>& rays);
+                const std::vector<ScanRay>& rays, FreeRays free_rays = FreeRays::kEveryBeam,
+                std::vector<ScanRay>* skipped = nullptr);
 
 // InsertScan's path without SSE2 (each ray on its own), on any machine: for tests.
 void InsertScanOneRayAtATime(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
-                             const std::vector<ScanRay>& rays);
+                             const std::vector<ScanRay>& rays,
+                             FreeRays free_rays = FreeRays::kEveryBeam,
+                             std::vector<ScanRay>* skipped = nullptr);
 
 }  // namespace quadloop::planner

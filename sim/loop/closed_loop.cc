@@ -249,26 +249,38 @@ controller::Reference ClosedLoop::ReferenceAt(const planner::Trajectory& traj, d
   return r;
 }
 
-void ClosedLoop::Scan() {
-  lidar_->Scan(sim_->data(), scan_.get());
-  if (!parts_.mapping) return;
-  const ScopedStage stage(parts_.timer, LoopStage::kInsertion);
-  const Eigen::Vector3d from = scan_->p_WS;
-  const bool dim2 = config_.loop.planning_dim == 2;
+std::vector<planner::ScanRay> MapRays(const LidarScan& scan, const ScenarioConfig& config) {
+  const bool dim2 = config.loop.planning_dim == 2;
   std::vector<planner::ScanRay> rays;
-  rays.reserve(scan_->beams.size());
-  for (const LidarBeam& b : scan_->beams) {
+  rays.reserve(scan.beams.size());
+  for (const LidarBeam& b : scan.beams) {
     planner::ScanRay r;
     r.end_W = b.point_W;
     r.hit = b.hit;
     // The tilted scan plane meets the floor: such returns are free space up to the floor. In
     // 3-D the floor is an obstacle like any other.
-    if (r.hit && dim2 && b.point_W.z() < config_.loop.ground_filter_m) r.hit = false;
+    if (r.hit && dim2 && b.point_W.z() < config.loop.ground_filter_m) r.hit = false;
     if (b.too_near) continue;
     rays.push_back(r);
   }
+  return rays;
+}
+
+void ClosedLoop::Scan() {
+  lidar_->Scan(sim_->data(), scan_.get());
+  if (!parts_.mapping) return;
+  const ScopedStage stage(parts_.timer, LoopStage::kInsertion);
+  const Eigen::Vector3d from = scan_->p_WS;
+  const std::vector<planner::ScanRay> rays = MapRays(*scan_, config_);
   map_->Follow(sim_->TrueState().p_W);
-  map_->Insert(from, rays);
+  using planner::FreeRays;
+  using planner::FreeRaysRule;
+  const FreeRaysRule rule = config_.map.free_rays;
+  const bool keep_skipped = rule == FreeRaysRule::kFullAtReplan;
+  map_->Insert(from, rays,
+               rule == FreeRaysRule::kEveryBeam ? FreeRays::kEveryBeam : FreeRays::kOnePerEndCell,
+               keep_skipped ? &skipped_rays_ : nullptr);
+  skipped_from_ = from;
   if (config_.map.BodyFreeOn(config_.loop.planning_dim)) {
     map_->MarkBodyFree(sim_->TrueState().p_W, sim_->body_parts());
   }
@@ -409,6 +421,7 @@ struct ClosedLoop::Cycle {
 
 void ClosedLoop::Replan(FlightSummary* summary, const PlanFn& on_plan) {
   const Cycle cycle = BeginCycle();
+  CompleteLatestScan();
   RebuildPlanningMap();
   PlanRecord rec;
   rec.time = cycle.t_c;
@@ -472,6 +485,18 @@ planner::PlanningMapFields ClosedLoop::PlanningFields() const {
   fields.inflated_distance =
       config_.planner.variant == planner::PlannerVariant::kSearchCollisionCost;
   return fields;
+}
+
+// map.free_rays full_at_replan: the latest scan's rays that freed no cells free theirs now, so
+// that the map a plan is made on holds every beam of the latest scan. The window has not moved
+// since that scan (it moves only at scans), and the fence's and body's cells commute with the
+// insertion (an occupied cell stays occupied, a freed one stays free).
+void ClosedLoop::CompleteLatestScan() {
+  if (config_.map.free_rays != planner::FreeRaysRule::kFullAtReplan) return;
+  const ScopedStage stage(parts_.timer, LoopStage::kInsertion);
+  if (skipped_rays_.empty()) return;
+  map_->Insert(skipped_from_, skipped_rays_, planner::FreeRays::kEveryBeam);
+  skipped_rays_.clear();
 }
 
 // The planner and the keep/brake check see the local map as of now, inflated (in place: no

@@ -258,6 +258,7 @@ class ClosedLoop {
                                        PlanRecord* rec);
   planner::PlanningMapFields PlanningFields() const;
   void RebuildPlanningMap();
+  void CompleteLatestScan();
   planner::PlanResult PlanFromReference(const Cycle& cycle, PlanRecord* rec, double* wall_ms);
   void RecordPlan(const planner::PlanResult& result, double wall_ms, const Cycle& cycle,
                   PlanRecord* rec, FlightSummary* summary);
@@ -284,6 +285,10 @@ class ClosedLoop {
   std::unique_ptr<RangeSensor> lidar_;  // lidar.model: planar Lidar or SpinningLidar
   std::unique_ptr<LidarScan> scan_;
   std::unique_ptr<planner::LocalMap> map_;
+  // map.free_rays full_at_replan: the rays of the latest scan that freed no cells yet, and where
+  // it was taken; inserted before the next re-plan (CompleteLatestScan).
+  std::vector<planner::ScanRay> skipped_rays_;
+  Eigen::Vector3d skipped_from_{Eigen::Vector3d::Zero()};
   planner::PlanningMap planning_map_;     // rebuilt in place at every re-plan
   std::vector<std::uint8_t> known_free_;  // per cell of planning_map_: observed and free (inflated)
   planner::PlanningMap escape_map_;       // inflated by the hull radius only (escape plans)
@@ -347,5 +352,10 @@ AutoCollisionCost AutoCollisionCostOf(double hull_radius_m, double funnel_3sigma
 /// flying it again from its YAML record (ScenarioToYaml). Loads the model and the world: throws
 /// WorldError or ConfigError as Simulator does.
 ScenarioConfig ResolveScenario(const ScenarioConfig& config);
+
+/// The rays a scan inserts into the closed loop's map: every beam but the too-near ones, each
+/// ending at its measured point; in 2-D planning a hit below loop.ground_filter_m is the floor
+/// (the tilted scan plane meets it) and counts as free space up to there.
+std::vector<planner::ScanRay> MapRays(const LidarScan& scan, const ScenarioConfig& config);
 
 }  // namespace quadloop::sim

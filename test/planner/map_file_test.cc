@@ -251,8 +251,8 @@ TEST(MapConfigTest, SerializeListsKeysInOrder) {
   MapConfig c;
   KeyRecorder r;
   c.Serialize(&r);
-  const std::vector<std::string> expected{"resolution", "window_size_m", "height_m", "body_free",
-                                          "fence"};
+  const std::vector<std::string> expected{"resolution", "window_size_m", "height_m",
+                                          "body_free",  "fence",         "free_rays"};
   EXPECT_EQ(r.keys, expected);
 }
 

@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
+#include <set>
 
 #include "planner/scan_insertion.h"
 
@@ -289,6 +291,147 @@ TEST(ScanInsertionTest, ThreeDimensionalScanEqualsRayByRay) {
     if (HasFailure()) break;
   }
   EXPECT_GT(changed, 100000);
+}
+
+// FreeRays::kOnePerEndCell written on RayCells' lists: a ray frees its cells only if no earlier
+// ray's last cell in the grid (RayCells' last: the end cell, or where the ray leaves the grid) is
+// its own; a hit is marked either way. Sets *traced to the number of rays that freed cells.
+OccupancyGrid InsertOnePerEndCellWithRayCells(OccupancyGrid grid, const Eigen::Vector3d& from,
+                                              const std::vector<ScanRay>& rays, int* traced) {
+  std::set<std::array<int, 3>> claimed;
+  *traced = 0;
+  for (const ScanRay& r : rays) {
+    const std::vector<Eigen::Vector3i> cells = RayCells(grid, from, r.end_W);
+    if (cells.empty()) continue;
+    const Eigen::Vector3i& last = cells.back();
+    if (claimed.insert({last.x(), last.y(), last.z()}).second) {
+      ++*traced;
+      for (const Eigen::Vector3i& c : cells) {
+        if (grid.At(c) != kOccupied) grid.Set(c, kFree);
+      }
+    }
+    if (r.hit && grid.InBounds(grid.CellOf(r.end_W))) grid.Set(last, kOccupied);
+  }
+  return grid;
+}
+
+// A scan of `rays` inserted with FreeRays::kOnePerEndCell (lanes and one ray at a time) gives the
+// cells of the reference above; against FreeRays::kEveryBeam the same occupied cells, and free
+// cells that are a subset of its free cells; its skipped rays inserted afterwards with
+// kEveryBeam complete it to kEveryBeam's cells. Adds to the counters: rays, rays traced, and the
+// free cells each rule added.
+struct OnePerEndCellCounts {
+  long rays = 0, traced = 0, free_every = 0, free_one = 0;
+};
+void ExpectOnePerEndCell(const OccupancyGrid& grid, const Eigen::Vector3d& from,
+                         const std::vector<ScanRay>& rays, int trial, OnePerEndCellCounts* n) {
+  int traced = 0, n_missing = 0;
+  const OccupancyGrid reference = InsertOnePerEndCellWithRayCells(grid, from, rays, &traced);
+  for (const ScanRay& r : rays) n_missing += RayCells(grid, from, r.end_W).empty();
+  OccupancyGrid scanned = grid, one_at_a_time = grid, every = grid;
+  std::vector<ScanRay> skipped, skipped_one_at_a_time;
+  InsertScan(&scanned, from, rays, FreeRays::kOnePerEndCell, &skipped);
+  InsertScanOneRayAtATime(&one_at_a_time, from, rays, FreeRays::kOnePerEndCell,
+                          &skipped_one_at_a_time);
+  InsertScan(&every, from, rays, FreeRays::kEveryBeam);
+  EXPECT_EQ(scanned.data(), reference.data()) << "trial " << trial;
+  EXPECT_EQ(one_at_a_time.data(), reference.data()) << "trial " << trial;
+  // The skipped rays: every ray that was not traced; inserted afterwards, every beam's cells.
+  EXPECT_EQ(static_cast<int>(skipped.size()), static_cast<int>(rays.size()) - traced - n_missing)
+      << "trial " << trial;
+  EXPECT_EQ(skipped.size(), skipped_one_at_a_time.size()) << "trial " << trial;
+  OccupancyGrid completed = scanned;
+  InsertScan(&completed, from, skipped, FreeRays::kEveryBeam);
+  EXPECT_EQ(completed.data(), every.data()) << "trial " << trial;
+  for (std::size_t i = 0; i < grid.data().size(); ++i) {
+    const std::int8_t one = scanned.data()[i], all = every.data()[i];
+    ASSERT_EQ(one == kOccupied, all == kOccupied) << "trial " << trial << " cell " << i;
+    if (one == kFree) {
+      ASSERT_EQ(all, kFree) << "trial " << trial << " cell " << i;
+    }
+    const bool was_free = grid.data()[i] == kFree;
+    n->free_every += all == kFree && !was_free;
+    n->free_one += one == kFree && !was_free;
+  }
+  n->rays += static_cast<long>(rays.size());
+  n->traced += traced;
+}
+
+// Ranges of a scan in a room: the distance from `from` along `dir` to the nearest face of the box
+// [lo, hi] (from inside it), capped at range_max (then a miss).
+ScanRay RoomReturn(const Eigen::Vector3d& from, const Eigen::Vector3d& dir,
+                   const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, int nd, double range_max) {
+  double t = range_max;
+  for (int a = 0; a < nd; ++a) {
+    if (dir[a] > 0) t = std::min(t, (hi[a] - from[a]) / dir[a]);
+    if (dir[a] < 0) t = std::min(t, (lo[a] - from[a]) / dir[a]);
+  }
+  return {from + t * dir, t < range_max};
+}
+
+// Planar scans of 1081 beams over 270 deg in rooms (walls 1 to 9 m away, some beyond the grid,
+// which leave it: misses), from cells' corners and anywhere, on grids that hold earlier cells:
+// neighbouring beams end in one cell, and only the first of them frees cells.
+TEST(ScanInsertionTest, OnePerEndCellTracesTheFirstRayOfEachLastCell2d) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::Vector3d origin(-12.0, -12.0, 1.0);
+  OnePerEndCellCounts n;
+  for (int trial = 0; trial < 30; ++trial) {
+    OccupancyGrid grid(2, origin, Eigen::Vector3i(240, 200, 1), 0.1, kUnknown);
+    ScatterCells(&grid, 2000, &rng);
+    Eigen::Vector3d from(-6.0 + 12.0 * u(rng), -6.0 + 8.0 * u(rng), 1.0);
+    if (trial % 5 == 2) from = Eigen::Vector3d(0.3, -2.0, 1);  // on cell boundaries
+    const Eigen::Vector3d lo = from - Eigen::Vector3d(1.0 + 8.0 * u(rng), 1.0 + 8.0 * u(rng), 1);
+    Eigen::Vector3d hi = from + Eigen::Vector3d(1.0 + 8.0 * u(rng), 1.0 + 8.0 * u(rng), 1);
+    if (trial % 3 == 0) hi.x() = 40.0;  // no wall inside the grid in +x
+    std::vector<ScanRay> rays;
+    for (int i = 0; i < 1081; ++i) {
+      const double angle = -2.356 + 4.712 * i / 1080.0 + 0.1 * trial;
+      const Eigen::Vector3d dir(std::cos(angle), std::sin(angle), 0.0);
+      rays.push_back(RoomReturn(from, dir, lo, hi, 2, 30.0));
+      if (i % 211 == 0) rays.back().end_W = from;  // zero length
+      if (i % 307 == 0) rays.back().end_W.x() = std::nan("");
+    }
+    ExpectOnePerEndCell(grid, from, rays, trial, &n);
+    if (HasFailure()) break;
+  }
+  // Most beams share their last cell with an earlier one; the rays traced free nearly every cell.
+  EXPECT_LT(n.traced, n.rays / 2);
+  EXPECT_GT(n.free_one, 100000);
+  EXPECT_GT(n.free_one, 0.95 * n.free_every);
+}
+
+// The same in 3-D: VLP-16-like scans (16 channels over +-15 deg, 0.4 deg in azimuth) in rooms
+// with floor and ceiling, from inside and from cell boundaries.
+TEST(ScanInsertionTest, OnePerEndCellTracesTheFirstRayOfEachLastCell3d) {
+  std::mt19937_64 rng(29);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::Vector3d origin(-6.0, -6.0, 0.0);
+  OnePerEndCellCounts n;
+  for (int trial = 0; trial < 6; ++trial) {
+    OccupancyGrid grid(3, origin, Eigen::Vector3i(120, 100, 40), 0.1, kUnknown);
+    ScatterCells(&grid, 20000, &rng);
+    Eigen::Vector3d from(-2.0 + 4.0 * u(rng), -2.0 + 3.0 * u(rng), 1.0 + 2.0 * u(rng));
+    if (trial % 3 == 1) from = Eigen::Vector3d(0.3, -2.0, 1.2);  // on cell boundaries
+    const Eigen::Vector3d lo(from.x() - 1.0 - 3.0 * u(rng), from.y() - 1.0 - 3.0 * u(rng), 0.05);
+    const Eigen::Vector3d hi(from.x() + 1.0 + 6.0 * u(rng), from.y() + 1.0 + 3.0 * u(rng), 3.9);
+    std::vector<ScanRay> rays;
+    for (int ch = 0; ch < 16; ++ch) {
+      const double el = (-15.0 + 2.0 * ch) * 3.14159265358979 / 180.0;
+      for (int j = 0; j < 900; ++j) {
+        const double az = j * 2.0 * 3.14159265358979 / 900.0 + 0.05 * trial;
+        const Eigen::Vector3d dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                  std::sin(el));
+        rays.push_back(RoomReturn(from, dir, lo, hi, 3, 100.0));
+      }
+    }
+    ExpectOnePerEndCell(grid, from, rays, trial, &n);
+    if (HasFailure()) break;
+  }
+  EXPECT_LT(n.traced, n.rays / 2);
+  EXPECT_GT(n.free_one, 100000);
+  EXPECT_GT(n.free_one, 0.95 * n.free_every);
 }
 
 }  // namespace

@@ -102,7 +102,9 @@ TEST(StageTimer, TimedFlightIsTheUntimedFlight) {
   EXPECT_EQ(timer.entries(LoopStage::kPlanning), timed.plans_made);
   EXPECT_EQ(timer.entries(LoopStage::kDistanceField), timed.plans_made);
   EXPECT_EQ(timer.entries(LoopStage::kLidar), timed.scans);
-  EXPECT_EQ(timer.entries(LoopStage::kInsertion), timed.scans);
+  // Insertion: at every scan, and at every re-plan the rest of the latest scan (map.free_rays
+  // full_at_replan, the default).
+  EXPECT_EQ(timer.entries(LoopStage::kInsertion), timed.scans + timed.plans_made);
   for (int k = 0; k < kLoopStages; ++k) {
     const auto stage = static_cast<LoopStage>(k);
     EXPECT_GE(timer.seconds(stage), 0.0) << ToString(stage);
