@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -11,6 +14,21 @@
 #include "planner/distance_field.h"
 
 namespace quadloop::planner {
+
+namespace {
+
+// v[i] = sqrt(v[i]) * res for i < n (squared cell distances to metres). Two at a time in SSE2
+// (sqrtpd rounds as sqrtsd does, correctly; std::sqrt does not vectorise, for errno).
+void SqrtTimes(double* v, std::size_t n, double res) {
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  const __m128d r = _mm_set1_pd(res);
+  for (; i + 2 <= n; i += 2) _mm_storeu_pd(v + i, _mm_mul_pd(_mm_sqrt_pd(_mm_loadu_pd(v + i)), r));
+#endif
+  for (; i < n; ++i) v[i] = std::sqrt(v[i]) * res;
+}
+
+}  // namespace
 
 bool PlanningMap::IsFree(const Eigen::Vector3d& p_W) const {
   return inflated.At(inflated.CellOf(p_W)) == kFree;
@@ -164,13 +182,15 @@ void BuildPlanningMap(const OccupancyGrid& raw, double robot_radius_m, bool unkn
   std::fill(infl.begin(), infl.end(), kOccupied);
   if (!box.empty()) {
     const int nx = raw.size().x(), ny = raw.size().y();
+    const std::size_t len = static_cast<std::size_t>(box.hi[0] - box.lo[0] + 1);
     for (int z = box.lo[2]; z <= box.hi[2]; ++z) {
       for (int y = box.lo[1]; y <= box.hi[1]; ++y) {
-        const std::size_t row = (static_cast<std::size_t>(z) * ny + y) * nx;
-        for (std::size_t i = row + box.lo[0]; i <= row + box.hi[0]; ++i) {
-          infl[i] = d[i] <= r2 ? kOccupied : kFree;
-          d[i] = std::sqrt(d[i]) * res;
-        }
+        // One row of the box; in locals, so that the byte stores do not reload the pointers.
+        const std::size_t row = (static_cast<std::size_t>(z) * ny + y) * nx + box.lo[0];
+        double* dr = d.data() + row;
+        std::int8_t* ir = infl.data() + row;
+        for (std::size_t i = 0; i < len; ++i) ir[i] = dr[i] <= r2 ? kOccupied : kFree;
+        SqrtTimes(dr, len, res);
       }
     }
   }
@@ -180,7 +200,7 @@ void BuildPlanningMap(const OccupancyGrid& raw, double robot_radius_m, bool unkn
     return;
   }
   SquaredDistanceTransformCells(map.inflated, false, &di);
-  for (double& v : di) v = std::sqrt(v) * res;
+  SqrtTimes(di.data(), di.size(), res);
 }
 
 void BuildKnownSpaceMap(const PlanningMap& optimistic, PlanningMap* map_ptr,
@@ -204,14 +224,14 @@ void BuildKnownSpaceMap(const PlanningMap& optimistic, PlanningMap* map_ptr,
   // (triangle inequality through its raw obstacle) and at least d(c) from an unknown cell.
   const double res = map.raw.resolution();
   SquaredDistanceTransformCells(map.raw, true, &map.raw_distance_m);
-  for (double& v : map.raw_distance_m) v = std::sqrt(v) * res;
+  SqrtTimes(map.raw_distance_m.data(), map.raw_distance_m.size(), res);
   std::vector<double>& di = map.inflated_distance_m;
   if (!fields.inflated_distance) {
     di.clear();
     return;
   }
   SquaredDistanceTransformCells(map.inflated, false, &di);
-  for (double& v : di) v = std::sqrt(v) * res;
+  SqrtTimes(di.data(), di.size(), res);
 }
 
 }  // namespace quadloop::planner

@@ -112,7 +112,8 @@ void KnownFreeMask(const PlanningMap& map, std::vector<std::uint8_t>* mask_ptr) 
   const std::int8_t* r = raw.data();
   const std::int8_t* f = inflated.data();
   std::uint8_t* m = mask.data();
-  for (std::size_t i = 0; i < raw.size(); ++i) {
+  const std::size_t n = raw.size();  // in a local: the byte stores would reload raw.size()
+  for (std::size_t i = 0; i < n; ++i) {
     m[i] = static_cast<std::uint8_t>((r[i] != kUnknown) & (f[i] == kFree));
   }
 }
