@@ -56,7 +56,8 @@ enum class FreeRays {
 // The rays of a scan taken from sensor position from_W inserted by the policy above, the rays
 // that free cells chosen by free_rays; kEveryBeam gives the same cells as InsertRay per ray. If
 // `skipped` is not null it receives the rays that freed no cells (kOnePerEndCell; their hits are
-// marked): inserting them later with kEveryBeam completes the scan to kEveryBeam's cells. The
+// marked; it is cleared first, so it must not be `rays`): inserting them later with kEveryBeam
+// completes the scan to kEveryBeam's cells. The
 // sensor's grid coordinates are computed once per scan. On 2-D grids (the closed loop's) with
 // SSE2 (every x86-64), four rays are stepped side by side without branches, about 1.4x faster
 // than one ray at a time; 3-D grids take one ray at a time (there lanes measured slower).
