@@ -357,6 +357,13 @@ void ExpectOnePerEndCell(const OccupancyGrid& grid, const Eigen::Vector3d& from,
   n->traced += traced;
 }
 
+// Most beams share their last cell with an earlier one; the rays traced free nearly every cell.
+void ExpectFewTracedNearlyAllFreed(const OnePerEndCellCounts& n) {
+  EXPECT_LT(n.traced, n.rays / 2);
+  EXPECT_GT(n.free_one, 100000);
+  EXPECT_GT(n.free_one, 0.95 * n.free_every);
+}
+
 // Ranges of a scan in a room: the distance from `from` along `dir` to the nearest face of the box
 // [lo, hi] (from inside it), capped at range_max (then a miss).
 ScanRay RoomReturn(const Eigen::Vector3d& from, const Eigen::Vector3d& dir,
@@ -396,10 +403,7 @@ TEST(ScanInsertionTest, OnePerEndCellTracesTheFirstRayOfEachLastCell2d) {
     ExpectOnePerEndCell(grid, from, rays, trial, &n);
     if (HasFailure()) break;
   }
-  // Most beams share their last cell with an earlier one; the rays traced free nearly every cell.
-  EXPECT_LT(n.traced, n.rays / 2);
-  EXPECT_GT(n.free_one, 100000);
-  EXPECT_GT(n.free_one, 0.95 * n.free_every);
+  ExpectFewTracedNearlyAllFreed(n);
 }
 
 // The same in 3-D: VLP-16-like scans (16 channels over +-15 deg, 0.4 deg in azimuth) in rooms
@@ -429,9 +433,7 @@ TEST(ScanInsertionTest, OnePerEndCellTracesTheFirstRayOfEachLastCell3d) {
     ExpectOnePerEndCell(grid, from, rays, trial, &n);
     if (HasFailure()) break;
   }
-  EXPECT_LT(n.traced, n.rays / 2);
-  EXPECT_GT(n.free_one, 100000);
-  EXPECT_GT(n.free_one, 0.95 * n.free_every);
+  ExpectFewTracedNearlyAllFreed(n);
 }
 
 }  // namespace
