@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "config/check.h"
+
 namespace quadloop::planner {
 namespace {
 
@@ -134,6 +136,50 @@ void EnvelopeLines(T* base, int n, std::int64_t stride, int width, int count, st
   }
 }
 
+// Above this cap the parabola envelope is taken. The distance-field stage of `quadloop bench sim
+// --set loop.planning_dim=3` (60 re-plans of the 3-D corridor window) took 1.00 s exact, 0.44 s
+// capped at 6 cells, 0.50 s at 10, 0.60 s at 15: the filter's cost grows with the cap.
+constexpr int kMinPlusCapLimit = 24;
+
+// min over |k| < cap of in[x + k] + k^2 for the n values at `in`, into out: the 1-D capped
+// transform of values that are at most cap^2 each (a term with |k| >= cap is >= cap^2 >= in[x],
+// so it never wins). T: float or double, exact on these integers.
+template <typename T>
+void MinPlusLine(const T* in, T* out, int n, int cap) {
+  std::copy(in, in + n, out);
+  for (int k = 1; k < cap && k < n; ++k) {
+    const T kk = static_cast<T>(k) * static_cast<T>(k);
+    for (int x = k; x < n; ++x) out[x] = std::min(out[x], in[x - k] + kk);
+    for (int x = 0; x + k < n; ++x) out[x] = std::min(out[x], in[x + k] + kk);
+  }
+}
+
+// The 2-D path's y pass with a cap: rows lo[1]..hi[1] of the box, columns lo[0]..hi[0], of the
+// grid of rows nx long at `d`, each row the min over |k| < cap rows away of that row + k^2.
+void MinPlusRows2d(const int lo[3], const int hi[3], int nx, int cap, double* d) {
+  const int bx = hi[0] - lo[0] + 1, by = hi[1] - lo[1] + 1;
+  thread_local std::vector<double> copy;
+  copy.resize(static_cast<std::size_t>(bx) * by);
+  for (int y = 0; y < by; ++y) {
+    const double* src = d + static_cast<std::size_t>(y + lo[1]) * nx + lo[0];
+    std::copy(src, src + bx, copy.begin() + static_cast<std::size_t>(y) * bx);
+  }
+  for (int y = 0; y < by; ++y) {
+    double* o = d + static_cast<std::size_t>(y + lo[1]) * nx + lo[0];
+    for (int k = 1; k < cap; ++k) {
+      const double kk = static_cast<double>(k) * k;
+      if (y - k >= 0) {
+        const double* s = copy.data() + static_cast<std::size_t>(y - k) * bx;
+        for (int x = 0; x < bx; ++x) o[x] = std::min(o[x], s[x] + kk);
+      }
+      if (y + k < by) {
+        const double* s = copy.data() + static_cast<std::size_t>(y + k) * bx;
+        for (int x = 0; x < bx; ++x) o[x] = std::min(o[x], s[x] + kk);
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<double> SquaredDistanceTransformCells(const OccupancyGrid& grid,
@@ -153,7 +199,7 @@ namespace {
 // x lines written into the output. A 3-D window is 2.3 M cells (18 MB of doubles); the 2-D path's
 // order reads and writes it whole three times.
 void SquaredTransform3d(const OccupancyGrid& grid, bool unknown_is_occupied,
-                        std::vector<double>* out_ptr, TransformBox* box_out) {
+                        std::vector<double>* out_ptr, TransformBox* box_out, int cap) {
   const int nx = grid.size().x(), ny = grid.size().y(), nz = grid.size().z();
   const std::int8_t* data = grid.data().data();
   std::vector<double>& out = *out_ptr;
@@ -190,6 +236,7 @@ void SquaredTransform3d(const OccupancyGrid& grid, bool unknown_is_occupied,
   float* last = last_buffer.data();
   const std::size_t gy = static_cast<std::size_t>(bx), gz = static_cast<std::size_t>(bx) * by;
   const float finf = std::numeric_limits<float>::infinity();
+  const float cap2 = cap > 0 ? static_cast<float>(cap) * static_cast<float>(cap) : finf;
   // z lines: 0 on obstacles, +inf elsewhere, so two sweeps give the 1-D distance.
   for (int y = 0; y < by; ++y) {
     auto row = [&](int z) {
@@ -213,21 +260,52 @@ void SquaredTransform3d(const OccupancyGrid& grid, bool unknown_is_occupied,
       for (int x = 0; x < bx; ++x) {
         last[x] = IsObstacleValue(v[x], unknown_is_occupied) ? fz : last[x];
         const float d = std::min(line[x], last[x] - fz);
-        line[x] = d * d;
+        line[x] = std::min(d * d, cap2);
       }
     }
   }
   // y lines, then x lines into the output.
   LineTransform transform;
-  EnvelopeLines(g, by, static_cast<std::int64_t>(gy), bx, bz, static_cast<std::int64_t>(gz),
-                &transform);
+  if (cap > 0) {
+    thread_local std::vector<float> slab_buffer;
+    slab_buffer.resize(gz);
+    float* slab = slab_buffer.data();
+    for (int z = 0; z < bz; ++z) {
+      float* s0 = g + z * gz;
+      std::copy(s0, s0 + gz, slab);
+      for (int y = 0; y < by; ++y) {
+        float* o = s0 + y * gy;
+        for (int k = 1; k < cap; ++k) {
+          const float kk = static_cast<float>(k * k);
+          if (y - k >= 0) {
+            const float* s = slab + (y - k) * gy;
+            for (int x = 0; x < bx; ++x) o[x] = std::min(o[x], s[x] + kk);
+          }
+          if (y + k < by) {
+            const float* s = slab + (y + k) * gy;
+            for (int x = 0; x < bx; ++x) o[x] = std::min(o[x], s[x] + kk);
+          }
+        }
+      }
+    }
+  } else {
+    EnvelopeLines(g, by, static_cast<std::int64_t>(gy), bx, bz, static_cast<std::int64_t>(gz),
+                  &transform);
+  }
   std::vector<double> f(static_cast<std::size_t>(bx));
+  std::vector<float> row_buffer(static_cast<std::size_t>(bx));
   for (int z = 0; z < bz; ++z) {
     for (int y = 0; y < by; ++y) {
       const float* src = g + z * gz + y * gy;
-      std::copy(src, src + bx, f.begin());
       double* o =
           out.data() + (static_cast<std::size_t>(z + lo[2]) * ny + (y + lo[1])) * nx + lo[0];
+      if (cap > 0) {
+        float* r = row_buffer.data();
+        MinPlusLine(src, r, bx, cap);
+        for (int x = 0; x < bx; ++x) o[x] = r[x];
+        continue;
+      }
+      std::copy(src, src + bx, f.begin());
       transform.Run(f.data(), o, bx);
     }
   }
@@ -236,8 +314,10 @@ void SquaredTransform3d(const OccupancyGrid& grid, bool unknown_is_occupied,
 
 }  // namespace
 
-void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_occupied,
-                                   std::vector<double>* out_ptr, TransformBox* box_out) {
+namespace {
+
+void ExactOrCapped(const OccupancyGrid& grid, bool unknown_is_occupied,
+                   std::vector<double>* out_ptr, TransformBox* box_out, int cap) {
   const int nx = grid.size().x(), ny = grid.size().y(), nz = grid.size().z();
   const std::vector<std::int8_t>& data = grid.data();
   std::vector<double>& out = *out_ptr;
@@ -245,7 +325,7 @@ void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_oc
   if (box_out != nullptr) *box_out = TransformBox{};
   if (data.empty()) return;
   if (grid.dim() == 3 && nz > 1)
-    return SquaredTransform3d(grid, unknown_is_occupied, out_ptr, box_out);
+    return SquaredTransform3d(grid, unknown_is_occupied, out_ptr, box_out, cap);
   // 0 on obstacles, +inf elsewhere, and the bounding box of the non-obstacle cells. Per row:
   // the first and last non-obstacle cell on the bytes, then a fill or a branch-free select.
   int lo[3] = {nx, ny, nz}, hi[3] = {-1, -1, -1};
@@ -265,6 +345,7 @@ void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_oc
   }
   if (hi[0] < 0) return;  // obstacles only: all 0
   GrowByOneCell(grid.size(), lo, hi);
+  const double cap2 = cap > 0 ? static_cast<double>(cap) * cap : kInf;
   // x lines: f is 0 on obstacles and +inf elsewhere, so two sweeps give the 1-D distance.
   for (int z = lo[2]; z <= hi[2]; ++z) {
     for (int y = lo[1]; y <= hi[1]; ++y) {
@@ -278,16 +359,44 @@ void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_oc
       for (int q = hi[0]; q >= lo[0]; --q) {
         if (line[q] == 0.0) last = q;
         const double d = std::min(line[q], last - q);
-        line[q] = d * d;
+        line[q] = std::min(d * d, cap2);
       }
     }
   }
-  // y lines with the parabola envelope (nz is 1 here: 3-D grids take SquaredTransform3d).
+  // y lines (nz is 1 here: 3-D grids take SquaredTransform3d): with a cap, min-plus over the
+  // cap's rows on the capped x distances; else the parabola envelope.
+  if (cap > 0) {
+    MinPlusRows2d(lo, hi, nx, cap, out.data());
+    return SetBox(lo, hi, box_out);
+  }
   LineTransform line;
   const std::int64_t sy = nx, sz = static_cast<std::int64_t>(nx) * ny;
   EnvelopeLines(out.data() + lo[0] + lo[1] * sy + lo[2] * sz, hi[1] - lo[1] + 1, sy,
                 hi[0] - lo[0] + 1, hi[2] - lo[2] + 1, sz, &line);
   SetBox(lo, hi, box_out);
+}
+
+}  // namespace
+
+void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_occupied,
+                                   std::vector<double>* out_ptr, TransformBox* box_out,
+                                   int cap_cells) {
+  QUADLOOP_CHECK(cap_cells >= 0, "SquaredDistanceTransformCells: a negative cap");
+  // A cap the envelope computes faster, or that no distance in the grid reaches, is applied to
+  // the exact values instead (the same values).
+  const Eigen::Vector3i& size = grid.size();
+  const double diagonal2 = static_cast<double>(size.x()) * size.x() +
+                           static_cast<double>(size.y()) * size.y() +
+                           static_cast<double>(size.z()) * size.z();
+  const int cap = cap_cells > 0 && cap_cells <= kMinPlusCapLimit &&
+                          static_cast<double>(cap_cells) * cap_cells < diagonal2
+                      ? cap_cells
+                      : 0;
+  ExactOrCapped(grid, unknown_is_occupied, out_ptr, box_out, cap);
+  if (cap == 0 && cap_cells > 0) {
+    const double c2 = static_cast<double>(cap_cells) * cap_cells;
+    for (double& v : *out_ptr) v = std::min(v, c2);
+  }
 }
 
 std::vector<double> EuclideanDistanceField(const OccupancyGrid& grid, bool unknown_is_occupied) {

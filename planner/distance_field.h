@@ -28,8 +28,16 @@ struct TransformBox {
 // Same, into *out (resized; its capacity is reused, which avoids page faults on rebuilds). The
 // transform runs on the bounding box of the non-obstacle cells grown by one cell (exact: see
 // the .cc), returned in *box if not null.
+// cap_cells > 0: out[i] = min(d^2, cap_cells^2) instead, the exact transform capped (equal
+// integers). Up to 24 cells it is computed as a min-plus filter over |k| < cap_cells along y
+// and x (3-D: after the exact z pass; 2-D: after the exact x pass), vectorised, O(cap) per cell
+// per axis: on the corridor flight's 3-D window about 8 ms per re-plan at 10 cells against the
+// envelope's 17 ms (the loop's distance-field stage). A cell's value below the cap is reached
+// through an obstacle within cap_cells per axis, and every other term is >= cap^2; larger caps
+// are applied to the exact values. 2-D grids gain nothing (their envelope is cheap). 0: exact.
 void SquaredDistanceTransformCells(const OccupancyGrid& grid, bool unknown_is_occupied,
-                                   std::vector<double>* out, TransformBox* box = nullptr);
+                                   std::vector<double>* out, TransformBox* box = nullptr,
+                                   int cap_cells = 0);
 
 // Distance in metres from each cell centre to the nearest obstacle cell centre (0 on obstacles,
 // +infinity if there is none), indexed like grid.data().

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <limits>
 
 #include "config/param.h"
 #include "planner/scan_insertion.h"
@@ -52,6 +53,14 @@ struct MapConfig {
   BodyFree body_free = BodyFree::kAuto;
   AutoOnOff fence = AutoOnOff::kAuto;
   FreeRaysRule free_rays = FreeRaysRule::kFullAtReplan;
+  double distance_cap_m = config::AutoValue();
+
+  /// distance_cap_m resolved for a planning dimension: auto = exact (+infinity) in 2-D, 1 m in
+  /// 3-D.
+  double DistanceCapM(int planning_dim) const {
+    if (!config::IsAuto(distance_cap_m)) return distance_cap_m;
+    return planning_dim == 3 ? 1.0 : std::numeric_limits<double>::infinity();
+  }
 
   /// body_free and fence resolved for a planning dimension (2 or 3).
   bool BodyFreeOn(int planning_dim) const { return SwitchOn(body_free, planning_dim); }
@@ -92,6 +101,15 @@ struct MapConfig {
               "re-plan the latest scan's other beams, so that the map every plan is made on "
               "holds every beam of the latest scan (the flights before session 16 were flown "
               "with every_beam)"});
+    a->Visit("distance_cap_m", &distance_cap_m,
+             {"m", "auto or > 0",
+              "the planning map's distance field holds min(distance, cap) (whole cells, raised to "
+              "planner.robot_radius + one cell): a min-plus filter, faster than the exact "
+              "transform (3-D window: about 8 ms instead of 17 ms per re-plan at 1 m); the inflation, "
+              "the escape check and the collision cost's field (capped at d_thr + one cell) are "
+              "exact, the search's clearance shortcut is weaker beyond it, and the plans' logged "
+              "min_clearance_m is capped; auto = exact in 2-D (the 2-D studies' plans.csv, "
+              "unchanged), 1 m in 3-D; 1000: exact"});
   }
 
   void Validate() const {

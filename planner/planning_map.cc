@@ -134,6 +134,20 @@ double PlanningMap::InterpolatedClearance(const Eigen::Vector3d& p_W) const {
 }
 
 namespace {
+// The cap of a field in whole cells for SquaredDistanceTransformCells (0: exact), at least
+// min_cells; cap_m / res rounded up.
+int CapCells(double cap_m, double res, int min_cells) {
+  if (!(cap_m < std::numeric_limits<double>::infinity())) return 0;
+  QUADLOOP_CHECK(cap_m > 0.0, "planning map: a distance cap must be > 0 m");
+  const double cells = std::ceil(cap_m / res - 1e-9);
+  if (cells > 1e6) return 0;  // beyond any window: exact
+  return std::max(min_cells, static_cast<int>(cells));
+}
+// The cap in m that a field of cap_cells holds (+infinity for 0).
+double CapMetres(int cap_cells, double res) {
+  return cap_cells == 0 ? std::numeric_limits<double>::infinity() : cap_cells * res;
+}
+
 // Squared cell distances are integers: the slack makes the radius an inclusive bound.
 double InflationSquaredCells(double robot_radius_m, double res) {
   const double r_cells = robot_radius_m / res;
@@ -146,6 +160,23 @@ double PlanningMap::InflationReach() const {
   // the sqrt and the scaling below (relative 1e-15 of a few metres).
   return std::sqrt(InflationSquaredCells(robot_radius_m, resolution())) * resolution() + 1e-9;
 }
+
+namespace {
+// The inflated map's own field if `fields` asks for it (capped as it says), else none.
+void BuildInflatedField(const PlanningMapFields& fields, PlanningMap* map) {
+  std::vector<double>& di = map->inflated_distance_m;
+  map->inflated_distance_cap_m = std::numeric_limits<double>::infinity();
+  if (!fields.inflated_distance) {
+    di.clear();  // keeps the capacity for a later build that asks for it
+    return;
+  }
+  const double res = map->resolution();
+  const int cap = CapCells(fields.inflated_distance_cap_m, res, 1);
+  map->inflated_distance_cap_m = CapMetres(cap, res);
+  SquaredDistanceTransformCells(map->inflated, false, &di, nullptr, cap);
+  SqrtTimes(di.data(), di.size(), res);
+}
+}  // namespace
 
 PlanningMap BuildPlanningMap(const OccupancyGrid& raw, double robot_radius_m,
                              bool unknown_is_occupied, PlanningMapFields fields) {
@@ -171,13 +202,17 @@ void BuildPlanningMap(const OccupancyGrid& raw, double robot_radius_m, bool unkn
   // Squared cell distances in place, thresholded for the ball inflation, then converted to m.
   std::vector<double>& d = map.raw_distance_m;
   TransformBox box;
-  SquaredDistanceTransformCells(raw, unknown_is_occupied, &d, &box);
+  const double r2 = InflationSquaredCells(robot_radius_m, res);
+  // A capped field inflates as the exact one does if cap^2 > r2.
+  const int cap =
+      CapCells(fields.distance_cap_m, res, static_cast<int>(std::floor(std::sqrt(r2))) + 1);
+  map.distance_cap_m = CapMetres(cap, res);
+  SquaredDistanceTransformCells(raw, unknown_is_occupied, &d, &box, cap);
   if (map.inflated.dim() != raw.dim() || map.inflated.size() != raw.size() ||
       map.inflated.origin() != raw.origin() || map.inflated.resolution() != res) {
     map.inflated = OccupancyGrid(raw.dim(), raw.origin(), raw.size(), res, kFree);
   }
   std::vector<std::int8_t>& infl = map.inflated.mutable_data();
-  const double r2 = InflationSquaredCells(robot_radius_m, res);
   // Outside the transform's box every cell is an obstacle: 0 m, inflated.
   std::fill(infl.begin(), infl.end(), kOccupied);
   if (!box.empty()) {
@@ -194,13 +229,7 @@ void BuildPlanningMap(const OccupancyGrid& raw, double robot_radius_m, bool unkn
       }
     }
   }
-  std::vector<double>& di = map.inflated_distance_m;
-  if (!fields.inflated_distance) {
-    di.clear();  // keeps the capacity for a later build that asks for it
-    return;
-  }
-  SquaredDistanceTransformCells(map.inflated, false, &di);
-  SqrtTimes(di.data(), di.size(), res);
+  BuildInflatedField(fields, &map);
 }
 
 void BuildKnownSpaceMap(const PlanningMap& optimistic, PlanningMap* map_ptr,
@@ -223,15 +252,11 @@ void BuildKnownSpaceMap(const PlanningMap& optimistic, PlanningMap* map_ptr,
   // Nearest occupied-or-unknown cell: a cell c is at least d(c) - reach from an inflated obstacle
   // (triangle inequality through its raw obstacle) and at least d(c) from an unknown cell.
   const double res = map.raw.resolution();
-  SquaredDistanceTransformCells(map.raw, true, &map.raw_distance_m);
+  const int cap = CapCells(fields.distance_cap_m, res, 1);
+  map.distance_cap_m = CapMetres(cap, res);
+  SquaredDistanceTransformCells(map.raw, true, &map.raw_distance_m, nullptr, cap);
   SqrtTimes(map.raw_distance_m.data(), map.raw_distance_m.size(), res);
-  std::vector<double>& di = map.inflated_distance_m;
-  if (!fields.inflated_distance) {
-    di.clear();
-    return;
-  }
-  SquaredDistanceTransformCells(map.inflated, false, &di);
-  SqrtTimes(di.data(), di.size(), res);
+  BuildInflatedField(fields, &map);
 }
 
 }  // namespace quadloop::planner

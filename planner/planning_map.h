@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 #include "planner/occupancy_grid.h"
@@ -20,11 +21,16 @@ struct PlanningMap {
   std::vector<double> inflated_distance_m;
   double robot_radius_m = 0.0;       // inflation radius used, m
   bool unknown_is_occupied = false;  // unknown policy used
+  // raw_distance_m holds min(distance, this), m (+infinity: exact); see PlanningMapFields.
+  double distance_cap_m = std::numeric_limits<double>::infinity();
+  // Same for inflated_distance_m.
+  double inflated_distance_cap_m = std::numeric_limits<double>::infinity();
 
   // Inflated map at p; out of bounds is not free.
   bool IsFree(const Eigen::Vector3d& p_W) const;
   bool IsFreeCell(const Eigen::Vector3i& c) const { return inflated.At(c) == kFree; }
-  // Distance of p's cell centre to the nearest raw obstacle cell centre, m; out of bounds -> 0.
+  // Distance of p's cell centre to the nearest raw obstacle cell centre, m, at most
+  // distance_cap_m; out of bounds -> 0.
   double Clearance(const Eigen::Vector3d& p_W) const;
   // Same on the inflated map (surface clearance of the robot, the d of the collision
   // potential), m; 0 inside inflated obstacles and out of bounds.
@@ -51,6 +57,18 @@ struct PlanningMapFields {
   // The inflated map's own distance field (a second EDT of the whole window): the collision
   // cost's d. The plain search and the path-based planner do without it.
   bool inflated_distance = true;
+  // The raw field holds min(d, cap) (m, > 0; +infinity: exact), computed in less time
+  // (SquaredDistanceTransformCells' cap: a whole number of cells, ceil(cap / resolution), raised
+  // to the inflation radius + one cell, so the inflated grid is the exact one's). Its readers need
+  // no more: the inflation; the escape check (Clearance < hull radius, below the robot radius);
+  // the lattice search's clearance shortcut and InflatedDistanceBelow's lower bound, which only
+  // skip exact checks (a capped bound is still a lower bound: fewer skips, the same results).
+  // What changes: Clearance, and the sampled min_clearance_m of a checked trajectory, are capped.
+  double distance_cap_m = std::numeric_limits<double>::infinity();
+  // The inflated field holds min(d, cap) the same way (whole cells, ceil): with cap > the
+  // collision cost's d_thr, its potential, gradient and InflatedDistanceBelow(p, d_thr) are the
+  // exact field's.
+  double inflated_distance_cap_m = std::numeric_limits<double>::infinity();
 };
 
 // Throws std::invalid_argument if raw is empty (dim 0) or robot_radius_m is negative/not finite.

@@ -479,11 +479,19 @@ double ClosedLoop::StartYaw(const Cycle& cycle) const {
 }
 
 // Only the collision cost reads the inflated map's own distance field (a second EDT of the
-// window); the other variants' maps go without it.
+// window); the other variants' maps go without it. The fields' caps (map.distance_cap_m).
 planner::PlanningMapFields ClosedLoop::PlanningFields() const {
   planner::PlanningMapFields fields;
   fields.inflated_distance =
       config_.planner.variant == planner::PlannerVariant::kSearchCollisionCost;
+  fields.distance_cap_m = config_.map.DistanceCapM(config_.loop.planning_dim);
+  // The collision cost reads the inflated field below d_thr only (resolved by now).
+  if (fields.inflated_distance && fields.distance_cap_m < std::numeric_limits<double>::infinity()) {
+    QUADLOOP_CHECK(!config::IsAuto(config_.planner.collision_cost.d_thr),
+                   "collision_cost.d_thr unresolved");
+    fields.inflated_distance_cap_m = std::max(
+        fields.distance_cap_m, config_.planner.collision_cost.d_thr + config_.map.resolution);
+  }
   return fields;
 }
 

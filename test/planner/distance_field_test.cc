@@ -160,6 +160,54 @@ TEST(DistanceFieldTest, SquaredEdtEqualsBruteForceOn3dGridsIntoOneVector) {
   EXPECT_EQ(compared, 24 * size.prod());
 }
 
+// The capped transform is the exact one capped, cell for cell, through the min-plus filter (caps
+// up to 24 cells, smaller than the grid's diagonal) and through the exact path (caps above);
+// sparse grids, so that many cells lie beyond the cap, and a fenced box, so that the filter runs
+// on part of the grid.
+TEST(DistanceFieldTest, CappedEdtIsTheExactOneCapped) {
+  std::mt19937_64 rng(42);
+  std::vector<double> out;
+  TransformBox box, exact_box;
+  long capped_cells = 0, below_cap = 0;
+  int rep = 0;
+  for (int dim : {2, 3}) {
+    const Eigen::Vector3i size = dim == 2 ? Eigen::Vector3i(61, 47, 1) : Eigen::Vector3i(41, 33, 9);
+    for (double p : {0.0005, 0.004, 0.05}) {
+      for (int fenced = 0; fenced < 2; ++fenced, ++rep) {
+        OccupancyGrid g = RandomGrid(dim, size, p, 0.05, 900 + rep);
+        if (fenced) {
+          for (std::int64_t i = 0; i < g.num_cells(); ++i) {
+            const Eigen::Vector3i c = g.CellOfIndex(i);
+            if (c.x() < 3 || c.y() > size.y() - 5) g.mutable_data()[i] = kOccupied;
+          }
+        }
+        for (bool unknown_occ : {false, true}) {
+          const std::vector<double> slow = BruteForceSquared(g, unknown_occ);
+          SquaredDistanceTransformCells(g, unknown_occ, &out, &exact_box);
+          for (int cap : {1, 2, 5, 9, 24, 25, 100}) {
+            SquaredDistanceTransformCells(g, unknown_occ, &out, &box, cap);
+            ASSERT_EQ(out.size(), slow.size());
+            const double c2 = static_cast<double>(cap) * cap;
+            for (std::size_t i = 0; i < out.size(); ++i) {
+              ASSERT_EQ(out[i], std::min(slow[i], c2)) << "dim " << dim << " p " << p << " fenced "
+                                                       << fenced << " cap " << cap << " cell " << i;
+              capped_cells += slow[i] > c2;
+              below_cap += slow[i] > 0.0 && slow[i] < c2;
+            }
+            for (int a = 0; a < 3; ++a) {
+              EXPECT_EQ(box.lo[a], exact_box.lo[a]);
+              EXPECT_EQ(box.hi[a], exact_box.hi[a]);
+            }
+          }
+        }
+      }
+    }
+  }
+  // Both kinds of cells occur often: the check compares capped and uncapped values.
+  EXPECT_GT(capped_cells, 100000);
+  EXPECT_GT(below_cap, 100000);
+}
+
 TEST(DistanceFieldTest, MetricFieldAndEmptyGrid) {
   OccupancyGrid g(3, Eigen::Vector3d::Zero(), Eigen::Vector3i(5, 4, 3), 0.2);
   const std::vector<double> empty = EuclideanDistanceField(g, true);
@@ -348,6 +396,63 @@ TEST(PlanningMapTest, KnownSpaceMapBlocksUnknownCellsAndKeepsTheShortcutBound) {
   }
   EXPECT_GT(unknown_cells, 1000);
   EXPECT_GT(tight, 1000);  // the bound is close, not vacuous
+}
+
+// A capped planning map (PlanningMapFields::distance_cap_m): the inflated grid is the exact map's
+// whatever the cap (raised to the inflation radius + one cell), its fields are the exact ones
+// capped at whole cells, and InflatedDistanceBelow below the inflated field's cap, the escape
+// check's Clearance < radius and the known-space map agree with the exact map's.
+TEST(PlanningMapTest, CappedFieldsAreTheExactOnesCappedAndInflateTheSame) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  int k = 0;
+  long capped = 0, compared = 0;
+  for (const Eigen::Vector3i& size : {Eigen::Vector3i(60, 45, 1), Eigen::Vector3i(36, 30, 12)}) {
+    const int dim = size.z() == 1 ? 2 : 3;
+    const OccupancyGrid g = RandomGrid(dim, size, 0.004, 0.05, 1300 + k++);
+    for (double r : {0.0, 0.25, 0.4}) {
+      for (double cap_m : {0.05, 0.3, 0.55, 1.0}) {
+        SCOPED_TRACE("dim " + std::to_string(dim) + " r " + std::to_string(r) + " cap " +
+                     std::to_string(cap_m));
+        const PlanningMap exact = BuildPlanningMap(g, r, false);
+        PlanningMapFields fields;
+        fields.distance_cap_m = cap_m;
+        fields.inflated_distance_cap_m = cap_m + 0.1;
+        const PlanningMap map = BuildPlanningMap(g, r, false, fields);
+        EXPECT_EQ(map.inflated.data(), exact.inflated.data());
+        // Whole cells, at least the inflation radius + one cell.
+        const double want_cap =
+            0.1 * std::max(std::ceil(cap_m / 0.1 - 1e-9), std::floor(r / 0.1 + 1e-9) + 1.0);
+        EXPECT_NEAR(map.distance_cap_m, want_cap, 1e-12);
+        EXPECT_NEAR(map.inflated_distance_cap_m, 0.1 * std::ceil((cap_m + 0.1) / 0.1 - 1e-9),
+                    1e-12);
+        const double limit = cap_m;  // below the inflated field's cap
+        for (std::size_t i = 0; i < g.data().size(); ++i) {
+          ASSERT_EQ(map.raw_distance_m[i], std::min(exact.raw_distance_m[i], map.distance_cap_m))
+              << "cell " << i;
+          ASSERT_EQ(map.inflated_distance_m[i],
+                    std::min(exact.inflated_distance_m[i], map.inflated_distance_cap_m))
+              << "cell " << i;
+          capped += exact.raw_distance_m[i] > map.distance_cap_m;
+          ++compared;
+          const Eigen::Vector3d p = g.CenterOf(g.CellOfIndex(static_cast<std::int64_t>(i)));
+          ASSERT_EQ(map.InflatedDistanceBelow(p, limit), exact.InflatedDistanceBelow(p, limit));
+          ASSERT_EQ(map.Clearance(p) < r, exact.Clearance(p) < r);
+        }
+        PlanningMap known, known_exact;
+        BuildKnownSpaceMap(map, &known, fields);
+        BuildKnownSpaceMap(exact, &known_exact);
+        EXPECT_EQ(known.inflated.data(), known_exact.inflated.data());
+        for (std::size_t i = 0; i < g.data().size(); ++i) {
+          ASSERT_EQ(known.raw_distance_m[i],
+                    std::min(known_exact.raw_distance_m[i], known.distance_cap_m));
+        }
+      }
+    }
+  }
+  EXPECT_GT(capped, compared / 4);  // most of a sparse grid lies beyond the caps
+  EXPECT_EQ(BuildPlanningMap(RandomGrid(2, Eigen::Vector3i(9, 9, 1), 0.1, 0.0, 5), 0.2, false)
+                .distance_cap_m,
+            kInf);
 }
 
 TEST(PlanningMapTest, RebuildIntoExistingMapEqualsFreshBuild) {

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <random>
 #include <string>
 
@@ -251,9 +252,19 @@ TEST(MapConfigTest, SerializeListsKeysInOrder) {
   MapConfig c;
   KeyRecorder r;
   c.Serialize(&r);
-  const std::vector<std::string> expected{"resolution", "window_size_m", "height_m",
-                                          "body_free",  "fence",         "free_rays"};
+  const std::vector<std::string> expected{"resolution",    "window_size_m", "height_m",
+                                          "body_free",     "fence",         "free_rays",
+                                          "distance_cap_m"};
   EXPECT_EQ(r.keys, expected);
+}
+
+TEST(MapConfigTest, DistanceCapAutoIsExactIn2dAndOneMetreIn3d) {
+  MapConfig c;
+  EXPECT_EQ(c.DistanceCapM(2), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(c.DistanceCapM(3), 1.0);
+  c.distance_cap_m = 2.5;
+  EXPECT_EQ(c.DistanceCapM(2), 2.5);
+  EXPECT_EQ(c.DistanceCapM(3), 2.5);
 }
 
 }  // namespace
