@@ -101,15 +101,16 @@ struct MapConfig {
               "re-plan the latest scan's other beams, so that the map every plan is made on "
               "holds every beam of the latest scan (the flights before session 16 were flown "
               "with every_beam)"});
-    a->Visit("distance_cap_m", &distance_cap_m,
-             {"m", "auto or > 0",
-              "the planning map's distance field holds min(distance, cap) (whole cells, raised to "
-              "planner.robot_radius + one cell): a min-plus filter, faster than the exact "
-              "transform (3-D window: about 8 ms instead of 17 ms per re-plan at 1 m); the inflation, "
-              "the escape check and the collision cost's field (capped at d_thr + one cell) are "
-              "exact, the search's clearance shortcut is weaker beyond it, and the plans' logged "
-              "min_clearance_m is capped; auto = exact in 2-D (the 2-D studies' plans.csv, "
-              "unchanged), 1 m in 3-D; 1000: exact"});
+    a->Visit(
+        "distance_cap_m", &distance_cap_m,
+        {"m", "auto or > 0",
+         "the planning map's distance field holds min(distance, cap) (whole cells, raised to "
+         "planner.robot_radius + one cell): a min-plus filter, faster than the exact "
+         "transform (3-D window: about 8 ms instead of 17 ms per re-plan at 1 m); the inflation, "
+         "the escape check and the collision cost's field (capped at d_thr + one cell) are "
+         "exact, the search's clearance shortcut is weaker beyond it, and the plans' logged "
+         "min_clearance_m is capped; auto = exact in 2-D (the 2-D studies' plans.csv, "
+         "unchanged), 1 m in 3-D; 1000: exact"});
   }
 
   void Validate() const {
