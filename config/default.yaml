@@ -261,17 +261,24 @@ map:                           # occupancy grid built from the lidar (planner/ma
                                # top, 4 m, open sky above); auto = on for 3-D planning, off for 2-D
                                # (it stands in for wall cells not yet seen, which changes 2-D
                                # flights: the 2-D studies were flown without it)
-  free_rays: full_at_replan    # every_beam | one_per_end_cell | full_at_replan; which beams of a
-                               # scan free the cells they cross (hits are marked either way):
-                               # every_beam; one_per_end_cell = of the beams whose last cell in the
-                               # window is the same, only the first (OctoMap's discretize: a subset
-                               # of the free cells, 0.5 % fewer per planar scan and 1.4 % per VLP-16
-                               # scan, for about a third of the ray steps; the cells missed, far out
-                               # between the beams kept, stay unknown until a later scan crosses
-                               # them); full_at_replan = one_per_end_cell, and before each re-plan
-                               # the latest scan's other beams, so that the map every plan is made
-                               # on holds every beam of the latest scan (the flights before session
-                               # 16 were flown with every_beam)
+  free_rays: batch_at_replan   # every_beam | one_per_end_cell | full_at_replan | batch_at_replan;
+                               # which beams of a scan free the cells they cross (hits are marked
+                               # either way): every_beam; one_per_end_cell = of the beams whose last
+                               # cell in the window is the same, only the first (OctoMap's
+                               # discretize: a subset of the free cells, 0.5 % fewer per planar scan
+                               # and 1.4 % per VLP-16 scan, for about a third of the ray steps; the
+                               # cells missed, far out between the beams kept, stay unknown until a
+                               # later scan crosses them); full_at_replan = one_per_end_cell, and
+                               # before each re-plan the latest scan's other beams, so that the map
+                               # every plan is made on holds every beam of the latest scan (the
+                               # flights before session 16 were flown with every_beam);
+                               # batch_at_replan = hits at every scan, and the free cells of the
+                               # scans since the last insertion in one batch when the map is read
+                               # (each re-plan, a window move, the seen-path meter entering a cell
+                               # not yet free): every beam of the latest scan, and of the older
+                               # ones, newest first, one beam per last cell not yet traced in the
+                               # batch (planar scans: about a quarter of full_at_replan's ray steps;
+                               # the corridor flights of full_at_replan, unchanged; session 17)
   distance_cap_m: auto         # m, auto or > 0; the planning map's distance field holds
                                # min(distance, cap) (whole cells, raised to planner.robot_radius +
                                # one cell): a min-plus filter, faster than the exact transform (3-D

@@ -43,6 +43,12 @@ double LocalMap::CenterZFor(double z) const {
 }
 
 bool LocalMap::Follow(const Eigen::Vector3d& p_W) {
+  const bool far = WouldMove(p_W);
+  if (far) Recenter(p_W);
+  return far;
+}
+
+bool LocalMap::WouldMove(const Eigen::Vector3d& p_W) const {
   Eigen::Vector3d d = p_W - center();
   if (grid_.dim() == 3) d.z() = CenterZFor(p_W.z()) - center().z();
   const double r = grid_.resolution();
@@ -52,10 +58,8 @@ bool LocalMap::Follow(const Eigen::Vector3d& p_W) {
   const double height = grid_.size().z() * r;
   const double room = 0.5 * (z_hi_m_ - z_lo_m_ - height);
   const double quarter_z = std::min(0.25 * height, std::max(r, room));
-  const bool far = std::abs(d.x()) > quarter || std::abs(d.y()) > quarter ||
-                   (grid_.dim() == 3 && std::abs(d.z()) > quarter_z);
-  if (far) Recenter(p_W);
-  return far;
+  return std::abs(d.x()) > quarter || std::abs(d.y()) > quarter ||
+         (grid_.dim() == 3 && std::abs(d.z()) > quarter_z);
 }
 
 void LocalMap::Recenter(const Eigen::Vector3d& p_W) {

@@ -34,6 +34,8 @@ class LocalMap {
   /// Shifts the window if p_W is more than a quarter side from its centre (3-D: in z, from the
   /// centre KeepZWithin allows). Returns true if it moved.
   bool Follow(const Eigen::Vector3d& p_W);
+  /// Whether Follow(p_W) would shift the window.
+  bool WouldMove(const Eigen::Vector3d& p_W) const;
   /// Recentres the window on p_W (whole cells), keeping the overlap; in z on the nearest centre
   /// KeepZWithin allows.
   void Recenter(const Eigen::Vector3d& p_W);
@@ -48,6 +50,15 @@ class LocalMap {
   /// which of them free cells, InsertScan in scan_insertion.h).
   void Insert(const Eigen::Vector3d& from_W, const std::vector<ScanRay>& rays,
               FreeRays free_rays = FreeRays::kEveryBeam, std::vector<ScanRay>* skipped = nullptr);
+  /// Inserts scans[0, n) as one batch (InsertScanBatch in scan_insertion.h); returns the rays
+  /// traced.
+  long InsertBatch(const std::vector<SensorScan>& scans, std::size_t n) {
+    return InsertScanBatch(&grid_, scans, n);
+  }
+  /// Marks the hits of a scan only (MarkHits in scan_insertion.h).
+  void MarkScanHits(const Eigen::Vector3d& from_W, const std::vector<ScanRay>& rays) {
+    MarkHits(&grid_, from_W, rays);
+  }
   /// The cells the vehicle's body occupies hold no obstacle: every kUnknown cell whose box
   /// intersects (closed sets) one of `parts` placed at body origin p_W becomes kFree; kFree and
   /// kOccupied cells are left as they are (a later hit still marks a cell occupied). The same

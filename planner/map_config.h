@@ -37,12 +37,15 @@ enum class FreeRaysRule {
   kEveryBeam,      // every scan, every beam
   kOnePerEndCell,  // every scan, the first beam per last cell (FreeRays::kOnePerEndCell)
   kFullAtReplan,   // kOnePerEndCell, and before each re-plan the latest scan's other beams
+  kBatchAtReplan,  // hits at every scan; free cells of the scans since the last insertion in one
+                   // batch (InsertScanBatch) when the map is read
 };
 inline const auto& EnumNames(FreeRaysRule) {
   static constexpr config::EnumName<FreeRaysRule> kNames[] = {
       {FreeRaysRule::kEveryBeam, "every_beam"},
       {FreeRaysRule::kOnePerEndCell, "one_per_end_cell"},
-      {FreeRaysRule::kFullAtReplan, "full_at_replan"}};
+      {FreeRaysRule::kFullAtReplan, "full_at_replan"},
+      {FreeRaysRule::kBatchAtReplan, "batch_at_replan"}};
   return kNames;
 }
 
@@ -52,7 +55,7 @@ struct MapConfig {
   double height_m = 4.0;
   BodyFree body_free = BodyFree::kAuto;
   AutoOnOff fence = AutoOnOff::kAuto;
-  FreeRaysRule free_rays = FreeRaysRule::kFullAtReplan;
+  FreeRaysRule free_rays = FreeRaysRule::kBatchAtReplan;
   double distance_cap_m = config::AutoValue();
 
   /// distance_cap_m resolved for a planning dimension: auto = exact (+infinity) in 2-D, 1 m in
@@ -100,7 +103,12 @@ struct MapConfig {
               "later scan crosses them); full_at_replan = one_per_end_cell, and before each "
               "re-plan the latest scan's other beams, so that the map every plan is made on "
               "holds every beam of the latest scan (the flights before session 16 were flown "
-              "with every_beam)"});
+              "with every_beam); batch_at_replan = hits at every scan, and the free cells of the "
+              "scans since the last insertion in one batch when the map is read (each re-plan, "
+              "a window move, the seen-path meter entering a cell not yet free): every beam of "
+              "the latest scan, and of the older ones, newest first, one beam per last cell not "
+              "yet traced in the batch (planar scans: about a quarter of full_at_replan's ray "
+              "steps; the corridor flights of full_at_replan, unchanged; session 17)"});
     a->Visit(
         "distance_cap_m", &distance_cap_m,
         {"m", "auto or > 0",

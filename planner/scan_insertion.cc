@@ -9,6 +9,8 @@
 #endif
 #include <limits>
 
+#include "config/check.h"
+
 namespace quadloop::planner {
 
 namespace {
@@ -396,63 +398,101 @@ void TraceLanes(std::int8_t* marks, const std::vector<RayND<ND>>& todo) {
 }
 #endif
 
-// InsertScan on a 2-D or 3-D grid (ND = its dim): the same cells as InsertRay per ray. The
-// result does not depend on the order of the rays (policy in the header), so the hit cells are
-// marked first, then every ray's cells, four rays at a time (lanes) or one at a time.
+// One scan of InsertScansND's batch, by reference.
+struct ScanView {
+  const Eigen::Vector3d* from_W;
+  const std::vector<ScanRay>* rays;
+};
+
+// How InsertScansND chooses the rays that free cells.
+enum class Tracing {
+  kEveryRay,        // every ray of every scan (FreeRays::kEveryBeam)
+  kOnePerLastCell,  // the first ray per last cell over the batch (FreeRays::kOnePerEndCell)
+  kNewestEveryRay,  // the newest scan's every ray, then one per last cell (InsertScanBatch)
+};
+
+// InsertScan and InsertScanBatch on a 2-D or 3-D grid (ND = its dim). The result does not depend
+// on the order of the rays that are traced (policy in the header), so the hit cells are marked
+// first, then every traced ray's cells, four rays at a time (lanes) or one at a time, then the
+// policy once over the box of them all. The scans are visited newest first (scans[n - 1]); with
+// claims, a ray whose last cell an earlier-visited ray claimed is not traced.
 template <int ND>
-void InsertScanND(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
-                  const std::vector<ScanRay>& rays, FreeRays free_rays, bool lanes,
-                  std::vector<ScanRay>* skipped) {
+long InsertScansND(OccupancyGrid* grid, const ScanView* scans, std::size_t n, Tracing tracing,
+                   bool lanes, std::vector<ScanRay>* skipped) {
   std::int8_t* cells = grid->mutable_data().data();
-  thread_local std::vector<RayND<ND>> todo;           // the scan's rays, reused between scans
-  thread_local std::vector<std::int8_t> mark_buffer;  // all 0 between scans
+  thread_local std::vector<RayND<ND>> todo;           // the rays to trace, reused between calls
+  thread_local std::vector<std::int8_t> mark_buffer;  // all 0 between calls
   todo.clear();
   if (skipped != nullptr) skipped->clear();
-  if (!from_W.allFinite()) return;
   if (mark_buffer.size() < grid->data().size()) mark_buffer.assign(grid->data().size(), 0);
   std::int8_t* marks = mark_buffer.data();
   ScanBox box;
-  // The sensor's grid coordinates, once per scan (SetupTraversal's a).
-  double a[3] = {0.0, 0.0, 0.0};
-  for (int i = 0; i < ND; ++i) a[i] = (from_W[i] - grid->origin()[i]) / grid->resolution();
-  RayND<ND> r;
-  long end_idx = 0;
-  const bool one_per_end_cell = free_rays == FreeRays::kOnePerEndCell;
-  for (const ScanRay& ray : rays) {
-    if (one_per_end_cell && EndCellInside<ND>(*grid, a, ray.end_W, &end_idx) &&
-        (marks[end_idx] & kClaimed)) {
-      // The end cell is claimed: only the hit to mark, without the traversal's set-up.
-      if (ray.hit) cells[end_idx] = kOccupied;
-      if (skipped != nullptr) skipped->push_back(ray);
-      continue;
-    }
-    if (!SetUpRay<ND>(*grid, a, ray, cells, &box, &r, &end_idx)) continue;
-    if (one_per_end_cell) {
-      // Before any ray is traced the marks hold only the first cells (bit 0) and the claims
-      // (bit 1): a ray whose last cell an earlier ray claimed is not traced (its hit is marked).
-      if (marks[end_idx] & kClaimed) {
+  long traced = 0;
+  for (std::size_t k = n; k-- > 0;) {
+    const Eigen::Vector3d& from_W = *scans[k].from_W;
+    if (!from_W.allFinite()) continue;
+    // The sensor's grid coordinates, once per scan (SetupTraversal's a).
+    double a[3] = {0.0, 0.0, 0.0};
+    for (int i = 0; i < ND; ++i) a[i] = (from_W[i] - grid->origin()[i]) / grid->resolution();
+    // Claims: rays whose last cell is claimed are not traced; `trace_all` rays claim their last
+    // cells but are traced whatever.
+    const bool claims = tracing != Tracing::kEveryRay;
+    const bool trace_all =
+        tracing == Tracing::kEveryRay || (tracing == Tracing::kNewestEveryRay && k + 1 == n);
+    RayND<ND> r;
+    long end_idx = 0;
+    for (const ScanRay& ray : *scans[k].rays) {
+      if (claims && !trace_all && EndCellInside<ND>(*grid, a, ray.end_W, &end_idx) &&
+          (marks[end_idx] & kClaimed)) {
+        // The end cell is claimed: only the hit to mark, without the traversal's set-up.
+        if (ray.hit) cells[end_idx] = kOccupied;
         if (skipped != nullptr) skipped->push_back(ray);
         continue;
       }
-      marks[end_idx] |= kClaimed;
+      if (!SetUpRay<ND>(*grid, a, ray, cells, &box, &r, &end_idx)) continue;
+      if (claims) {
+        // Before any ray is traced the marks hold only the first cells (bit 0) and the claims
+        // (bit 1): a ray whose last cell an earlier ray claimed is not traced (its hit is marked).
+        if (!trace_all && (marks[end_idx] & kClaimed)) {
+          if (skipped != nullptr) skipped->push_back(ray);
+          continue;
+        }
+        marks[end_idx] |= kClaimed;
+      }
+      marks[r.idx] |= kPassed;  // the first cell
+      ++traced;
+      int steps = 0;
+      for (int i = 0; i < ND; ++i) steps += r.l[i];
+      if (steps > 0) todo.push_back(r);
     }
-    marks[r.idx] |= kPassed;  // the first cell
-    int n = 0;
-    for (int i = 0; i < ND; ++i) n += r.l[i];
-    if (n > 0) todo.push_back(r);
   }
 #if defined(__SSE2__)
   if constexpr (ND == 2) {
     // The lanes carry cell indices as 32-bit integers.
     if (lanes && grid->num_cells() <= std::numeric_limits<std::int32_t>::max()) {
       TraceLanes<ND, 2>(marks, todo);
-      return ApplyMarks(*grid, box, cells, marks);
+      ApplyMarks(*grid, box, cells, marks);
+      return traced;
     }
   }
 #endif
   (void)lanes;
   for (const RayND<ND>& t : todo) TraceRay(marks, t);
   ApplyMarks(*grid, box, cells, marks);
+  return traced;
+}
+
+Tracing TracingOf(FreeRays free_rays) {
+  return free_rays == FreeRays::kOnePerEndCell ? Tracing::kOnePerLastCell : Tracing::kEveryRay;
+}
+
+long InsertScans(OccupancyGrid* grid, const ScanView* scans, std::size_t n, Tracing tracing,
+                 bool lanes, std::vector<ScanRay>* skipped) {
+  // 3-D: one ray at a time (lanes measured slower there: the cells of a 3-D window lie far apart
+  // in memory, and stepping is not what bounds the traversal).
+  if (grid->dim() == 2) return InsertScansND<2>(grid, scans, n, tracing, lanes, skipped);
+  if (grid->dim() == 3) return InsertScansND<3>(grid, scans, n, tracing, false, skipped);
+  return 0;
 }
 
 }  // namespace
@@ -460,17 +500,39 @@ void InsertScanND(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
 void InsertScan(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
                 const std::vector<ScanRay>& rays, FreeRays free_rays,
                 std::vector<ScanRay>* skipped) {
-  // 3-D: one ray at a time (lanes measured slower there: the cells of a 3-D window lie far apart
-  // in memory, and stepping is not what bounds the traversal).
-  if (grid->dim() == 2) return InsertScanND<2>(grid, from_W, rays, free_rays, true, skipped);
-  if (grid->dim() == 3) return InsertScanND<3>(grid, from_W, rays, free_rays, false, skipped);
+  const ScanView scan{&from_W, &rays};
+  InsertScans(grid, &scan, 1, TracingOf(free_rays), true, skipped);
 }
 
 void InsertScanOneRayAtATime(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
                              const std::vector<ScanRay>& rays, FreeRays free_rays,
                              std::vector<ScanRay>* skipped) {
-  if (grid->dim() == 2) return InsertScanND<2>(grid, from_W, rays, free_rays, false, skipped);
-  if (grid->dim() == 3) return InsertScanND<3>(grid, from_W, rays, free_rays, false, skipped);
+  const ScanView scan{&from_W, &rays};
+  InsertScans(grid, &scan, 1, TracingOf(free_rays), false, skipped);
+}
+
+long InsertScanBatch(OccupancyGrid* grid, const std::vector<SensorScan>& scans, std::size_t n) {
+  QUADLOOP_CHECK(n <= scans.size(), "InsertScanBatch: n beyond the scans");
+  thread_local std::vector<ScanView> views;
+  views.clear();
+  for (std::size_t k = 0; k < n; ++k) views.push_back({&scans[k].from_W, &scans[k].rays});
+  return InsertScans(grid, views.data(), n, Tracing::kNewestEveryRay, true, nullptr);
+}
+
+void MarkHits(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
+              const std::vector<ScanRay>& rays) {
+  if (!from_W.allFinite()) return;
+  const int nd = grid->dim();
+  double a[3] = {0.0, 0.0, 0.0};
+  for (int i = 0; i < nd; ++i) a[i] = (from_W[i] - grid->origin()[i]) / grid->resolution();
+  std::int8_t* cells = grid->mutable_data().data();
+  long idx = 0;
+  for (const ScanRay& ray : rays) {
+    if (!ray.hit) continue;
+    const bool inside = nd == 2 ? EndCellInside<2>(*grid, a, ray.end_W, &idx)
+                                : EndCellInside<3>(*grid, a, ray.end_W, &idx);
+    if (inside) cells[idx] = kOccupied;
+  }
 }
 
 void InsertRay(OccupancyGrid* grid, const Eigen::Vector3d& from_W, const Eigen::Vector3d& to_W,

@@ -65,6 +65,24 @@ void InsertScan(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
                 const std::vector<ScanRay>& rays, FreeRays free_rays = FreeRays::kEveryBeam,
                 std::vector<ScanRay>* skipped = nullptr);
 
+// One scan: where it was taken from and its rays.
+struct SensorScan {
+  Eigen::Vector3d from_W{Eigen::Vector3d::Zero()};
+  std::vector<ScanRay> rays;
+};
+
+// Inserts scans[0, n) (oldest first) as one batch, by the policy above: every scan's hits are
+// marked; every ray of the newest scan frees cells (and claims its last cell); of the older
+// scans, newest first and in each in beam order, a ray frees cells only if no ray traced before
+// it in the batch has the same last cell (kOnePerEndCell across scans). The free cells are a
+// superset of the newest scan's kEveryBeam cells and a subset of every scan's kEveryBeam cells
+// (for scans taken in this window). Returns the number of rays traced.
+long InsertScanBatch(OccupancyGrid* grid, const std::vector<SensorScan>& scans, std::size_t n);
+
+// Only the hits of a scan: each hit ray's end cell, if inside the grid, becomes kOccupied (the
+// cells InsertScan marks occupied). Inserting the scan later adds free cells only.
+void MarkHits(OccupancyGrid* grid, const Eigen::Vector3d& from_W, const std::vector<ScanRay>& rays);
+
 // InsertScan's path without SSE2 (each ray on its own), on any machine: for tests.
 void InsertScanOneRayAtATime(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
                              const std::vector<ScanRay>& rays,

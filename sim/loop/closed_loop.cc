@@ -271,16 +271,28 @@ void ClosedLoop::Scan() {
   if (!parts_.mapping) return;
   const ScopedStage stage(parts_.timer, LoopStage::kInsertion);
   const Eigen::Vector3d from = scan_->p_WS;
-  const std::vector<planner::ScanRay> rays = MapRays(*scan_, config_);
-  map_->Follow(sim_->TrueState().p_W);
+  std::vector<planner::ScanRay> rays = MapRays(*scan_, config_);
+  const Eigen::Vector3d p = sim_->TrueState().p_W;
   using planner::FreeRays;
   using planner::FreeRaysRule;
   const FreeRaysRule rule = config_.map.free_rays;
-  const bool keep_skipped = rule == FreeRaysRule::kFullAtReplan;
-  map_->Insert(from, rays,
-               rule == FreeRaysRule::kEveryBeam ? FreeRays::kEveryBeam : FreeRays::kOnePerEndCell,
-               keep_skipped ? &skipped_rays_ : nullptr);
-  skipped_from_ = from;
+  if (rule == FreeRaysRule::kBatchAtReplan) {
+    // The pending scans go into the window they were taken in.
+    if (map_->WouldMove(p)) FlushScans();
+    map_->Follow(p);
+    map_->MarkScanHits(from, rays);
+    if (n_pending_ == pending_.size()) pending_.emplace_back();
+    pending_[n_pending_].from_W = from;
+    pending_[n_pending_].rays.swap(rays);
+    ++n_pending_;
+  } else {
+    map_->Follow(p);
+    const bool keep_skipped = rule == FreeRaysRule::kFullAtReplan;
+    map_->Insert(from, rays,
+                 rule == FreeRaysRule::kEveryBeam ? FreeRays::kEveryBeam : FreeRays::kOnePerEndCell,
+                 keep_skipped ? &skipped_rays_ : nullptr);
+    skipped_from_ = from;
+  }
   if (config_.map.BodyFreeOn(config_.loop.planning_dim)) {
     map_->MarkBodyFree(sim_->TrueState().p_W, sim_->body_parts());
   }
@@ -422,6 +434,7 @@ struct ClosedLoop::Cycle {
 void ClosedLoop::Replan(FlightSummary* summary, const PlanFn& on_plan) {
   const Cycle cycle = BeginCycle();
   CompleteLatestScan();
+  FlushScans();
   RebuildPlanningMap();
   PlanRecord rec;
   rec.time = cycle.t_c;
@@ -499,6 +512,18 @@ planner::PlanningMapFields ClosedLoop::PlanningFields() const {
 // that the map a plan is made on holds every beam of the latest scan. The window has not moved
 // since that scan (it moves only at scans), and the fence's and body's cells commute with the
 // insertion (an occupied cell stays occupied, a freed one stays free).
+// map.free_rays batch_at_replan: the pending scans' free cells, in one batch (the newest scan
+// every beam, the older ones one beam per last cell not yet traced in the batch). Their hits, the
+// body's cells and the fence were marked at their scans; those commute with the rays (an occupied
+// cell stays occupied, a freed one stays free), and the window has not moved since (Scan flushes
+// before a move), so the map is the one the scans inserted one by one in batch order would give.
+void ClosedLoop::FlushScans() {
+  if (n_pending_ == 0) return;
+  const ScopedStage stage(parts_.timer, LoopStage::kInsertion);
+  map_->InsertBatch(pending_, n_pending_);
+  n_pending_ = 0;
+}
+
 void ClosedLoop::CompleteLatestScan() {
   if (config_.map.free_rays != planner::FreeRaysRule::kFullAtReplan) return;
   const ScopedStage stage(parts_.timer, LoopStage::kInsertion);
@@ -991,6 +1016,12 @@ controller::VehicleState ClosedLoop::StepPhysics(RunState* run) {
 // flown path (for renderers and plots) every 20 steps.
 void ClosedLoop::TrackPath(const controller::VehicleState& s, RunState* run) {
   run->summary.path_length_m += (s.p_W - run->last_p).norm();
+  // batch_at_replan: a cell entered that the map does not hold free may be freed by a pending
+  // scan (cells it holds free stay free, and its hits are marked).
+  if (n_pending_ > 0 && run->seen.Entering(s.p_W, map_->grid()) &&
+      map_->grid().At(map_->grid().CellOf(s.p_W)) != planner::kFree) {
+    FlushScans();
+  }
   run->seen.Step(run->last_p, s.p_W, s.v_W.norm(), map_->grid());
   run->last_p = s.p_W;
   if (run->step % 20 == 0) flown_.push_back(s.p_W);

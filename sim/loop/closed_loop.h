@@ -259,6 +259,7 @@ class ClosedLoop {
   planner::PlanningMapFields PlanningFields() const;
   void RebuildPlanningMap();
   void CompleteLatestScan();
+  void FlushScans();
   planner::PlanResult PlanFromReference(const Cycle& cycle, PlanRecord* rec, double* wall_ms);
   void RecordPlan(const planner::PlanResult& result, double wall_ms, const Cycle& cycle,
                   PlanRecord* rec, FlightSummary* summary);
@@ -289,6 +290,10 @@ class ClosedLoop {
   // it was taken; inserted before the next re-plan (CompleteLatestScan).
   std::vector<planner::ScanRay> skipped_rays_;
   Eigen::Vector3d skipped_from_{Eigen::Vector3d::Zero()};
+  // map.free_rays batch_at_replan: the scans whose hits are marked but whose free cells are not
+  // yet inserted, pending_[0, n_pending_) oldest first (the vectors keep their capacity).
+  std::vector<planner::SensorScan> pending_;
+  std::size_t n_pending_ = 0;
   planner::PlanningMap planning_map_;     // rebuilt in place at every re-plan
   std::vector<std::uint8_t> known_free_;  // per cell of planning_map_: observed and free (inflated)
   planner::PlanningMap escape_map_;       // inflated by the hull radius only (escape plans)

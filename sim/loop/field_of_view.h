@@ -74,6 +74,10 @@ class SeenPathMeter {
   /// One step from p_from to p_to (world), flown at `speed` (m/s), with `map` as of now.
   void Step(const Eigen::Vector3d& p_from, const Eigen::Vector3d& p_to, double speed,
             const planner::OccupancyGrid& map);
+  /// Whether a step to p_to enters another cell (Step then reads the map's cell of p_to).
+  bool Entering(const Eigen::Vector3d& p_to, const planner::OccupancyGrid& map) const {
+    return WorldCell(p_to, map) != cell_;
+  }
   const SeenPath& result() const { return seen_; }
 
  private:

@@ -436,5 +436,143 @@ TEST(ScanInsertionTest, OnePerEndCellTracesTheFirstRayOfEachLastCell3d) {
   ExpectFewTracedNearlyAllFreed(n);
 }
 
+// InsertScanBatch written on RayCells' lists: the scans newest first; every ray of the newest scan
+// frees its cells and claims its last cell; a ray of an older scan frees its cells only if its
+// last cell is not claimed yet (then claims it); hits are marked either way. Sets *traced.
+OccupancyGrid InsertBatchWithRayCells(OccupancyGrid grid, const std::vector<SensorScan>& scans,
+                                      long* traced) {
+  std::set<std::array<int, 3>> claimed;
+  *traced = 0;
+  for (std::size_t k = scans.size(); k-- > 0;) {
+    for (const ScanRay& r : scans[k].rays) {
+      const std::vector<Eigen::Vector3i> cells = RayCells(grid, scans[k].from_W, r.end_W);
+      if (cells.empty()) continue;
+      const Eigen::Vector3i& last = cells.back();
+      const bool fresh = claimed.insert({last.x(), last.y(), last.z()}).second;
+      if (fresh || k + 1 == scans.size()) {
+        ++*traced;
+        for (const Eigen::Vector3i& c : cells) {
+          if (grid.At(c) != kOccupied) grid.Set(c, kFree);
+        }
+      }
+      if (r.hit && grid.InBounds(grid.CellOf(r.end_W))) grid.Set(last, kOccupied);
+    }
+  }
+  return grid;
+}
+
+// A batch of scans taken along a path inserted at once: the cells of the reference above; the
+// same occupied cells as every scan inserted with every beam, free cells between the newest
+// scan's every-beam cells and every scan's; MarkHits marks exactly the occupied cells, and the
+// batch on top of it gives the same cells. Adds rays and rays traced to the counters.
+void ExpectBatch(const OccupancyGrid& grid, const std::vector<SensorScan>& scans, int trial,
+                 long* rays, long* traced) {
+  long want_traced = 0;
+  const OccupancyGrid reference = InsertBatchWithRayCells(grid, scans, &want_traced);
+  OccupancyGrid batch = grid, newest = grid, every = grid, hits = grid;
+  EXPECT_EQ(InsertScanBatch(&batch, scans, scans.size()), want_traced) << "trial " << trial;
+  EXPECT_EQ(batch.data(), reference.data()) << "trial " << trial;
+  InsertScan(&newest, scans.back().from_W, scans.back().rays, FreeRays::kEveryBeam);
+  for (const SensorScan& scan : scans) {
+    InsertScan(&every, scan.from_W, scan.rays, FreeRays::kEveryBeam);
+    MarkHits(&hits, scan.from_W, scan.rays);
+    *rays += static_cast<long>(scan.rays.size());
+  }
+  *traced += want_traced;
+  long newest_free = 0;
+  for (std::size_t i = 0; i < grid.data().size(); ++i) {
+    const std::int8_t b = batch.data()[i];
+    ASSERT_EQ(b == kOccupied, every.data()[i] == kOccupied) << "trial " << trial << " cell " << i;
+    ASSERT_EQ(hits.data()[i] == kOccupied, b == kOccupied) << "trial " << trial << " cell " << i;
+    if (hits.data()[i] != kOccupied) {
+      ASSERT_EQ(hits.data()[i], grid.data()[i]) << "trial " << trial << " cell " << i;
+    }
+    if (b == kFree) {
+      ASSERT_EQ(every.data()[i], kFree) << "trial " << trial << " cell " << i;
+    }
+    if (newest.data()[i] == kFree && b != kOccupied) {
+      ASSERT_EQ(b, kFree) << "trial " << trial << " cell " << i;
+      ++newest_free;
+    }
+  }
+  EXPECT_GT(newest_free, 1000) << "trial " << trial;
+  OccupancyGrid after_hits = hits;
+  InsertScanBatch(&after_hits, scans, scans.size());
+  EXPECT_EQ(after_hits.data(), batch.data()) << "trial " << trial;
+  // n < scans.size(): only the first n scans.
+  OccupancyGrid first_two = grid, first_two_ref = grid;
+  InsertScanBatch(&first_two, scans, 2);
+  const std::vector<SensorScan> two(scans.begin(), scans.begin() + 2);
+  InsertScanBatch(&first_two_ref, two, two.size());
+  EXPECT_EQ(first_two.data(), first_two_ref.data()) << "trial " << trial;
+}
+
+// Thirteen planar scans (a re-plan period at 40 Hz), 7.5 cm apart along a line, in rooms: the
+// older scans' beams mostly end in cells the newer ones claimed.
+TEST(ScanInsertionTest, BatchTracesTheNewestScanAndOnePerNewLastCell2d) {
+  std::mt19937_64 rng(31);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::Vector3d origin(-12.0, -12.0, 1.0);
+  long rays = 0, traced = 0;
+  for (int trial = 0; trial < 8; ++trial) {
+    OccupancyGrid grid(2, origin, Eigen::Vector3i(240, 200, 1), 0.1, kUnknown);
+    ScatterCells(&grid, 2000, &rng);
+    const Eigen::Vector3d start(-6.0 + 6.0 * u(rng), -4.0 + 4.0 * u(rng), 1.0);
+    const double heading = 6.283 * u(rng);
+    const Eigen::Vector3d step = 0.075 * Eigen::Vector3d(std::cos(heading), std::sin(heading), 0);
+    const Eigen::Vector3d lo = start - Eigen::Vector3d(2.0 + 5.0 * u(rng), 2.0 + 5.0 * u(rng), 1);
+    Eigen::Vector3d hi = start + Eigen::Vector3d(2.0 + 5.0 * u(rng), 2.0 + 5.0 * u(rng), 1);
+    if (trial % 3 == 0) hi.x() = 40.0;  // no wall inside the grid in +x: rays leave the grid
+    std::vector<SensorScan> scans(13);
+    for (int k = 0; k < 13; ++k) {
+      scans[k].from_W = start + k * step;
+      for (int i = 0; i < 1081; ++i) {
+        const double angle = -2.356 + 4.712 * i / 1080.0 + heading + 0.01 * k;
+        const Eigen::Vector3d dir(std::cos(angle), std::sin(angle), 0.0);
+        scans[k].rays.push_back(RoomReturn(scans[k].from_W, dir, lo, hi, 2, 30.0));
+        if (i % 307 == 0) scans[k].rays.back().end_W.x() = std::nan("");
+      }
+    }
+    ExpectBatch(grid, scans, trial, &rays, &traced);
+    if (HasFailure()) break;
+  }
+  // The newest scan's 1081 rays and few more of the other 12 scans'.
+  EXPECT_LT(traced, rays / 4);
+  EXPECT_GT(traced, 8 * 1081);
+}
+
+// Three VLP-16-like scans (a re-plan period at 10 Hz), 0.3 m apart, in rooms with floor and
+// ceiling.
+TEST(ScanInsertionTest, BatchTracesTheNewestScanAndOnePerNewLastCell3d) {
+  std::mt19937_64 rng(37);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::Vector3d origin(-6.0, -6.0, 0.0);
+  long rays = 0, traced = 0;
+  for (int trial = 0; trial < 3; ++trial) {
+    OccupancyGrid grid(3, origin, Eigen::Vector3i(120, 100, 40), 0.1, kUnknown);
+    ScatterCells(&grid, 20000, &rng);
+    const Eigen::Vector3d start(-2.0 + 2.0 * u(rng), -2.0 + 2.0 * u(rng), 1.0 + 2.0 * u(rng));
+    const Eigen::Vector3d lo(start.x() - 1.0 - 3.0 * u(rng), start.y() - 1.0 - 3.0 * u(rng), 0.05);
+    const Eigen::Vector3d hi(start.x() + 2.0 + 5.0 * u(rng), start.y() + 1.0 + 3.0 * u(rng), 3.9);
+    std::vector<SensorScan> scans(3);
+    for (int k = 0; k < 3; ++k) {
+      scans[k].from_W = start + Eigen::Vector3d(0.3 * k, 0.05 * k, 0.0);
+      for (int ch = 0; ch < 16; ++ch) {
+        const double el = (-15.0 + 2.0 * ch) * 3.14159265358979 / 180.0;
+        for (int j = 0; j < 900; ++j) {
+          const double az = j * 2.0 * 3.14159265358979 / 900.0 + 0.05 * trial + 0.001 * k;
+          const Eigen::Vector3d dir(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
+                                    std::sin(el));
+          scans[k].rays.push_back(RoomReturn(scans[k].from_W, dir, lo, hi, 3, 100.0));
+        }
+      }
+    }
+    ExpectBatch(grid, scans, trial, &rays, &traced);
+    if (HasFailure()) break;
+  }
+  EXPECT_LT(traced, rays / 2);
+  EXPECT_GT(traced, 3 * 16 * 900);
+}
+
 }  // namespace
 }  // namespace quadloop::planner

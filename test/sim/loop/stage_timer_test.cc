@@ -34,7 +34,8 @@ struct Flight {
 Flight Fly(StageTimer* timer) {
   // 10 s of the corridor flight in the default wind, every controller update a row.
   const ScenarioConfig config =
-      LoadScenario(DefaultConfigPath(), {"mission.max_time=10", "loop.log_every=1"});
+      LoadScenario(DefaultConfigPath(),
+                   {"mission.max_time=10", "loop.log_every=1", "map.free_rays=full_at_replan"});
   LoopParts parts;
   parts.timer = timer;
   ClosedLoop loop(config, parts);
@@ -103,7 +104,8 @@ TEST(StageTimer, TimedFlightIsTheUntimedFlight) {
   EXPECT_EQ(timer.entries(LoopStage::kDistanceField), timed.plans_made);
   EXPECT_EQ(timer.entries(LoopStage::kLidar), timed.scans);
   // Insertion: at every scan, and at every re-plan the rest of the latest scan (map.free_rays
-  // full_at_replan, the default).
+  // full_at_replan; the default, batch_at_replan, inserts at re-plans and when the seen-path
+  // meter needs it).
   EXPECT_EQ(timer.entries(LoopStage::kInsertion), timed.scans + timed.plans_made);
   for (int k = 0; k < kLoopStages; ++k) {
     const auto stage = static_cast<LoopStage>(k);
