@@ -55,9 +55,10 @@ class LocalMap {
   long InsertBatch(const std::vector<SensorScan>& scans, std::size_t n) {
     return InsertScanBatch(&grid_, scans, n);
   }
-  /// Marks the hits of a scan only (MarkHits in scan_insertion.h).
-  void MarkScanHits(const Eigen::Vector3d& from_W, const std::vector<ScanRay>& rays) {
-    MarkHits(&grid_, from_W, rays);
+  /// Marks the hits of a scan only (MarkHits in scan_insertion.h), end_cells as there.
+  void MarkScanHits(const Eigen::Vector3d& from_W, const std::vector<ScanRay>& rays,
+                    std::vector<long>* end_cells = nullptr) {
+    MarkHits(&grid_, from_W, rays, end_cells);
   }
   /// The cells the vehicle's body occupies hold no obstacle: every kUnknown cell whose box
   /// intersects (closed sets) one of `parts` placed at body origin p_W becomes kFree; kFree and

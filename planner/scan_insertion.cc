@@ -402,6 +402,9 @@ void TraceLanes(std::int8_t* marks, const std::vector<RayND<ND>>& todo) {
 struct ScanView {
   const Eigen::Vector3d* from_W;
   const std::vector<ScanRay>* rays;
+  // Optional: per ray the index of its end cell if the end lies in the grid, else -1 (what
+  // EndCellInside finds); null: computed here.
+  const std::vector<long>* end_cells = nullptr;
 };
 
 // How InsertScansND chooses the rays that free cells.
@@ -441,9 +444,15 @@ long InsertScansND(OccupancyGrid* grid, const ScanView* scans, std::size_t n, Tr
         tracing == Tracing::kEveryRay || (tracing == Tracing::kNewestEveryRay && k + 1 == n);
     RayND<ND> r;
     long end_idx = 0;
-    for (const ScanRay& ray : *scans[k].rays) {
-      if (claims && !trace_all && EndCellInside<ND>(*grid, a, ray.end_W, &end_idx) &&
-          (marks[end_idx] & kClaimed)) {
+    const std::vector<ScanRay>& scan_rays = *scans[k].rays;
+    const long* known_ends = scans[k].end_cells != nullptr ? scans[k].end_cells->data() : nullptr;
+    for (std::size_t i = 0; i < scan_rays.size(); ++i) {
+      const ScanRay& ray = scan_rays[i];
+      const bool check = claims && !trace_all;
+      const bool end_inside =
+          check && (known_ends != nullptr ? (end_idx = known_ends[i]) >= 0
+                                          : EndCellInside<ND>(*grid, a, ray.end_W, &end_idx));
+      if (end_inside && (marks[end_idx] & kClaimed)) {
         // The end cell is claimed: only the hit to mark, without the traversal's set-up.
         if (ray.hit) cells[end_idx] = kOccupied;
         if (skipped != nullptr) skipped->push_back(ray);
@@ -515,23 +524,31 @@ long InsertScanBatch(OccupancyGrid* grid, const std::vector<SensorScan>& scans, 
   QUADLOOP_CHECK(n <= scans.size(), "InsertScanBatch: n beyond the scans");
   thread_local std::vector<ScanView> views;
   views.clear();
-  for (std::size_t k = 0; k < n; ++k) views.push_back({&scans[k].from_W, &scans[k].rays});
+  for (std::size_t k = 0; k < n; ++k) {
+    const SensorScan& scan = scans[k];
+    const bool ends = scan.end_cells.size() == scan.rays.size();
+    views.push_back({&scan.from_W, &scan.rays, ends ? &scan.end_cells : nullptr});
+  }
   return InsertScans(grid, views.data(), n, Tracing::kNewestEveryRay, true, nullptr);
 }
 
-void MarkHits(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
-              const std::vector<ScanRay>& rays) {
+void MarkHits(OccupancyGrid* grid, const Eigen::Vector3d& from_W, const std::vector<ScanRay>& rays,
+              std::vector<long>* end_cells) {
+  if (end_cells != nullptr) end_cells->assign(rays.size(), -1);
   if (!from_W.allFinite()) return;
   const int nd = grid->dim();
   double a[3] = {0.0, 0.0, 0.0};
   for (int i = 0; i < nd; ++i) a[i] = (from_W[i] - grid->origin()[i]) / grid->resolution();
   std::int8_t* cells = grid->mutable_data().data();
   long idx = 0;
-  for (const ScanRay& ray : rays) {
-    if (!ray.hit) continue;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const ScanRay& ray = rays[i];
+    if (!ray.hit && end_cells == nullptr) continue;
     const bool inside = nd == 2 ? EndCellInside<2>(*grid, a, ray.end_W, &idx)
                                 : EndCellInside<3>(*grid, a, ray.end_W, &idx);
-    if (inside) cells[idx] = kOccupied;
+    if (!inside) continue;
+    if (ray.hit) cells[idx] = kOccupied;
+    if (end_cells != nullptr) (*end_cells)[i] = idx;
   }
 }
 

@@ -69,6 +69,10 @@ void InsertScan(OccupancyGrid* grid, const Eigen::Vector3d& from_W,
 struct SensorScan {
   Eigen::Vector3d from_W{Eigen::Vector3d::Zero()};
   std::vector<ScanRay> rays;
+  // Optional, for InsertScanBatch: per ray the index of its end cell in the grid, -1 if the end
+  // lies outside it, as MarkHits finds them (valid while the grid's window stays where it was);
+  // ignored unless one per ray.
+  std::vector<long> end_cells;
 };
 
 // Inserts scans[0, n) (oldest first) as one batch, by the policy above: every scan's hits are
@@ -80,8 +84,10 @@ struct SensorScan {
 long InsertScanBatch(OccupancyGrid* grid, const std::vector<SensorScan>& scans, std::size_t n);
 
 // Only the hits of a scan: each hit ray's end cell, if inside the grid, becomes kOccupied (the
-// cells InsertScan marks occupied). Inserting the scan later adds free cells only.
-void MarkHits(OccupancyGrid* grid, const Eigen::Vector3d& from_W, const std::vector<ScanRay>& rays);
+// cells InsertScan marks occupied). Inserting the scan later adds free cells only. If end_cells is
+// not null it receives every ray's end cell index (-1: outside), for SensorScan::end_cells.
+void MarkHits(OccupancyGrid* grid, const Eigen::Vector3d& from_W, const std::vector<ScanRay>& rays,
+              std::vector<long>* end_cells = nullptr);
 
 // InsertScan's path without SSE2 (each ray on its own), on any machine: for tests.
 void InsertScanOneRayAtATime(OccupancyGrid* grid, const Eigen::Vector3d& from_W,

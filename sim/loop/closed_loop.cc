@@ -280,11 +280,11 @@ void ClosedLoop::Scan() {
     // The pending scans go into the window they were taken in.
     if (map_->WouldMove(p)) FlushScans();
     map_->Follow(p);
-    map_->MarkScanHits(from, rays);
     if (n_pending_ == pending_.size()) pending_.emplace_back();
-    pending_[n_pending_].from_W = from;
-    pending_[n_pending_].rays.swap(rays);
-    ++n_pending_;
+    planner::SensorScan& pending = pending_[n_pending_++];
+    map_->MarkScanHits(from, rays, &pending.end_cells);
+    pending.from_W = from;
+    pending.rays.swap(rays);
   } else {
     map_->Follow(p);
     const bool keep_skipped = rule == FreeRaysRule::kFullAtReplan;

@@ -464,20 +464,27 @@ OccupancyGrid InsertBatchWithRayCells(OccupancyGrid grid, const std::vector<Sens
 // A batch of scans taken along a path inserted at once: the cells of the reference above; the
 // same occupied cells as every scan inserted with every beam, free cells between the newest
 // scan's every-beam cells and every scan's; MarkHits marks exactly the occupied cells, and the
-// batch on top of it gives the same cells. Adds rays and rays traced to the counters.
+// batch on top of it gives the same cells, with the end cells MarkHits found or without. Adds
+// rays, rays traced and rays that end outside the grid to the counters.
 void ExpectBatch(const OccupancyGrid& grid, const std::vector<SensorScan>& scans, int trial,
-                 long* rays, long* traced) {
+                 long* rays, long* traced, long* outside) {
   long want_traced = 0;
   const OccupancyGrid reference = InsertBatchWithRayCells(grid, scans, &want_traced);
   OccupancyGrid batch = grid, newest = grid, every = grid, hits = grid;
   EXPECT_EQ(InsertScanBatch(&batch, scans, scans.size()), want_traced) << "trial " << trial;
   EXPECT_EQ(batch.data(), reference.data()) << "trial " << trial;
   InsertScan(&newest, scans.back().from_W, scans.back().rays, FreeRays::kEveryBeam);
-  for (const SensorScan& scan : scans) {
+  std::vector<SensorScan> with_ends = scans;  // the end cells as MarkHits finds them
+  OccupancyGrid hits_too = grid;
+  for (std::size_t k = 0; k < scans.size(); ++k) {
+    const SensorScan& scan = scans[k];
     InsertScan(&every, scan.from_W, scan.rays, FreeRays::kEveryBeam);
     MarkHits(&hits, scan.from_W, scan.rays);
+    MarkHits(&hits_too, scan.from_W, scan.rays, &with_ends[k].end_cells);
+    ASSERT_EQ(with_ends[k].end_cells.size(), scan.rays.size());
     *rays += static_cast<long>(scan.rays.size());
   }
+  EXPECT_EQ(hits_too.data(), hits.data()) << "trial " << trial;
   *traced += want_traced;
   long newest_free = 0;
   for (std::size_t i = 0; i < grid.data().size(); ++i) {
@@ -496,9 +503,15 @@ void ExpectBatch(const OccupancyGrid& grid, const std::vector<SensorScan>& scans
     }
   }
   EXPECT_GT(newest_free, 1000) << "trial " << trial;
-  OccupancyGrid after_hits = hits;
+  OccupancyGrid after_hits = hits, with_known_ends = hits;
   InsertScanBatch(&after_hits, scans, scans.size());
   EXPECT_EQ(after_hits.data(), batch.data()) << "trial " << trial;
+  EXPECT_EQ(InsertScanBatch(&with_known_ends, with_ends, with_ends.size()), want_traced)
+      << "trial " << trial;
+  EXPECT_EQ(with_known_ends.data(), batch.data()) << "trial " << trial;
+  for (const SensorScan& scan : with_ends) {
+    for (long e : scan.end_cells) *outside += e < 0;
+  }
   // n < scans.size(): only the first n scans.
   OccupancyGrid first_two = grid, first_two_ref = grid;
   InsertScanBatch(&first_two, scans, 2);
@@ -513,7 +526,7 @@ TEST(ScanInsertionTest, BatchTracesTheNewestScanAndOnePerNewLastCell2d) {
   std::mt19937_64 rng(31);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const Eigen::Vector3d origin(-12.0, -12.0, 1.0);
-  long rays = 0, traced = 0;
+  long rays = 0, traced = 0, outside = 0;
   for (int trial = 0; trial < 8; ++trial) {
     OccupancyGrid grid(2, origin, Eigen::Vector3i(240, 200, 1), 0.1, kUnknown);
     ScatterCells(&grid, 2000, &rng);
@@ -533,12 +546,13 @@ TEST(ScanInsertionTest, BatchTracesTheNewestScanAndOnePerNewLastCell2d) {
         if (i % 307 == 0) scans[k].rays.back().end_W.x() = std::nan("");
       }
     }
-    ExpectBatch(grid, scans, trial, &rays, &traced);
+    ExpectBatch(grid, scans, trial, &rays, &traced, &outside);
     if (HasFailure()) break;
   }
   // The newest scan's 1081 rays and few more of the other 12 scans'.
   EXPECT_LT(traced, rays / 4);
   EXPECT_GT(traced, 8 * 1081);
+  EXPECT_GT(outside, 1000);  // rays that leave the grid (the walls beyond it)
 }
 
 // Three VLP-16-like scans (a re-plan period at 10 Hz), 0.3 m apart, in rooms with floor and
@@ -547,7 +561,7 @@ TEST(ScanInsertionTest, BatchTracesTheNewestScanAndOnePerNewLastCell3d) {
   std::mt19937_64 rng(37);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const Eigen::Vector3d origin(-6.0, -6.0, 0.0);
-  long rays = 0, traced = 0;
+  long rays = 0, traced = 0, outside = 0;
   for (int trial = 0; trial < 3; ++trial) {
     OccupancyGrid grid(3, origin, Eigen::Vector3i(120, 100, 40), 0.1, kUnknown);
     ScatterCells(&grid, 20000, &rng);
@@ -567,7 +581,7 @@ TEST(ScanInsertionTest, BatchTracesTheNewestScanAndOnePerNewLastCell3d) {
         }
       }
     }
-    ExpectBatch(grid, scans, trial, &rays, &traced);
+    ExpectBatch(grid, scans, trial, &rays, &traced, &outside);
     if (HasFailure()) break;
   }
   EXPECT_LT(traced, rays / 2);
