@@ -296,8 +296,12 @@ void ClosedLoop::Scan() {
   if (config_.map.BodyFreeOn(config_.loop.planning_dim)) {
     map_->MarkBodyFree(sim_->TrueState().p_W, sim_->body_parts());
   }
-  if (config_.map.FenceOn(config_.loop.planning_dim)) {
+  // The fence only after the window moved (and at the first scan): then every cell outside the
+  // bounds is occupied, and nothing frees an occupied cell (rays, hits and the body's cells
+  // leave it), so until the next move another call would change no cell.
+  if (config_.map.FenceOn(config_.loop.planning_dim) && map_->grid().origin() != fenced_origin_) {
     map_->MarkOutsideOccupied(sim_->world().bounds_min, sim_->world().bounds_max);
+    fenced_origin_ = map_->grid().origin();
   }
 }
 

@@ -28,6 +28,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -294,6 +295,9 @@ class ClosedLoop {
   // yet inserted, pending_[0, n_pending_) oldest first (the vectors keep their capacity).
   std::vector<planner::SensorScan> pending_;
   std::size_t n_pending_ = 0;
+  // The window's origin at the last fence (map.fence); NaN before the first.
+  Eigen::Vector3d fenced_origin_{
+      Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())};
   planner::PlanningMap planning_map_;     // rebuilt in place at every re-plan
   std::vector<std::uint8_t> known_free_;  // per cell of planning_map_: observed and free (inflated)
   planner::PlanningMap escape_map_;       // inflated by the hull radius only (escape plans)

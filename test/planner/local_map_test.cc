@@ -255,5 +255,57 @@ TEST(LocalMapTest, MarkOutsideOccupiedOccupiesExactlyTheCellsNotInsideTheBounds)
   }
 }
 
+// The closed loop fences only after the window moved (sim/loop/closed_loop.cc, Scan): once the
+// cells outside the bounds are occupied, scans (every insertion rule), hits and the body's cells
+// leave them so, and a second fence changes nothing until the window moves.
+TEST(LocalMapTest, FenceChangesNothingUntilTheWindowMoves) {
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const std::vector<BodyPart> hull = {
+      {Eigen::Vector3d::Zero(), Eigen::Vector3d(0.45, 0.45, 0.1), true}};
+  const Eigen::Vector3d lo(-1.5, -1.2, 0.6), hi(1.3, 1.4, 2.4);  // cuts the window
+  for (int dim : {2, 3}) {
+    LocalMap map(dim, 0.1, 4.0, 2.0, 1.5, Eigen::Vector3d(0, 0, 1.5));
+    long first = map.MarkOutsideOccupied(lo, hi);
+    EXPECT_GT(first, 100) << "dim " << dim;
+    Eigen::Vector3d p(0, 0, 1.5);
+    int moves = 0;
+    for (int scan = 0; scan < 40; ++scan) {
+      p += Eigen::Vector3d(0.1, 0.02, 0.0);  // 4 m along x: the window moves
+      // Scans whose rays cross the bounds and end beyond the window, hits among them.
+      std::vector<ScanRay> rays;
+      for (int i = 0; i < 200; ++i) {
+        const Eigen::Vector3d d(std::cos(0.0314 * i), std::sin(0.0314 * i), 0.3 * u(rng));
+        rays.push_back({p + (0.5 + 3.0 * std::abs(u(rng))) * d, i % 3 == 0});
+      }
+      const bool moved = map.WouldMove(p);
+      EXPECT_EQ(map.Follow(p), moved);
+      moves += moved;
+      std::vector<SensorScan> batch(1);
+      batch[0].from_W = p;
+      batch[0].rays = rays;
+      switch (scan % 3) {
+        case 0:
+          map.Insert(p, rays, FreeRays::kEveryBeam);
+          break;
+        case 1:
+          map.Insert(p, rays, FreeRays::kOnePerEndCell);
+          break;
+        default:
+          map.MarkScanHits(p, rays, &batch[0].end_cells);
+          map.InsertBatch(batch, 1);
+      }
+      map.MarkBodyFree(p, hull);
+      const long changed = map.MarkOutsideOccupied(lo, hi);
+      if (moved) {
+        EXPECT_GT(changed, 0) << "dim " << dim << " scan " << scan;
+      } else {
+        EXPECT_EQ(changed, 0) << "dim " << dim << " scan " << scan;
+      }
+    }
+    EXPECT_GE(moves, 2) << "dim " << dim;
+  }
+}
+
 }  // namespace
 }  // namespace quadloop::planner
