@@ -512,15 +512,11 @@ planner::PlanningMapFields ClosedLoop::PlanningFields() const {
   return fields;
 }
 
-// map.free_rays full_at_replan: the latest scan's rays that freed no cells free theirs now, so
-// that the map a plan is made on holds every beam of the latest scan. The window has not moved
-// since that scan (it moves only at scans), and the fence's and body's cells commute with the
-// insertion (an occupied cell stays occupied, a freed one stays free).
 // map.free_rays batch_at_replan: the pending scans' free cells, in one batch (the newest scan
 // every beam, the older ones one beam per last cell not yet traced in the batch). Their hits, the
 // body's cells and the fence were marked at their scans; those commute with the rays (an occupied
 // cell stays occupied, a freed one stays free), and the window has not moved since (Scan flushes
-// before a move), so the map is the one the scans inserted one by one in batch order would give.
+// before a move), so the map holds what InsertScanBatch gives for these scans in this window.
 void ClosedLoop::FlushScans() {
   if (n_pending_ == 0) return;
   const ScopedStage stage(parts_.timer, LoopStage::kInsertion);
@@ -528,6 +524,10 @@ void ClosedLoop::FlushScans() {
   n_pending_ = 0;
 }
 
+// map.free_rays full_at_replan: the latest scan's rays that freed no cells free theirs now, so
+// that the map a plan is made on holds every beam of the latest scan. The window has not moved
+// since that scan (it moves only at scans), and the fence's and body's cells commute with the
+// insertion (an occupied cell stays occupied, a freed one stays free).
 void ClosedLoop::CompleteLatestScan() {
   if (config_.map.free_rays != planner::FreeRaysRule::kFullAtReplan) return;
   const ScopedStage stage(parts_.timer, LoopStage::kInsertion);
